@@ -1,0 +1,244 @@
+/*
+ * mcdem.h — the C ABI of the mcdem contact law (MC-DEM, Giannis et al. 2021).
+ *
+ * This header is the hand-written contract. The Rust side of these types is generated from it
+ * with bindgen (src/ffi/bindings.rs, committed; `cargo test` checks that it is current).
+ *
+ * Units are SI throughout. Sign conventions follow LIGGGHTS and ../shared/MODEL.md §1:
+ *   - normal[] is the unit vector from j to i (for a wall: from the wall towards the particle);
+ *   - normal forces are positive when repulsive;
+ *   - particle stress traces are positive in compression.
+ *
+ * Every function returns MCDEM_OK (0) or an error code; on error a NUL-terminated message is
+ * written into `message` (truncated to `message_len` bytes) when message is not NULL.
+ * No Rust panic crosses this boundary.
+ */
+#ifndef MCDEM_H
+#define MCDEM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Version of this ABI; bump when a struct layout or a function signature changes. */
+#define MCDEM_ABI_VERSION 1
+
+/** Number of doubles of per-contact history (mcdem_history viewed as a flat array). */
+#define MCDEM_HISTORY_LEN 4
+
+/** Return codes. */
+typedef enum mcdem_status {
+    MCDEM_OK = 0,
+    /** A parameter is NaN, infinite or outside its allowed range. */
+    MCDEM_ERR_INVALID_PARAMETER = 1,
+    /** The evaluation produced a non-finite value or an overlap beyond the law's range. */
+    MCDEM_ERR_NUMERICAL = 2,
+    /** A NULL pointer was passed where an object is required. */
+    MCDEM_ERR_NULL_POINTER = 3,
+    /** An internal error (a caught Rust panic). */
+    MCDEM_ERR_INTERNAL = 4
+} mcdem_status;
+
+/** Overlap exponent n of the hysteretic law (MODEL.md §4). */
+typedef enum mcdem_exponent {
+    /** n = 3/2, the paper's law; stiffnesses in N m^-3/2 (default). */
+    MCDEM_EXPONENT_THREE_HALVES = 0,
+    /** n = 1, LIGGGHTS `luding`; stiffnesses in N/m, loading_stiffness required. */
+    MCDEM_EXPONENT_LINEAR = 1
+} mcdem_exponent;
+
+/** How the unloading coefficient k2* depends on the maximum overlap (MODEL.md Eqs. 10, 17). */
+typedef enum mcdem_k2_mode {
+    /** k2* grows from k1 to k2 with delta_max / delta*_max (default, paper Eq. 10). */
+    MCDEM_K2_GROWING = 0,
+    /** k2* = k2 always (LIGGGHTS `edinburgh fixKc on`). */
+    MCDEM_K2_CONSTANT = 1
+} mcdem_k2_mode;
+
+/** How delta_max is lowered on the adhesive branch (MODEL.md Eq. 16). */
+typedef enum mcdem_reset_mode {
+    /** delta_max = ((k2*+kc)/(k2*-k1))^(1/n) delta (default; LIGGGHTS `luding` for n = 1). */
+    MCDEM_RESET_LIGGGHTS = 0,
+    /** Solve for the delta_max whose branch passes through the current point (continuous force). */
+    MCDEM_RESET_SELF_CONSISTENT = 1,
+    /** (k2+kc)/(k2-k1) delta without the exponent: LIGGGHTS `edinburgh` for n = 3/2 (a bug). */
+    MCDEM_RESET_LIGGGHTS_LINEAR_BUG = 2
+} mcdem_reset_mode;
+
+/** Pair pressure of the multi-contact term (MODEL.md Eqs. 20, 24). */
+typedef enum mcdem_pressure_mode {
+    /** P = (T_i + T_j)/3 with T = trace of the particle stress (default). */
+    MCDEM_PRESSURE_TRACE = 0,
+    /** P = tr(s) - en.s.en with s = (sigma_i + sigma_j)/2 (needs the full stress tensors). */
+    MCDEM_PRESSURE_LATERAL = 1
+} mcdem_pressure_mode;
+
+/** Multi-contact term on particle-wall contacts (MODEL.md §5, Walls). */
+typedef enum mcdem_wall_mode {
+    /** No multi-contact term on wall contacts (default); they still count in T_i. */
+    MCDEM_MC_WALL_OFF = 0,
+    /** The wall acts as a mirror particle: P = 2 T_i / 3, A = pi R_i delta. */
+    MCDEM_MC_WALL_MIRROR = 1
+} mcdem_wall_mode;
+
+/** Normal force used by the constant-directional-torque rolling friction (MODEL.md §8). */
+typedef enum mcdem_cdt_force {
+    /** max(0, F_hys + F0 + F_mc) (default). */
+    MCDEM_CDT_ELASTIC_ACTUAL = 0,
+    /** k1 delta^n, the virgin-loading force (LIGGGHTS `luding`). */
+    MCDEM_CDT_LIGGGHTS_VIRGIN = 1
+} mcdem_cdt_force;
+
+/** Tangential model (MODEL.md §7). */
+typedef enum mcdem_tangential {
+    /** LIGGGHTS `tangential history`: Mindlin spring with Coulomb limit (default). */
+    MCDEM_TANGENTIAL_HISTORY = 0,
+    /** LIGGGHTS `tangential no_history`: viscous, with Coulomb limit. */
+    MCDEM_TANGENTIAL_NO_HISTORY = 1,
+    /** No tangential force. */
+    MCDEM_TANGENTIAL_OFF = 2
+} mcdem_tangential;
+
+/** Rolling model (MODEL.md §8). */
+typedef enum mcdem_rolling {
+    /** No rolling friction (default). */
+    MCDEM_ROLLING_OFF = 0,
+    /** LIGGGHTS `rolling_friction cdt`. */
+    MCDEM_ROLLING_CDT = 1
+} mcdem_rolling;
+
+/** Branch of the hysteretic normal law on which an evaluation landed. */
+typedef enum mcdem_branch {
+    /** No contact (overlap <= 0). */
+    MCDEM_BRANCH_NONE = 0,
+    /** Purely elastic law (k2 <= k1): F = k1 delta^n. */
+    MCDEM_BRANCH_ELASTIC = 1,
+    /** Virgin loading: F = k1 delta^n. */
+    MCDEM_BRANCH_LOADING = 2,
+    /** Un/reloading on the k2* branch. */
+    MCDEM_BRANCH_UNLOADING = 3,
+    /** Adhesive branch F = -kc delta^n (delta_max was reset). */
+    MCDEM_BRANCH_ADHESIVE = 4,
+    /** Saturated plastic overlap (delta_max >= delta*_max): elastic with k2. */
+    MCDEM_BRANCH_SATURATED = 5
+} mcdem_branch;
+
+/** The law's options (MODEL.md decisions table). Fields hold the enums above as int32_t. */
+typedef struct mcdem_options {
+    int32_t exponent;           /**< mcdem_exponent */
+    int32_t k2_mode;            /**< mcdem_k2_mode */
+    int32_t reset;              /**< mcdem_reset_mode */
+    int32_t pressure;           /**< mcdem_pressure_mode */
+    int32_t mc_wall;            /**< mcdem_wall_mode */
+    int32_t cdt_force;          /**< mcdem_cdt_force */
+    int32_t tangential;         /**< mcdem_tangential */
+    int32_t rolling;            /**< mcdem_rolling */
+    int32_t tangential_damping; /**< 1: tangential viscous damping on (default), 0: off */
+    int32_t limit_force;        /**< 1: clamp the total normal force at >= 0; default 0 */
+    int32_t torsion_torque;     /**< 1: keep the torsional part of the CDT torque; default 0 */
+    int32_t clamp_pressure;     /**< 1: clamp the pair pressure P at >= 0; default 0 */
+} mcdem_options;
+
+/** Per-atom-type material (LIGGGHTS per-type properties). */
+typedef struct mcdem_material {
+    double youngs_modulus; /**< youngsModulus, Pa, > 0 */
+    double poissons_ratio; /**< poissonsRatio, [0, 0.5) */
+} mcdem_material;
+
+/** Per-type-pair coefficients (LIGGGHTS per-type-pair properties). */
+typedef struct mcdem_pair_coefficients {
+    double coefficient_restitution;      /**< coefficientRestitution, (0.05, 1] */
+    double coefficient_friction;         /**< coefficientFriction (sliding), >= 0 */
+    double coefficient_rolling_friction; /**< coefficientRollingFriction, >= 0 */
+    double unloading_stiffness;          /**< UnloadingStiffness = k2/k1, >= 1 */
+    double adhesion_stiffness;           /**< coefficientAdhesionStiffness = kc/k1, >= 0 */
+    double plasticity_depth;             /**< coefficientPlasticityDepth = phi_f, (0, 1) */
+    double pull_off_force;               /**< pullOffForce = F0, N (attractive if < 0) */
+    double multicontact_prefactor;       /**< multicontactPrefactor = beta, >= 0 */
+    double loading_stiffness;            /**< LoadingStiffness = k1, N/m; linear exponent only, else 0 */
+} mcdem_pair_coefficients;
+
+/** Validated pair law with precomputed constants (opaque). One per type pair, or per particle
+ *  type and wall type. Immutable after creation, safe to share between threads. */
+typedef struct mcdem_law mcdem_law;
+
+/** Per-contact history. Zero-initialise at contact creation. As a flat array of
+ *  MCDEM_HISTORY_LEN doubles: [delta_max, xi_x, xi_y, xi_z]. */
+typedef struct mcdem_history {
+    double delta_max;                  /**< maximum overlap of the current contact, m */
+    double tangential_displacement[3]; /**< accumulated tangential displacement xi, m */
+} mcdem_history;
+
+/** One contact, seen from particle i. */
+typedef struct mcdem_contact_input {
+    double normal[3];     /**< unit normal from j (or the wall) to i */
+    double overlap;       /**< delta = R_i + R_j - |x_i - x_j| (wall: R_i - distance), m */
+    double radius_i;      /**< m */
+    double radius_j;      /**< m; ignored for walls */
+    double mass_i;        /**< kg */
+    double mass_j;        /**< kg; <= 0 means immovable (m* = m_i); ignored for walls */
+    double velocity_i[3]; /**< m/s */
+    double velocity_j[3]; /**< m/s; for a wall: the wall's velocity at the contact */
+    double omega_i[3];    /**< rad/s */
+    double omega_j[3];    /**< rad/s; ignored for walls */
+    double trace_i;       /**< tr sigma_i, Pa, compression positive (previous step) */
+    double trace_j;       /**< tr sigma_j, Pa; ignored for walls */
+    const double *stress_i; /**< sigma_i as xx,yy,zz,xy,xz,yz (Pa); lateral pressure only, else NULL */
+    const double *stress_j; /**< sigma_j likewise; lateral pressure only, else NULL */
+    double dt;            /**< time step, s (tangential history increment) */
+    int32_t update_history; /**< 1: advance the history; 0: evaluate without side effects */
+} mcdem_contact_input;
+
+/** Everything a LIGGGHTS normal model writes back, and the full contact result. */
+typedef struct mcdem_contact_output {
+    double fn;             /**< total normal force F_hys + F0 + F_mc + F_d, N (repulsive +) */
+    double fn_elastic;     /**< F_hys + F0 + F_mc, N: enters the particle stress */
+    double f_hysteretic;   /**< F_hys + F0, N */
+    double f_multicontact; /**< F_mc = beta nu A P, N */
+    double f_damping;      /**< F_d = -gamman vn, N */
+    double kn;             /**< LIGGGHTS' kn: (CDT normal force)/delta, N/m, so kn*delta feeds rolling */
+    double kt;             /**< tangential stiffness 8 G* sqrt(R* delta), N/m (n = 1: k1) */
+    double gamman;         /**< normal damping coefficient, N s/m */
+    double gammat;         /**< tangential damping coefficient, N s/m */
+    double sn;             /**< tangent stiffness used for damping, N/m */
+    double unloading_coefficient; /**< current k2* (N m^-n) */
+    double delta_max;      /**< delta_max after this evaluation, m */
+    double force_i[3];     /**< total force on i (normal + tangential), N; j receives -force_i */
+    double tangential_force[3]; /**< tangential force on i, N */
+    double torque_i[3];    /**< torque on i (tangential + rolling), N m */
+    double torque_j[3];    /**< torque on j, N m (0 for walls) */
+    double stress_i;       /**< contribution l_i * fn_elastic to S_i = sum l F (MODEL.md Eq. 22), N m */
+    double stress_j;       /**< contribution l_j * fn_elastic to S_j, N m (0 for walls) */
+    int32_t branch;        /**< mcdem_branch */
+    int32_t sliding;       /**< 1 if the Coulomb limit was active */
+} mcdem_contact_output;
+
+/** Fill `options` with the defaults of the decisions table. */
+void mcdem_options_default(mcdem_options *options);
+
+/** Create a validated pair law for particle types i and j (is_wall = 0), or for a particle of
+ *  material i against a wall of material j (is_wall = 1). */
+mcdem_status mcdem_law_new(const mcdem_material *material_i, const mcdem_material *material_j,
+                           const mcdem_pair_coefficients *coefficients,
+                           const mcdem_options *options, int32_t is_wall, mcdem_law **out,
+                           char *message, size_t message_len);
+
+/** Free a law created by mcdem_law_new (NULL is allowed). */
+void mcdem_law_free(mcdem_law *law);
+
+/** Evaluate one contact. `history` is read, and advanced when input->update_history is 1. */
+mcdem_status mcdem_contact_evaluate(const mcdem_law *law, const mcdem_contact_input *input,
+                                    mcdem_history *history, mcdem_contact_output *output,
+                                    char *message, size_t message_len);
+
+/** Particle volume used for the stress trace, 4/3 pi R^3 (m^3): T_i = S_i / volume. */
+double mcdem_particle_volume(double radius);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MCDEM_H */

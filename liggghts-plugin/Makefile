@@ -1,0 +1,94 @@
+# Builds the mcdem LIGGGHTS plugin against Debian's prebuilt LIGGGHTS 3.8 (no LIGGGHTS rebuild).
+#
+#   make -C liggghts-plugin            # plugin .so + launcher, Rust staticlib built by cargo
+#   make -C liggghts-plugin MCDEM_STATICLIB=/tmp/stub/libmcdem_stub.a   # against another
+#                                      # implementation of cpp/mcdem.h (cargo is then skipped)
+#   make -C liggghts-plugin clean
+#
+# Outputs (all under build/):
+#   gen/style_*.h           the style headers libliggghts-dev does not ship, regenerated from
+#                           the installed headers the way LIGGGHTS' Make.sh does
+#   libmcdem_liggghts.so    the plugin: LD_PRELOAD it into the stock `liggghts` binary
+#   liggghts-mcdem          launcher (LIGGGHTS' usual main) linked with the plugin; also knows
+#                           the short form `pair_style mcdem ...`
+
+LIGGGHTS_INC ?= /usr/include/liggghts
+CXX          := mpicxx
+CARGO        ?= cargo
+BUILD        := build
+GEN          := $(BUILD)/gen
+REPO         := ..
+
+# The Rust staticlib (cpp/mcdem.h). Override to link a different implementation of the ABI.
+RUST_STATICLIB  := $(REPO)/target/release/libmcdem.a
+MCDEM_STATICLIB ?= $(RUST_STATICLIB)
+# System libraries the Rust staticlib needs: `make native-libs` prints what rustc reports.
+RUST_NATIVE_LIBS ?= -lgcc_s -lutil -lrt -lpthread -lm -ldl -lc
+
+# Flags matching Debian's LIGGGHTS build (see /work/shared/LIGGGHTS-NOTES.md). Hidden
+# visibility keeps the plugin's copies of LIGGGHTS' header templates from replacing the
+# library's own under LD_PRELOAD.
+DEFS     := -DLAMMPS_SMALLBIG -DLAMMPS_VTK -DLAMMPS_JPEG -DOMPI_SKIP_MPICXX
+CXXFLAGS ?= -O2 -g
+CXXFLAGS += -std=c++11 -fPIC $(DEFS) -fvisibility=hidden -fvisibility-inlines-hidden \
+            -Wall \
+            -Wextra -Wno-unused-parameter
+CPPFLAGS := -Isrc -I$(REPO)/cpp -isystem $(GEN) -isystem $(LIGGGHTS_INC)
+LDLIBS   := -lliggghts
+
+KINDS       := surface normal tangential cohesion rolling
+STYLE_HDRS  := $(foreach k,$(KINDS),$(GEN)/style_$(k)_model.h) $(GEN)/style_contact_model.h
+PLUGIN      := $(BUILD)/libmcdem_liggghts.so
+LAUNCHER    := $(BUILD)/liggghts-mcdem
+PLUGIN_OBJS := $(BUILD)/mcdem_plugin.o
+HEADERS     := $(wildcard src/*.h) $(REPO)/cpp/mcdem.h
+
+.PHONY: all styles rust native-libs clean
+all: $(PLUGIN) $(LAUNCHER)
+
+styles: $(STYLE_HDRS)
+
+# (a) style_<kind>_model.h: one #include per <kind>_model_*.h that mentions <KIND>_MODEL.
+$(GEN)/style_%_model.h: | $(GEN)
+	@kind=$*; macro=$$(echo $$kind | tr a-z A-Z)_MODEL; \
+	  : > $@.tmp; \
+	  for f in $$(cd $(LIGGGHTS_INC) && grep -l "$$macro" $${kind}_model_*.h | sort); do \
+	    echo "#include \"$$f\"" >> $@.tmp; \
+	  done; \
+	  mv $@.tmp $@; echo "generated $@ ($$(wc -l < $@) headers)"
+# No precompiled model combinations: the plugin registers its own.
+$(GEN)/style_contact_model.h: | $(GEN)
+	@: > $@; echo "generated $@ (empty)"
+
+$(GEN) $(BUILD):
+	@mkdir -p $@
+
+# (b) the Rust staticlib. cargo decides whether anything is stale; the phony prerequisite
+# makes make ask it every time.
+ifeq ($(MCDEM_STATICLIB),$(RUST_STATICLIB))
+rust:
+	$(CARGO) build --release --lib --manifest-path $(REPO)/Cargo.toml
+$(RUST_STATICLIB): rust
+else
+rust:
+	@echo "using MCDEM_STATICLIB=$(MCDEM_STATICLIB) (cargo skipped)"
+endif
+
+native-libs:
+	$(CARGO) rustc --lib --release --manifest-path $(REPO)/Cargo.toml -- --print native-static-libs
+
+# (c) the plugin
+$(BUILD)/%.o: src/%.cpp $(HEADERS) $(STYLE_HDRS) | $(BUILD)
+	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c $< -o $@
+
+$(PLUGIN): $(PLUGIN_OBJS) $(MCDEM_STATICLIB)
+	$(CXX) -shared -o $@ $(PLUGIN_OBJS) $(MCDEM_STATICLIB) -Wl,--exclude-libs,ALL \
+	    -Wl,--no-undefined $(LDLIBS) $(RUST_NATIVE_LIBS)
+
+# (d) the launcher, found next to the plugin at run time
+$(LAUNCHER): $(BUILD)/launcher.o $(PLUGIN)
+	$(CXX) -o $@ $(BUILD)/launcher.o -L$(BUILD) -lmcdem_liggghts $(LDLIBS) \
+	    -Wl,-rpath,'$$ORIGIN'
+
+clean:
+	rm -rf $(BUILD)

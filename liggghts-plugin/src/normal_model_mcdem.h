@@ -1,0 +1,643 @@
+/*
+ * normal_model_mcdem.h — LIGGGHTS normal model `mcdem`: the MC-DEM contact law of
+ * Giannis et al. 2021 (see /work/shared/MODEL.md), evaluated by the Rust law through the C ABI
+ * of cpp/mcdem.h.
+ *
+ * What this shim owns, and what it leaves to LIGGGHTS:
+ *   - It evaluates the normal part of every contact with mcdem_contact_evaluate() and writes
+ *     Fn, kn, kt, gamman, gammat back into SurfacesIntersectData. LIGGGHTS' own tangential
+ *     (`history` / `no_history`) and rolling (`cdt`) models then read them, exactly as they do
+ *     after `model hertz` (kn * deltan is the normal force CDT rolling uses).
+ *   - Per-contact history: one slot, delta_max (MODEL.md Eq. 9), advanced only when
+ *     computeflag && shearupdate, cleared in surfacesClose.
+ *   - Per-particle stress trace (MODEL.md Eqs. 21-23, explicit lagged): a fix property/atom
+ *     named mcdemStressTrace with two columns,
+ *         [0] T_i of the previous step, Pa (compression positive), forward-communicated;
+ *         [1] accumulator S_i = sum over particle AND wall contacts of l * Fn_el, N m.
+ *     The pair pass rotates [1] -> [0] / V_i once per step (beginPass); wall contacts add to
+ *     [1] in post_force of the same step. T = 0 at the first step.
+ *
+ * Material parameters: fix property/global youngsModulus, poissonsRatio (peratomtype);
+ * coefficientRestitution, coefficientFriction, coefficientRollingFriction (rolling cdt only),
+ * UnloadingStiffness (k2/k1), coefficientAdhesionStiffness (kc/k1), coefficientPlasticityDepth
+ * (phi_f), multicontactPrefactor (beta), pullOffForce (F0, optional, default 0),
+ * LoadingStiffness (k1, N/m, overlap_exponent 1 only) — all peratomtypepair.
+ *
+ * Model settings (after the model keywords on pair_style gran / fix wall/gran):
+ *   overlap_exponent 1.5|3/2|1                        (default 1.5)
+ *   k2_mode growing|constant                          (default growing)
+ *   reset liggghts|self_consistent|liggghts_linear_bug (default liggghts)
+ *   mc_wall off|mirror                                (default off; wall contacts only)
+ *   cdt_force elastic_actual|liggghts_virgin          (default elastic_actual)
+ *   tangential_damping on|off (default on), limitForce on|off (default off),
+ *   clamp_pressure on|off (default off), torsionTorque on|off (default off, shared with cdt)
+ */
+#ifndef MCDEM_NORMAL_MODEL_MCDEM_H
+#define MCDEM_NORMAL_MODEL_MCDEM_H
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "contact_models.h"
+#include "normal_model_base.h"
+#include "global_properties.h"
+#include "settings.h"
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "fix_property_atom.h"
+#include "fix_property_global.h"
+#include "fix_wall_gran.h"
+#include "force.h"
+#include "modify.h"
+#include "neighbor.h"
+#include "pair_gran.h"
+#include "update.h"
+
+#include "mcdem.h"
+#include "mcdem_model_id.h"
+
+namespace LIGGGHTS {
+namespace ContactModels {
+/** LIGGGHTS' compile-time identifier of the mcdem normal model. */
+static const int MCDEM = MCDEM_NORMAL_MODEL_ID;
+}
+}
+
+/* The model combinations the plugin registers: X(tangential model, rolling model). Cohesion is
+ * always off and the surface model is `default`. Used by the registration and by the model
+ * itself to find out which LIGGGHTS sub-models it is combined with. */
+#define MCDEM_FOR_EACH_COMBINATION(X)          \
+    X(TANGENTIAL_HISTORY, ROLLING_OFF)         \
+    X(TANGENTIAL_HISTORY, ROLLING_CDT)         \
+    X(TANGENTIAL_NO_HISTORY, ROLLING_OFF)      \
+    X(TANGENTIAL_NO_HISTORY, ROLLING_CDT)
+
+namespace mcdem_liggghts {
+
+using namespace LAMMPS_NS;
+
+/** Size of the message buffers handed to the C ABI. */
+static const size_t MESSAGE_LEN = 512;
+
+/* --------------------------------------------------------------------------------------------
+ * Keyword settings with a fixed set of named values.
+ *
+ * LIGGGHTS' Settings only offers on/off, yes/no and double settings publicly; its table of
+ * settings is private. The two declarations below obtain a pointer to that member through an
+ * explicit template instantiation (where access checks do not apply), so that a
+ * `ChoiceSetting` can be added to the table like any built-in setting.
+ * ------------------------------------------------------------------------------------------ */
+namespace detail {
+template <typename Tag, typename Tag::type Member>
+struct ExposeMember {
+    friend typename Tag::type exposed(Tag) { return Member; }
+};
+struct SettingsTable {
+    typedef std::map<std::string, Setting *> Settings::*type;
+    friend type exposed(SettingsTable);
+};
+template struct ExposeMember<SettingsTable, &Settings::settings>;
+}  // namespace detail
+
+/** One named value of a ChoiceSetting. */
+struct Choice {
+    const char *name;
+    int value;
+};
+
+/** A keyword followed by one of a fixed list of names, e.g. `k2_mode constant`. */
+class ChoiceSetting : public Setting {
+public:
+    ChoiceSetting(const std::string &keyword, const Choice *choices, int count, int default_value)
+        : Setting(keyword, 1), choices_(choices, choices + count), value_(default_value) {}
+
+    void add_target(int &target) {
+        targets_.push_back(&target);
+        target = value_;
+    }
+
+    int parseArguments(char **args) {
+        if (name != args[0]) return 0;
+        if (args[1] == NULL) {
+            error_message = "mcdem: keyword '" + name + "' needs a value: " + alternatives();
+            return -1;
+        }
+        for (size_t k = 0; k < choices_.size(); ++k) {
+            if (std::strcmp(args[1], choices_[k].name) == 0) {
+                value_ = choices_[k].value;
+                for (size_t t = 0; t < targets_.size(); ++t) *targets_[t] = value_;
+                return 2;
+            }
+        }
+        error_message = "mcdem: '" + name + " " + args[1] + "': the value must be one of " +
+                        alternatives();
+        return -1;
+    }
+
+    void print_value(FILE *out) { std::fprintf(out, "%s", name_of(value_)); }
+
+    const char *name_of(int value) const {
+        for (size_t k = 0; k < choices_.size(); ++k)
+            if (choices_[k].value == value) return choices_[k].name;
+        return "?";
+    }
+
+private:
+    std::string alternatives() const {
+        std::string s;
+        for (size_t k = 0; k < choices_.size(); ++k) s += (k ? "|" : "") + std::string(choices_[k].name);
+        return s;
+    }
+
+    std::vector<Choice> choices_;
+    int value_;
+    std::vector<int *> targets_;
+};
+
+/** Adds (or joins) the choice keyword `keyword` in `settings`; `target` receives its value. */
+inline void register_choice(Settings &settings, const char *keyword, int &target,
+                            const Choice *choices, int count, int default_value) {
+    std::map<std::string, Setting *> &table = settings.*exposed(detail::SettingsTable());
+    ChoiceSetting *setting = NULL;
+    std::map<std::string, Setting *>::iterator it = table.find(keyword);
+    if (it == table.end()) {
+        setting = new ChoiceSetting(keyword, choices, count, default_value);
+        table[keyword] = setting;  // Settings' destructor deletes it
+    } else {
+        setting = dynamic_cast<ChoiceSetting *>(it->second);
+    }
+    if (setting) setting->add_target(target);
+}
+
+static const Choice EXPONENT_CHOICES[] = {
+    {"1.5", MCDEM_EXPONENT_THREE_HALVES}, {"3/2", MCDEM_EXPONENT_THREE_HALVES}, {"1", MCDEM_EXPONENT_LINEAR}};
+static const Choice K2_MODE_CHOICES[] = {{"growing", MCDEM_K2_GROWING}, {"constant", MCDEM_K2_CONSTANT}};
+static const Choice RESET_CHOICES[] = {{"liggghts", MCDEM_RESET_LIGGGHTS},
+                                       {"self_consistent", MCDEM_RESET_SELF_CONSISTENT},
+                                       {"liggghts_linear_bug", MCDEM_RESET_LIGGGHTS_LINEAR_BUG}};
+static const Choice MC_WALL_CHOICES[] = {{"off", MCDEM_MC_WALL_OFF}, {"mirror", MCDEM_MC_WALL_MIRROR}};
+static const Choice CDT_FORCE_CHOICES[] = {{"elastic_actual", MCDEM_CDT_ELASTIC_ACTUAL},
+                                           {"liggghts_virgin", MCDEM_CDT_LIGGGHTS_VIRGIN}};
+
+template <size_t N>
+inline const char *choice_name(const Choice (&choices)[N], int value) {
+    for (size_t k = 0; k < N; ++k)
+        if (choices[k].value == value) return choices[k].name;
+    return "?";
+}
+
+/** Finds the mcdemStressTrace fix property/atom, creating it if the deck does not define it. */
+inline FixPropertyAtom *find_or_create_stress_fix(Modify *modify, const char *caller) {
+    Fix *found = modify->find_fix_property(MCDEM_STRESS_FIX_NAME, "property/atom", "vector", 2, 0,
+                                           caller, false);
+    if (found) return static_cast<FixPropertyAtom *>(found);
+    // columns: [0] T previous step (Pa), [1] accumulator S (N m); restart yes, forward
+    // communication yes, reverse communication yes (used with newton on only)
+    const char *args[] = {MCDEM_STRESS_FIX_NAME, "all", "property/atom", MCDEM_STRESS_FIX_NAME,
+                          "vector", "yes", "yes", "yes", "0.", "0."};
+    return modify->add_fix_property_atom(10, const_cast<char **>(args), caller);
+}
+
+/** Which LIGGGHTS tangential/rolling models a ContactModel combines with mcdem (defined below,
+ *  after NormalModel<MCDEM> is complete). */
+inline void detect_submodels(LIGGGHTS::ContactModels::ContactModelBase *cmb, int &tangential,
+                             int &rolling);
+
+}  // namespace mcdem_liggghts
+
+namespace LIGGGHTS {
+namespace ContactModels {
+
+template <>
+class NormalModel<MCDEM> : public NormalModelBase {
+public:
+    NormalModel(LAMMPS *lmp, IContactHistorySetup *hsetup, class ContactModelBase *cmb)
+        : NormalModelBase(lmp, hsetup, cmb),
+          hsetup_(hsetup),
+          cmb_(cmb),
+          is_wall_(false),
+          exponent_(MCDEM_EXPONENT_THREE_HALVES),
+          k2_mode_(MCDEM_K2_GROWING),
+          reset_(MCDEM_RESET_LIGGGHTS),
+          mc_wall_(MCDEM_MC_WALL_OFF),
+          cdt_force_(MCDEM_CDT_ELASTIC_ACTUAL),
+          tangential_damping_(true),
+          limit_force_(false),
+          clamp_pressure_(false),
+          torsion_torque_(false),
+          tangential_(MCDEM_TANGENTIAL_HISTORY),
+          rolling_(MCDEM_ROLLING_OFF),
+          ntypes_(0),
+          youngs_modulus_(NULL),
+          poissons_ratio_(NULL),
+          stress_fix_(NULL),
+          stress_active_(false),
+          newton_(false),
+          last_pass_step_(-1),
+          reported_(false) {
+        delta_max_offset_ = hsetup->add_history_value("mcdemDeltaMax", "0");
+    }
+
+    ~NormalModel() { free_laws(); }
+
+    void registerSettings(Settings &settings) {
+        using namespace mcdem_liggghts;
+        register_choice(settings, "overlap_exponent", exponent_, EXPONENT_CHOICES, 3,
+                        MCDEM_EXPONENT_THREE_HALVES);
+        register_choice(settings, "k2_mode", k2_mode_, K2_MODE_CHOICES, 2, MCDEM_K2_GROWING);
+        register_choice(settings, "reset", reset_, RESET_CHOICES, 3, MCDEM_RESET_LIGGGHTS);
+        register_choice(settings, "mc_wall", mc_wall_, MC_WALL_CHOICES, 2, MCDEM_MC_WALL_OFF);
+        register_choice(settings, "cdt_force", cdt_force_, CDT_FORCE_CHOICES, 2,
+                        MCDEM_CDT_ELASTIC_ACTUAL);
+        settings.registerOnOff("tangential_damping", tangential_damping_, true);
+        settings.registerOnOff("limitForce", limit_force_, false);
+        settings.registerOnOff("clamp_pressure", clamp_pressure_, false);
+        // the same keyword as LIGGGHTS' rolling_friction cdt: both see one value
+        settings.registerOnOff("torsionTorque", torsion_torque_, false);
+    }
+
+    void postSettings(IContactHistorySetup *, ContactModelBase *cmb) {
+        cmb_ = cmb;
+        is_wall_ = cmb->is_wall();
+        mcdem_liggghts::detect_submodels(cmb, tangential_, rolling_);
+        stress_fix_ = mcdem_liggghts::find_or_create_stress_fix(modify, caller());
+    }
+
+    void connectToProperties(PropertyRegistry &registry) {
+        is_wall_ = cmb_->is_wall();
+        if (std::strcmp(update->unit_style, "si") != 0)
+            error->all(FLERR, "model mcdem: the mcdem law works in SI units; use 'units si'");
+        if (force->cg_active()) error->cg(FLERR, "model mcdem");
+
+        registry.registerProperty("youngsModulus", &MODEL_PARAMS::createYoungsModulus, true);
+        registry.registerProperty("poissonsRatio", &MODEL_PARAMS::createPoissonsRatio, true);
+        registry.connect("youngsModulus", youngs_modulus_, caller());
+        registry.connect("poissonsRatio", poissons_ratio_, caller());
+
+        // surfacesClose (which clears delta_max) is only called for pairs within
+        // contact_distance_factor * (r_i + r_j): make that factor exceed 1
+        neighbor->register_contact_dist_factor(1.01);
+
+        build_laws();
+
+        stress_fix_ = mcdem_liggghts::find_or_create_stress_fix(modify, caller());
+        if (is_wall_) {
+            // wall contacts feed S_i; only a mcdem pair style turns S_i into T_i each step
+            PairGran *pair = force->pair ? dynamic_cast<PairGran *>(force->pair) : NULL;
+            stress_active_ = pair && pair->contact_match("normal", MCDEM_NORMAL_MODEL_NAME);
+            if (!stress_active_ && mc_wall_ == MCDEM_MC_WALL_MIRROR)
+                error->all(FLERR, "fix wall/gran model mcdem: 'mc_wall mirror' needs the particle "
+                                  "stress of a 'pair_style gran model mcdem'");
+        } else {
+            stress_active_ = true;
+            newton_ = force->newton_pair != 0;
+        }
+        report();
+    }
+
+    double stressStrainExponent() { return exponent_ == MCDEM_EXPONENT_LINEAR ? 1.0 : 1.5; }
+
+    void surfacesIntersect(SurfacesIntersectData &sidata, ForceData &i_forces, ForceData &j_forces) {
+        if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_NORMAL_MODEL;
+        const bool advance = sidata.computeflag && sidata.shearupdate;
+        const bool wall = sidata.is_wall;
+        const int i = sidata.i;
+        const int j = sidata.j;
+
+        const mcdem_law *law = laws_[sidata.itype * (ntypes_ + 1) + sidata.jtype];
+        if (!law) missing_law(sidata);
+        double **trace = stress_fix_->array_atom;
+
+        mcdem_contact_input in;
+        for (int k = 0; k < 3; ++k) {
+            in.normal[k] = sidata.en[k];
+            in.velocity_i[k] = sidata.v_i[k];
+            in.velocity_j[k] = sidata.v_j[k];
+            in.omega_i[k] = sidata.omega_i[k];
+            in.omega_j[k] = wall ? 0.0 : sidata.omega_j[k];
+        }
+        in.overlap = sidata.deltan;
+        in.radius_i = sidata.radi;
+        in.radius_j = wall ? 0.0 : sidata.radj;
+        // LIGGGHTS has already resolved m* (frozen groups, rigid bodies, walls) into meff:
+        // hand it over as the mass of i against an immovable partner, so that m* = meff
+        in.mass_i = sidata.meff;
+        in.mass_j = 0.0;
+        in.trace_i = trace[i][0];
+        in.trace_j = wall ? 0.0 : trace[j][0];
+        in.stress_i = NULL;
+        in.stress_j = NULL;
+        in.dt = update->dt;
+        in.update_history = advance ? 1 : 0;
+
+        double *const history = &sidata.contact_history[delta_max_offset_];
+        mcdem_history state;
+        state.delta_max = history[0];
+        state.tangential_displacement[0] = 0.0;  // LIGGGHTS' tangential model keeps its own
+        state.tangential_displacement[1] = 0.0;
+        state.tangential_displacement[2] = 0.0;
+
+        mcdem_contact_output out;
+        char message[mcdem_liggghts::MESSAGE_LEN];
+        const mcdem_status status =
+            mcdem_contact_evaluate(law, &in, &state, &out, message, sizeof message);
+        if (status != MCDEM_OK) evaluation_failed(sidata, message);
+        if (advance) history[0] = state.delta_max;
+
+        sidata.Fn = out.fn;
+        sidata.kn = out.kn;
+        sidata.kt = out.kt;
+        sidata.gamman = out.gamman;
+        sidata.gammat = out.gammat;
+
+        if (wall) {
+            const double fn = out.fn * sidata.area_ratio;
+            for (int k = 0; k < 3; ++k) i_forces.delta_F[k] += fn * sidata.en[k];
+        } else {
+            for (int k = 0; k < 3; ++k) {
+                const double f = out.fn * sidata.en[k];
+                i_forces.delta_F[k] += f;
+                j_forces.delta_F[k] -= f;
+            }
+        }
+
+        // S_i += l_i Fn_el (MODEL.md Eq. 22). With newton off a pair with a ghost is computed
+        // on both ranks, so each rank adds to its own atoms only; with newton on the ghost
+        // share is sent home in endPass.
+        if (sidata.computeflag && stress_active_) {
+            trace[i][1] += out.stress_i;
+            if (!wall && (newton_ || j < atom->nlocal)) trace[j][1] += out.stress_j;
+        }
+    }
+
+    void surfacesClose(SurfacesCloseData &scdata, ForceData &, ForceData &) {
+        if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_NORMAL_MODEL;
+        scdata.contact_history[delta_max_offset_] = 0.0;
+    }
+
+    /** Pair pass only: on a new step, T_i <- S_i / V_i for owned atoms; then S <- 0 and
+     *  T is sent to the ghosts. A second force pass in the same step (the setup of a
+     *  following `run`) restarts the sum without moving T. Passes that apply no force
+     *  (computeflag 0, e.g. compute pair/gran/local) leave the fix alone. */
+    void beginPass(SurfacesIntersectData &sidata, ForceData &, ForceData &) {
+        if (is_wall_ || !sidata.computeflag || !stress_fix_) return;
+        const bigint step = update->ntimestep;
+        double **trace = stress_fix_->array_atom;
+        const int nlocal = atom->nlocal;
+        const int nall = nlocal + atom->nghost;
+        if (step != last_pass_step_) {
+            const double *radius = atom->radius;
+            for (int i = 0; i < nlocal; ++i) trace[i][0] = trace[i][1] / mcdem_particle_volume(radius[i]);
+        }
+        for (int i = 0; i < nall; ++i) trace[i][1] = 0.0;
+        stress_fix_->do_forward_comm();
+        last_pass_step_ = step;
+    }
+
+    /** Pair pass only, newton on: add the ghosts' shares of S to their owners. */
+    void endPass(SurfacesIntersectData &sidata, ForceData &, ForceData &) {
+        if (is_wall_ || !sidata.computeflag || !stress_fix_ || !newton_) return;
+        double **trace = stress_fix_->array_atom;
+        const int nlocal = atom->nlocal;
+        const int nall = nlocal + atom->nghost;
+        for (int i = nlocal; i < nall; ++i) trace[i][0] = 0.0;  // reverse comm adds all columns
+        stress_fix_->do_reverse_comm();
+        stress_fix_->do_forward_comm();  // restore T on the ghosts
+    }
+
+private:
+    NormalModel(const NormalModel &);
+    NormalModel &operator=(const NormalModel &);
+
+    const char *caller() const { return is_wall_ ? "fix wall/gran model mcdem" : "pair_style gran model mcdem"; }
+
+    void free_laws() {
+        for (size_t k = 0; k < laws_.size(); ++k) mcdem_law_free(laws_[k]);
+        laws_.clear();
+    }
+
+    /** Reads a peratomtypepair fix property/global into table[i*(n+1)+j] (types 1..n). Returns
+     *  false if an optional property is absent (table filled with `fallback`). */
+    bool read_pair_property(const char *name, const char *meaning, bool required, double fallback,
+                            std::vector<double> &table) {
+        const int n = ntypes_;
+        table.assign((n + 1) * (n + 1), fallback);
+        Fix *fix = modify->find_fix_property(name, "property/global", "peratomtypepair", n, n,
+                                             caller(), false);
+        char message[mcdem_liggghts::MESSAGE_LEN];
+        if (!fix) {
+            const bool other_size = modify->find_fix_property(name, "property/global", "peratomtypepair",
+                                                              0, 0, caller(), false) != NULL;
+            const bool other_style =
+                modify->find_fix_property(name, "property/global", "peratomtype", 0, 0, caller(), false) ||
+                modify->find_fix_property(name, "property/global", "scalar", 0, 0, caller(), false);
+            if (other_size) {
+                std::snprintf(message, sizeof message,
+                              "%s: fix property/global %s (%s) must hold %d x %d values, one per pair "
+                              "of atom types", caller(), name, meaning, n, n);
+                error->all(FLERR, message);
+            }
+            if (other_style) {
+                std::snprintf(message, sizeof message,
+                              "%s: fix property/global %s (%s) must be 'peratomtypepair %d' with %d values",
+                              caller(), name, meaning, n, n * n);
+                error->all(FLERR, message);
+            }
+            if (required) {
+                std::snprintf(message, sizeof message,
+                              "%s: missing property %s (%s); define it with "
+                              "'fix ID all property/global %s peratomtypepair %d' and %d values",
+                              caller(), name, meaning, name, n, n * n);
+                error->all(FLERR, message);
+            }
+            return false;
+        }
+        FixPropertyGlobal *property = static_cast<FixPropertyGlobal *>(fix);
+        for (int a = 1; a <= n; ++a)
+            for (int b = 1; b <= n; ++b) table[a * (n + 1) + b] = property->compute_array(a - 1, b - 1);
+        return true;
+    }
+
+    /** One validated law per type pair (walls: per particle type and this wall's type). */
+    void build_laws() {
+        free_laws();
+        ntypes_ = atom->ntypes;
+        const int n = ntypes_;
+        const bool linear = exponent_ == MCDEM_EXPONENT_LINEAR;
+        const bool cdt = rolling_ == MCDEM_ROLLING_CDT;
+
+        std::vector<double> restitution, friction, rolling_friction, unloading, adhesion, plasticity,
+            pull_off, prefactor, loading;
+        read_pair_property("coefficientRestitution", "coefficient of restitution e", true, 0.0, restitution);
+        read_pair_property("coefficientFriction", "sliding friction coefficient mu", true, 0.0, friction);
+        if (cdt)
+            read_pair_property("coefficientRollingFriction", "rolling friction coefficient mu_r", true, 0.0,
+                               rolling_friction);
+        else
+            rolling_friction.assign((n + 1) * (n + 1), 0.0);
+        read_pair_property("UnloadingStiffness", "k2/k1", true, 0.0, unloading);
+        read_pair_property("coefficientAdhesionStiffness", "kc/k1", true, 0.0, adhesion);
+        read_pair_property("coefficientPlasticityDepth", "phi_f", true, 0.0, plasticity);
+        read_pair_property("pullOffForce", "F0 in N", false, 0.0, pull_off);
+        read_pair_property("multicontactPrefactor", "multi-contact prefactor beta", true, 0.0, prefactor);
+        if (linear)
+            read_pair_property("LoadingStiffness", "k1 in N/m, needed by overlap_exponent 1", true, 0.0, loading);
+        else
+            loading.assign((n + 1) * (n + 1), 0.0);
+
+        mcdem_options options;
+        mcdem_options_default(&options);
+        options.exponent = exponent_;
+        options.k2_mode = k2_mode_;
+        options.reset = reset_;
+        options.pressure = MCDEM_PRESSURE_TRACE;
+        options.mc_wall = mc_wall_;
+        options.cdt_force = cdt_force_;
+        options.tangential = tangential_;
+        options.rolling = rolling_;
+        options.tangential_damping = tangential_damping_ ? 1 : 0;
+        options.limit_force = limit_force_ ? 1 : 0;
+        options.torsion_torque = torsion_torque_ ? 1 : 0;
+        options.clamp_pressure = clamp_pressure_ ? 1 : 0;
+
+        int wall_type = 0;
+        if (is_wall_) {
+            FixWallGran *wall = dynamic_cast<FixWallGran *>(hsetup_);
+            wall_type = wall ? wall->atom_type_wall() : 0;
+            if (wall_type < 1 || wall_type > n) {
+                char message[mcdem_liggghts::MESSAGE_LEN];
+                std::snprintf(message, sizeof message,
+                              "%s: the wall's atom type %d is not in 1..%d", caller(), wall_type, n);
+                error->all(FLERR, message);
+            }
+        }
+
+        laws_.assign((n + 1) * (n + 1), (mcdem_law *)NULL);
+        for (int a = 1; a <= n; ++a) {
+            for (int b = 1; b <= n; ++b) {
+                if (is_wall_ && b != wall_type) continue;
+                const int k = a * (n + 1) + b;
+                mcdem_material material_a, material_b;
+                material_a.youngs_modulus = youngs_modulus_[a];
+                material_a.poissons_ratio = poissons_ratio_[a];
+                material_b.youngs_modulus = youngs_modulus_[b];
+                material_b.poissons_ratio = poissons_ratio_[b];
+                mcdem_pair_coefficients c;
+                c.coefficient_restitution = restitution[k];
+                c.coefficient_friction = friction[k];
+                c.coefficient_rolling_friction = rolling_friction[k];
+                c.unloading_stiffness = unloading[k];
+                c.adhesion_stiffness = adhesion[k];
+                c.plasticity_depth = plasticity[k];
+                c.pull_off_force = pull_off[k];
+                c.multicontact_prefactor = prefactor[k];
+                c.loading_stiffness = loading[k];
+                char reason[mcdem_liggghts::MESSAGE_LEN];
+                reason[0] = '\0';
+                mcdem_law *law = NULL;
+                const mcdem_status status = mcdem_law_new(&material_a, &material_b, &c, &options,
+                                                          is_wall_ ? 1 : 0, &law, reason, sizeof reason);
+                if (status != MCDEM_OK || !law) {
+                    char message[2 * mcdem_liggghts::MESSAGE_LEN];
+                    std::snprintf(message, sizeof message, "%s, %s %d and %d: %s (mcdem status %d)",
+                                  caller(), is_wall_ ? "particle type / wall type" : "atom types", a, b,
+                                  reason[0] ? reason : "invalid parameters", (int)status);
+                    error->all(FLERR, message);
+                }
+                laws_[k] = law;
+            }
+        }
+    }
+
+    /** Prints the options of this model once, so that every run states the law it used. */
+    void report() {
+        if (reported_ || comm->me != 0) return;
+        reported_ = true;
+        using namespace mcdem_liggghts;
+        char line[1024];
+        std::snprintf(line, sizeof line,
+                      "mcdem: %s: overlap_exponent %s, k2_mode %s, reset %s, pressure trace, mc_wall %s, "
+                      "cdt_force %s, tangential %s, rolling %s, tangential_damping %s, limitForce %s, "
+                      "clamp_pressure %s, torsionTorque %s, particle stress explicit_lagged (fix %s)\n",
+                      caller(), choice_name(EXPONENT_CHOICES, exponent_), choice_name(K2_MODE_CHOICES, k2_mode_),
+                      choice_name(RESET_CHOICES, reset_), choice_name(MC_WALL_CHOICES, mc_wall_),
+                      choice_name(CDT_FORCE_CHOICES, cdt_force_),
+                      tangential_ == MCDEM_TANGENTIAL_HISTORY ? "history" : "no_history",
+                      rolling_ == MCDEM_ROLLING_CDT ? "cdt" : "off", tangential_damping_ ? "on" : "off",
+                      limit_force_ ? "on" : "off", clamp_pressure_ ? "on" : "off", torsion_torque_ ? "on" : "off",
+                      MCDEM_STRESS_FIX_NAME);
+        if (screen) std::fputs(line, screen);
+        if (logfile) std::fputs(line, logfile);
+    }
+
+    void missing_law(const SurfacesIntersectData &sidata) {
+        char message[mcdem_liggghts::MESSAGE_LEN];
+        std::snprintf(message, sizeof message, "%s: no law for types %d and %d", caller(), sidata.itype,
+                      sidata.jtype);
+        error->one(FLERR, message);
+    }
+
+    void evaluation_failed(const SurfacesIntersectData &sidata, const char *reason) {
+        char message[2 * mcdem_liggghts::MESSAGE_LEN];
+        if (sidata.is_wall)
+            std::snprintf(message, sizeof message, "%s: contact of atom %d with the wall (type %d) at step "
+                          BIGINT_FORMAT ", overlap %g m: %s", caller(), atom->tag[sidata.i], sidata.jtype,
+                          update->ntimestep, sidata.deltan, reason);
+        else
+            std::snprintf(message, sizeof message, "%s: contact of atoms %d and %d at step " BIGINT_FORMAT
+                          ", overlap %g m: %s", caller(), atom->tag[sidata.i], atom->tag[sidata.j],
+                          update->ntimestep, sidata.deltan, reason);
+        error->one(FLERR, message);
+    }
+
+    IContactHistorySetup *hsetup_;
+    ContactModelBase *cmb_;
+    bool is_wall_;
+    int delta_max_offset_;
+
+    // settings (mcdem.h enums)
+    int exponent_, k2_mode_, reset_, mc_wall_, cdt_force_;
+    bool tangential_damping_, limit_force_, clamp_pressure_, torsion_torque_;
+    int tangential_, rolling_;  // the LIGGGHTS sub-models this model is combined with
+
+    int ntypes_;
+    double *youngs_modulus_;
+    double *poissons_ratio_;
+    std::vector<mcdem_law *> laws_;  // [itype * (ntypes + 1) + jtype]
+
+    FixPropertyAtom *stress_fix_;
+    bool stress_active_;   // accumulate S_i (pairs always; walls if the pair style is mcdem)
+    bool newton_;          // pair style with newton on: ghost shares of S are reverse-communicated
+    bigint last_pass_step_;
+    bool reported_;
+};
+
+}  // namespace ContactModels
+}  // namespace LIGGGHTS
+
+namespace mcdem_liggghts {
+
+inline void detect_submodels(LIGGGHTS::ContactModels::ContactModelBase *cmb, int &tangential, int &rolling) {
+    using namespace LIGGGHTS::ContactModels;
+#define MCDEM_DETECT(TANGENTIAL, ROLLING)                                                              \
+    if (dynamic_cast<ContactModel<GranStyle<MCDEM, TANGENTIAL, COHESION_OFF, ROLLING, SURFACE_DEFAULT> > *>( \
+            cmb)) {                                                                                    \
+        tangential = (TANGENTIAL == TANGENTIAL_HISTORY) ? MCDEM_TANGENTIAL_HISTORY                    \
+                                                        : MCDEM_TANGENTIAL_NO_HISTORY;                 \
+        rolling = (ROLLING == ROLLING_CDT) ? MCDEM_ROLLING_CDT : MCDEM_ROLLING_OFF;                    \
+        return;                                                                                        \
+    }
+    MCDEM_FOR_EACH_COMBINATION(MCDEM_DETECT)
+#undef MCDEM_DETECT
+    tangential = MCDEM_TANGENTIAL_HISTORY;
+    rolling = MCDEM_ROLLING_OFF;
+}
+
+}  // namespace mcdem_liggghts
+
+#endif /* MCDEM_NORMAL_MODEL_MCDEM_H */

@@ -1,0 +1,326 @@
+//! The C ABI of the contact law (`cpp/mcdem.h`).
+//!
+//! The types come from the header through bindgen ([`bindings`], committed and checked by
+//! `tests/bindings.rs`); the functions are implemented here. No panic crosses the boundary: every
+//! entry point catches it and returns `MCDEM_ERR_INTERNAL` with a message.
+
+#[allow(
+    non_camel_case_types,
+    non_upper_case_globals,
+    non_snake_case,
+    dead_code
+)]
+#[allow(clippy::all)]
+pub mod bindings;
+
+use std::ffi::c_char;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use nalgebra::Vector3;
+
+use crate::law::{
+    CdtForce, ContactHistory, ContactInput, Exponent, K2Mode, Material, Options, PairCoefficients,
+    PairKind, PairLaw, PressureMode, ResetMode, Rolling, Tangential, WallMode,
+};
+use bindings as b;
+
+type Status = b::mcdem_status::Type;
+
+/// Copy `text` into the caller's buffer (NUL-terminated, truncated to fit).
+fn write_message(buffer: *mut c_char, len: usize, text: &str) {
+    if buffer.is_null() || len == 0 {
+        return;
+    }
+    let bytes = text.as_bytes();
+    let n = bytes.len().min(len - 1);
+    // SAFETY: the caller promises `buffer` has room for `len` bytes.
+    unsafe {
+        std::ptr::copy_nonoverlapping(bytes.as_ptr(), buffer as *mut u8, n);
+        *buffer.add(n) = 0;
+    }
+}
+
+/// Run `f`, turning a panic into `MCDEM_ERR_INTERNAL` and an error into its status and message.
+fn guarded(
+    message: *mut c_char,
+    message_len: usize,
+    f: impl FnOnce() -> Result<(), (Status, String)>,
+) -> Status {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(Ok(())) => b::mcdem_status::MCDEM_OK,
+        Ok(Err((status, text))) => {
+            write_message(message, message_len, &text);
+            status
+        }
+        Err(_) => {
+            write_message(
+                message,
+                message_len,
+                "mcdem: internal error (panic in the contact law)",
+            );
+            b::mcdem_status::MCDEM_ERR_INTERNAL
+        }
+    }
+}
+
+fn invalid(text: String) -> (Status, String) {
+    (b::mcdem_status::MCDEM_ERR_INVALID_PARAMETER, text)
+}
+
+fn enum_value<T>(name: &str, value: i32, choices: &[T]) -> Result<T, (Status, String)>
+where
+    T: Copy,
+{
+    usize::try_from(value)
+        .ok()
+        .and_then(|i| choices.get(i).copied())
+        .ok_or_else(|| {
+            invalid(format!(
+                "option {name} = {value} is out of range: allowed 0..{}",
+                choices.len() - 1
+            ))
+        })
+}
+
+fn flag(name: &str, value: i32) -> Result<bool, (Status, String)> {
+    match value {
+        0 => Ok(false),
+        1 => Ok(true),
+        v => Err(invalid(format!(
+            "option {name} = {v} is out of range: allowed 0 or 1"
+        ))),
+    }
+}
+
+/// Convert C options to the law's options (the enum codes are the indices of these lists).
+pub fn options_from_c(o: &b::mcdem_options) -> Result<Options, (Status, String)> {
+    Ok(Options {
+        exponent: enum_value(
+            "exponent",
+            o.exponent,
+            &[Exponent::ThreeHalves, Exponent::Linear],
+        )?,
+        k2_mode: enum_value("k2_mode", o.k2_mode, &[K2Mode::Growing, K2Mode::Constant])?,
+        reset: enum_value(
+            "reset",
+            o.reset,
+            &[
+                ResetMode::Liggghts,
+                ResetMode::SelfConsistent,
+                ResetMode::LiggghtsLinearBug,
+            ],
+        )?,
+        pressure: enum_value(
+            "pressure",
+            o.pressure,
+            &[PressureMode::Trace, PressureMode::Lateral],
+        )?,
+        mc_wall: enum_value("mc_wall", o.mc_wall, &[WallMode::Off, WallMode::Mirror])?,
+        cdt_force: enum_value(
+            "cdt_force",
+            o.cdt_force,
+            &[CdtForce::ElasticActual, CdtForce::LiggghtsVirgin],
+        )?,
+        tangential: enum_value(
+            "tangential",
+            o.tangential,
+            &[Tangential::History, Tangential::NoHistory, Tangential::Off],
+        )?,
+        rolling: enum_value("rolling", o.rolling, &[Rolling::Off, Rolling::Cdt])?,
+        tangential_damping: flag("tangential_damping", o.tangential_damping)?,
+        limit_force: flag("limit_force", o.limit_force)?,
+        torsion_torque: flag("torsion_torque", o.torsion_torque)?,
+        clamp_pressure: flag("clamp_pressure", o.clamp_pressure)?,
+    })
+}
+
+/// The default options as their C codes.
+pub fn options_to_c(o: &Options) -> b::mcdem_options {
+    b::mcdem_options {
+        exponent: o.exponent as i32,
+        k2_mode: o.k2_mode as i32,
+        reset: o.reset as i32,
+        pressure: o.pressure as i32,
+        mc_wall: o.mc_wall as i32,
+        cdt_force: o.cdt_force as i32,
+        tangential: o.tangential as i32,
+        rolling: o.rolling as i32,
+        tangential_damping: o.tangential_damping as i32,
+        limit_force: o.limit_force as i32,
+        torsion_torque: o.torsion_torque as i32,
+        clamp_pressure: o.clamp_pressure as i32,
+    }
+}
+
+/// Fill `options` with the defaults of the decisions table.
+///
+/// # Safety
+/// `options` must be NULL or point to writable memory for one `mcdem_options`.
+#[no_mangle]
+pub unsafe extern "C" fn mcdem_options_default(options: *mut b::mcdem_options) {
+    if let Some(o) = options.as_mut() {
+        *o = options_to_c(&Options::default());
+    }
+}
+
+/// Create a validated pair law; see `cpp/mcdem.h`.
+///
+/// # Safety
+/// Pointers must be NULL or valid; `message` must have room for `message_len` bytes.
+#[no_mangle]
+pub unsafe extern "C" fn mcdem_law_new(
+    material_i: *const b::mcdem_material,
+    material_j: *const b::mcdem_material,
+    coefficients: *const b::mcdem_pair_coefficients,
+    options: *const b::mcdem_options,
+    is_wall: i32,
+    out: *mut *mut b::mcdem_law,
+    message: *mut c_char,
+    message_len: usize,
+) -> Status {
+    guarded(message, message_len, || {
+        let null = || {
+            (
+                b::mcdem_status::MCDEM_ERR_NULL_POINTER,
+                "mcdem_law_new: NULL argument".to_string(),
+            )
+        };
+        let (mi, mj, c, o) = (
+            material_i.as_ref().ok_or_else(null)?,
+            material_j.as_ref().ok_or_else(null)?,
+            coefficients.as_ref().ok_or_else(null)?,
+            options.as_ref().ok_or_else(null)?,
+        );
+        if out.is_null() {
+            return Err(null());
+        }
+        let options = options_from_c(o)?;
+        let material = |m: &b::mcdem_material| Material {
+            youngs_modulus: m.youngs_modulus,
+            poissons_ratio: m.poissons_ratio,
+        };
+        let coefficients = PairCoefficients {
+            coefficient_restitution: c.coefficient_restitution,
+            coefficient_friction: c.coefficient_friction,
+            coefficient_rolling_friction: c.coefficient_rolling_friction,
+            unloading_stiffness: c.unloading_stiffness,
+            adhesion_stiffness: c.adhesion_stiffness,
+            plasticity_depth: c.plasticity_depth,
+            pull_off_force: c.pull_off_force,
+            multicontact_prefactor: c.multicontact_prefactor,
+            loading_stiffness: c.loading_stiffness,
+        };
+        let kind = match is_wall {
+            0 => PairKind::Particle,
+            1 => PairKind::Wall,
+            v => return Err(invalid(format!("is_wall = {v}: allowed 0 or 1"))),
+        };
+        let law = PairLaw::new(&material(mi), &material(mj), &coefficients, &options, kind)
+            .map_err(|e| invalid(e.to_string()))?;
+        *out = Box::into_raw(Box::new(law)) as *mut b::mcdem_law;
+        Ok(())
+    })
+}
+
+/// Free a law created by `mcdem_law_new`.
+///
+/// # Safety
+/// `law` must be NULL or a pointer returned by `mcdem_law_new`, not freed before.
+#[no_mangle]
+pub unsafe extern "C" fn mcdem_law_free(law: *mut b::mcdem_law) {
+    if !law.is_null() {
+        drop(Box::from_raw(law as *mut PairLaw));
+    }
+}
+
+fn v3(a: &[f64; 3]) -> Vector3<f64> {
+    Vector3::new(a[0], a[1], a[2])
+}
+
+/// Evaluate one contact; see `cpp/mcdem.h`.
+///
+/// # Safety
+/// Pointers must be NULL or valid; `stress_i`/`stress_j` in the input must be NULL or point to
+/// six doubles; `message` must have room for `message_len` bytes.
+#[no_mangle]
+pub unsafe extern "C" fn mcdem_contact_evaluate(
+    law: *const b::mcdem_law,
+    input: *const b::mcdem_contact_input,
+    history: *mut b::mcdem_history,
+    output: *mut b::mcdem_contact_output,
+    message: *mut c_char,
+    message_len: usize,
+) -> Status {
+    guarded(message, message_len, || {
+        let null = || {
+            (
+                b::mcdem_status::MCDEM_ERR_NULL_POINTER,
+                "mcdem_contact_evaluate: NULL argument".to_string(),
+            )
+        };
+        let law = (law as *const PairLaw).as_ref().ok_or_else(null)?;
+        let inp = input.as_ref().ok_or_else(null)?;
+        let hist = (history as *mut ContactHistory).as_mut().ok_or_else(null)?;
+        let out = output.as_mut().ok_or_else(null)?;
+        let stress = if inp.stress_i.is_null() {
+            None
+        } else {
+            let si = &*(inp.stress_i as *const [f64; 6]);
+            let sj = if inp.stress_j.is_null() {
+                si
+            } else {
+                &*(inp.stress_j as *const [f64; 6])
+            };
+            Some((si, sj))
+        };
+        let input = ContactInput {
+            normal: v3(&inp.normal),
+            overlap: inp.overlap,
+            radius_i: inp.radius_i,
+            radius_j: inp.radius_j,
+            mass_i: inp.mass_i,
+            mass_j: inp.mass_j,
+            velocity_i: v3(&inp.velocity_i),
+            velocity_j: v3(&inp.velocity_j),
+            omega_i: v3(&inp.omega_i),
+            omega_j: v3(&inp.omega_j),
+            trace_i: inp.trace_i,
+            trace_j: inp.trace_j,
+            stress,
+            dt: inp.dt,
+            update_history: inp.update_history != 0,
+        };
+        let r = law
+            .evaluate(&input, hist)
+            .map_err(|e| (b::mcdem_status::MCDEM_ERR_NUMERICAL, e.message))?;
+        *out = b::mcdem_contact_output {
+            fn_: r.normal_force,
+            fn_elastic: r.elastic_normal_force,
+            f_hysteretic: r.hysteretic_force,
+            f_multicontact: r.multicontact_force,
+            f_damping: r.damping_force,
+            kn: r.kn,
+            kt: r.kt,
+            gamman: r.gamman,
+            gammat: r.gammat,
+            sn: r.sn,
+            unloading_coefficient: r.unloading_coefficient,
+            delta_max: r.max_overlap,
+            force_i: r.force_i.into(),
+            tangential_force: r.tangential_force.into(),
+            torque_i: r.torque_i.into(),
+            torque_j: r.torque_j.into(),
+            stress_i: r.stress_i,
+            stress_j: r.stress_j,
+            branch: r.branch as i32,
+            sliding: r.sliding as i32,
+        };
+        Ok(())
+    })
+}
+
+/// 4/3 π R³.
+#[no_mangle]
+pub extern "C" fn mcdem_particle_volume(radius: f64) -> f64 {
+    crate::law::stress::particle_volume(radius)
+}

@@ -1,0 +1,423 @@
+//! One full contact evaluation in the fixed order of MODEL.md §10: geometry, hysteretic normal
+//! force, multi-contact term, damping, tangential, rolling, stress contribution.
+
+use std::fmt;
+
+use nalgebra::Vector3;
+
+use super::damping::damping_coefficient;
+use super::multicontact::{contact_area, multicontact_force, pair_pressure, Stress};
+use super::normal::{hysteretic_force, pow_n, Branch};
+use super::pair::{ContactConstants, PairKind, PairLaw};
+use super::params::{CdtForce, Exponent, Rolling, Tangential, WallMode};
+use super::rolling::cdt_torque;
+use super::stress::{branch_length, trace_contribution};
+use super::tangential::{history_force, tangential_torques, tangential_velocity, viscous_force};
+
+/// Per-contact history, laid out as LIGGGHTS stores it: `[δ_max, ξ_x, ξ_y, ξ_z]`.
+/// Zero at contact creation; reset with [`ContactHistory::reset`] when the contact breaks.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactHistory {
+    /// Maximum overlap δ_max of the current contact, m.
+    pub max_overlap: f64,
+    /// Accumulated tangential displacement ξ, m.
+    pub tangential_displacement: [f64; 3],
+}
+
+/// Number of `f64` in a [`ContactHistory`].
+pub const HISTORY_LEN: usize = 4;
+
+impl ContactHistory {
+    /// View as LIGGGHTS' flat history slots.
+    pub fn as_slice(&self) -> &[f64; HISTORY_LEN] {
+        // SAFETY: repr(C) struct of four f64 with no padding has the layout of [f64; 4].
+        unsafe { &*(self as *const ContactHistory as *const [f64; HISTORY_LEN]) }
+    }
+    /// Mutable view as LIGGGHTS' flat history slots.
+    pub fn as_mut_slice(&mut self) -> &mut [f64; HISTORY_LEN] {
+        // SAFETY: as in `as_slice`.
+        unsafe { &mut *(self as *mut ContactHistory as *mut [f64; HISTORY_LEN]) }
+    }
+    /// Interpret flat history slots as a history.
+    pub fn from_slice_mut(slots: &mut [f64; HISTORY_LEN]) -> &mut ContactHistory {
+        // SAFETY: as in `as_slice`; alignment of f64 is the same.
+        unsafe { &mut *(slots as *mut [f64; HISTORY_LEN] as *mut ContactHistory) }
+    }
+    /// Forget the contact (on separation).
+    pub fn reset(&mut self) {
+        *self = ContactHistory::default();
+    }
+}
+
+/// Kinematics and state of one contact, seen from particle i.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactInput<'a> {
+    /// Unit normal from j (or the wall) towards i.
+    pub normal: Vector3<f64>,
+    /// Overlap δ, m.
+    pub overlap: f64,
+    pub radius_i: f64,
+    /// Ignored for walls.
+    pub radius_j: f64,
+    pub mass_i: f64,
+    /// ≤ 0: immovable partner. Ignored for walls.
+    pub mass_j: f64,
+    pub velocity_i: Vector3<f64>,
+    /// For walls: the wall's velocity at the contact.
+    pub velocity_j: Vector3<f64>,
+    pub omega_i: Vector3<f64>,
+    /// Ignored for walls.
+    pub omega_j: Vector3<f64>,
+    /// tr σ_i of the previous step (compression positive), Pa.
+    pub trace_i: f64,
+    /// Ignored for walls.
+    pub trace_j: f64,
+    /// Full stress tensors, needed only by the lateral pressure variant.
+    pub stress: Option<(&'a Stress, &'a Stress)>,
+    /// Time step, s.
+    pub dt: f64,
+    /// Advance the history; `false` evaluates without side effects.
+    pub update_history: bool,
+}
+
+impl Default for ContactInput<'_> {
+    fn default() -> Self {
+        ContactInput {
+            normal: Vector3::z(),
+            overlap: 0.0,
+            radius_i: 0.0,
+            radius_j: 0.0,
+            mass_i: 0.0,
+            mass_j: 0.0,
+            velocity_i: Vector3::zeros(),
+            velocity_j: Vector3::zeros(),
+            omega_i: Vector3::zeros(),
+            omega_j: Vector3::zeros(),
+            trace_i: 0.0,
+            trace_j: 0.0,
+            stress: None,
+            dt: 0.0,
+            update_history: true,
+        }
+    }
+}
+
+/// The full result of one contact evaluation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactOutput {
+    /// Total normal force F_hys + F0 + F_mc + F_d, N (repulsive positive).
+    pub normal_force: f64,
+    /// F_hys + F0 + F_mc, N: the force that enters the particle stress.
+    pub elastic_normal_force: f64,
+    /// F_hys + F0, N.
+    pub hysteretic_force: f64,
+    /// F_mc, N.
+    pub multicontact_force: f64,
+    /// F_d = −γ_n v_n, N.
+    pub damping_force: f64,
+    /// LIGGGHTS' kn: the CDT normal force divided by δ, N/m.
+    pub kn: f64,
+    /// Tangential stiffness k_t, N/m.
+    pub kt: f64,
+    /// γ_n, N·s/m.
+    pub gamman: f64,
+    /// γ_t, N·s/m (0 with tangential damping off).
+    pub gammat: f64,
+    /// Tangent stiffness S_n used for the damping, N/m.
+    pub sn: f64,
+    /// k2* used, N·m^-n.
+    pub unloading_coefficient: f64,
+    /// δ_max after this evaluation (stored only when the history is updated), m.
+    pub max_overlap: f64,
+    /// Total force on i (normal + tangential), N.
+    pub force_i: Vector3<f64>,
+    pub tangential_force: Vector3<f64>,
+    pub torque_i: Vector3<f64>,
+    pub torque_j: Vector3<f64>,
+    /// l_i·F_n,el, N·m (MODEL.md Eq. 22).
+    pub stress_i: f64,
+    /// l_j·F_n,el, N·m (0 for walls).
+    pub stress_j: f64,
+    pub branch: Branch,
+    pub sliding: bool,
+    /// The per-contact constants used (R*, m*, k1, …).
+    pub constants: ContactConstants,
+}
+
+/// Numerical trouble in one evaluation: the overlap is outside the law's range or a result is
+/// not finite. The message says which.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LawError {
+    pub message: String,
+}
+
+impl fmt::Display for LawError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for LawError {}
+
+/// Largest overlap the law accepts: the branch lengths must stay positive, δ < 2·min(R_i, R_j)
+/// for particles and δ < R_i for walls (MODEL.md §5).
+#[inline(always)]
+pub fn overlap_limit(kind: PairKind, radius_i: f64, radius_j: f64) -> f64 {
+    match kind {
+        PairKind::Wall => radius_i,
+        PairKind::Particle => 2.0 * radius_i.min(radius_j),
+    }
+}
+
+impl PairLaw {
+    /// Evaluate one contact (MODEL.md §10, steps 2–6). `history` is advanced only when
+    /// `input.update_history`. A non-positive overlap returns zero forces and, when updating,
+    /// resets the history.
+    pub fn evaluate(
+        &self,
+        input: &ContactInput,
+        history: &mut ContactHistory,
+    ) -> Result<ContactOutput, LawError> {
+        let wall = self.kind == PairKind::Wall;
+        let c = self.contact_constants(input.radius_i, input.radius_j, input.mass_i, input.mass_j);
+        let delta = input.overlap;
+        if !(delta > 0.0) {
+            if delta.is_nan() {
+                return Err(LawError {
+                    message: "overlap is NaN".into(),
+                });
+            }
+            if input.update_history {
+                history.reset();
+            }
+            return Ok(ContactOutput::no_contact(c));
+        }
+        let limit = overlap_limit(self.kind, input.radius_i, input.radius_j);
+        if delta >= limit {
+            return Err(LawError {
+                message: format!(
+                    "overlap {delta:e} m is beyond the law's range (must be < {limit:e} m: {})",
+                    if wall {
+                        "the particle centre would cross the wall"
+                    } else {
+                        "twice the smaller radius"
+                    }
+                ),
+            });
+        }
+        let opts = &self.options;
+        let coef = &self.coefficients;
+        let n = &input.normal;
+
+        // Hysteretic force and history (Eqs. 9–16).
+        let hys = hysteretic_force(
+            opts.exponent,
+            opts.reset,
+            &c,
+            coef.pull_off_force,
+            delta,
+            history.max_overlap,
+        );
+
+        // Multi-contact term (Eq. 18): P from the previous step's particle stresses.
+        let beta = coef.multicontact_prefactor;
+        let mc = if beta == 0.0 || (wall && opts.mc_wall == WallMode::Off) {
+            0.0
+        } else {
+            let (ti, tj) = if wall {
+                (input.trace_i, input.trace_i)
+            } else {
+                (input.trace_i, input.trace_j)
+            };
+            let stress = if wall {
+                input.stress.map(|(a, _)| (a, a))
+            } else {
+                input.stress
+            };
+            let pressure = pair_pressure(opts.pressure, ti, tj, stress, n).ok_or(LawError {
+                message: "the lateral pressure variant needs the particle stress tensors".into(),
+            })?;
+            let pressure = if opts.clamp_pressure {
+                pressure.max(0.0)
+            } else {
+                pressure
+            };
+            multicontact_force(
+                beta,
+                self.poisson_eq,
+                contact_area(c.effective_radius, delta),
+                pressure,
+            )
+        };
+        let elastic = hys.force + mc;
+
+        // Damping (Eqs. 25–27).
+        let rel_v = input.velocity_i - input.velocity_j;
+        let vn = rel_v.dot(n);
+        let sqrt_rd = (c.effective_radius * delta).sqrt();
+        let (sn, kt) = match opts.exponent {
+            Exponent::ThreeHalves => (
+                2.0 * self.effective_youngs_modulus * sqrt_rd,
+                8.0 * self.effective_shear_modulus * sqrt_rd,
+            ),
+            Exponent::Linear => (c.loading_stiffness, c.loading_stiffness),
+        };
+        let gamman = damping_coefficient(opts.exponent, self.damping_factor, sn, c.effective_mass);
+        let gammat = if opts.tangential_damping {
+            damping_coefficient(opts.exponent, self.damping_factor, kt, c.effective_mass)
+        } else {
+            0.0
+        };
+        let damping_force = -gamman * vn;
+        let mut normal_force = elastic + damping_force;
+        if opts.limit_force && normal_force < 0.0 {
+            normal_force = 0.0;
+        }
+
+        // Tangential (Eqs. 28–33).
+        let arm_i = input.radius_i - 0.5 * delta;
+        let arm_j = if wall {
+            0.0
+        } else {
+            input.radius_j - 0.5 * delta
+        };
+        let (tangential_force, torque_t_i, torque_t_j, sliding) = match opts.tangential {
+            Tangential::Off => (Vector3::zeros(), Vector3::zeros(), Vector3::zeros(), false),
+            tangential => {
+                let spin = if wall {
+                    input.omega_i * arm_i
+                } else {
+                    input.omega_i * arm_i + input.omega_j * arm_j
+                };
+                let vtr = tangential_velocity(n, &rel_v, &spin);
+                let t = if tangential == Tangential::History {
+                    let stored = Vector3::from(history.tangential_displacement);
+                    let t = history_force(
+                        n,
+                        &vtr,
+                        &stored,
+                        kt,
+                        gammat,
+                        coef.coefficient_friction,
+                        normal_force,
+                        input.dt,
+                        input.update_history,
+                    );
+                    if input.update_history {
+                        history.tangential_displacement = t.displacement.into();
+                    }
+                    t
+                } else {
+                    viscous_force(&vtr, gammat, coef.coefficient_friction, normal_force)
+                };
+                let (ti, tj) = tangential_torques(n, &t.force, arm_i, arm_j);
+                (
+                    t.force,
+                    ti,
+                    if wall { Vector3::zeros() } else { tj },
+                    t.sliding,
+                )
+            }
+        };
+
+        // Rolling (Eqs. 34–35).
+        let cdt_force = match opts.cdt_force {
+            CdtForce::ElasticActual => elastic.max(0.0),
+            CdtForce::LiggghtsVirgin => c.loading_stiffness * pow_n(opts.exponent, delta),
+        };
+        let (mut torque_i, mut torque_j) = (torque_t_i, torque_t_j);
+        if opts.rolling == Rolling::Cdt {
+            let w = if wall {
+                input.omega_i
+            } else {
+                input.omega_i - input.omega_j
+            };
+            let m = cdt_torque(
+                n,
+                &w,
+                coef.coefficient_rolling_friction,
+                cdt_force,
+                c.effective_radius,
+                opts.torsion_torque,
+            );
+            torque_i -= m;
+            if !wall {
+                torque_j += m;
+            }
+        }
+
+        if input.update_history {
+            history.max_overlap = hys.max_overlap;
+        }
+
+        let out = ContactOutput {
+            normal_force,
+            elastic_normal_force: elastic,
+            hysteretic_force: hys.force,
+            multicontact_force: mc,
+            damping_force,
+            kn: cdt_force / delta,
+            kt,
+            gamman,
+            gammat,
+            sn,
+            unloading_coefficient: hys.unloading_coefficient,
+            max_overlap: hys.max_overlap,
+            force_i: n * normal_force + tangential_force,
+            tangential_force,
+            torque_i,
+            torque_j,
+            stress_i: trace_contribution(branch_length(input.radius_i, delta, wall), elastic),
+            stress_j: if wall {
+                0.0
+            } else {
+                trace_contribution(branch_length(input.radius_j, delta, false), elastic)
+            },
+            branch: hys.branch,
+            sliding,
+            constants: c,
+        };
+        if !(out.normal_force.is_finite()
+            && out.force_i.iter().all(|v| v.is_finite())
+            && out.torque_i.iter().all(|v| v.is_finite())
+            && out.torque_j.iter().all(|v| v.is_finite()))
+        {
+            return Err(LawError {
+                message: format!(
+                    "non-finite contact force at overlap {delta:e} m (F_hys = {:e} N, F_mc = {mc:e} N, F_d = {damping_force:e} N)",
+                    hys.force
+                ),
+            });
+        }
+        Ok(out)
+    }
+}
+
+impl ContactOutput {
+    fn no_contact(constants: ContactConstants) -> ContactOutput {
+        ContactOutput {
+            normal_force: 0.0,
+            elastic_normal_force: 0.0,
+            hysteretic_force: 0.0,
+            multicontact_force: 0.0,
+            damping_force: 0.0,
+            kn: 0.0,
+            kt: 0.0,
+            gamman: 0.0,
+            gammat: 0.0,
+            sn: 0.0,
+            unloading_coefficient: constants.loading_stiffness,
+            max_overlap: 0.0,
+            force_i: Vector3::zeros(),
+            tangential_force: Vector3::zeros(),
+            torque_i: Vector3::zeros(),
+            torque_j: Vector3::zeros(),
+            stress_i: 0.0,
+            stress_j: 0.0,
+            branch: Branch::None,
+            sliding: false,
+            constants,
+        }
+    }
+}

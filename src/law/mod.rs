@@ -1,0 +1,28 @@
+//! The MC-DEM contact law: pure, allocation-free functions (MODEL.md).
+//!
+//! * [`params`]: materials, pair coefficients, options and their validation;
+//! * [`pair`]: pair constants E*, G*, ν_eq, β_e and per-contact R*, m*, k1, k2, kc, δ*_max;
+//! * [`normal`]: the hysteretic adhesive elastic–plastic law;
+//! * [`multicontact`]: the β·ν·A·P term;
+//! * [`damping`], [`tangential`], [`rolling`]: the LIGGGHTS-compatible dissipative parts;
+//! * [`stress`]: the per-contact contribution to the particle stress trace;
+//! * [`contact`]: one full contact evaluation in the order of MODEL.md §10.
+
+pub mod contact;
+pub mod damping;
+pub mod multicontact;
+pub mod normal;
+pub mod pair;
+pub mod params;
+pub mod rolling;
+pub mod stability;
+pub mod stress;
+pub mod tangential;
+
+pub use contact::{ContactHistory, ContactInput, ContactOutput, LawError, HISTORY_LEN};
+pub use normal::Branch;
+pub use pair::{ContactConstants, PairKind, PairLaw};
+pub use params::{
+    CdtForce, Exponent, K2Mode, Material, Options, PairCoefficients, ParamError, PressureMode,
+    ResetMode, Rolling, Tangential, WallMode,
+};

@@ -1,0 +1,52 @@
+//! The multi-contact term F_mc = β·ν·A·P (paper Eqs. 13–14, MODEL.md §5).
+
+use nalgebra::Vector3;
+
+use super::params::PressureMode;
+
+/// Contact area A = π R* δ (Eq. 19), m².
+#[inline(always)]
+pub fn contact_area(effective_radius: f64, overlap: f64) -> f64 {
+    std::f64::consts::PI * effective_radius * overlap
+}
+
+/// A particle stress tensor σ (compression positive), stored as xx, yy, zz, xy, xz, yz (Pa).
+pub type Stress = [f64; 6];
+
+/// Trace-variant pair pressure P = (T_i + T_j)/3 (Eq. 20), Pa.
+#[inline(always)]
+pub fn trace_pressure(trace_i: f64, trace_j: f64) -> f64 {
+    (trace_i + trace_j) / 3.0
+}
+
+/// Lateral-variant pair pressure P = tr σ̄ − e_n·σ̄·e_n, σ̄ = (σ_i + σ_j)/2 (Eq. 24), Pa.
+pub fn lateral_pressure(sigma_i: &Stress, sigma_j: &Stress, normal: &Vector3<f64>) -> f64 {
+    let s: [f64; 6] = std::array::from_fn(|k| 0.5 * (sigma_i[k] + sigma_j[k]));
+    let (x, y, z) = (normal.x, normal.y, normal.z);
+    let normal_normal = s[0] * x * x
+        + s[1] * y * y
+        + s[2] * z * z
+        + 2.0 * (s[3] * x * y + s[4] * x * z + s[5] * y * z);
+    s[0] + s[1] + s[2] - normal_normal
+}
+
+/// The multi-contact force β·ν_eq·A·P (Eq. 18), N; `pressure_mode` only documents which P was used.
+#[inline(always)]
+pub fn multicontact_force(prefactor: f64, poisson_eq: f64, area: f64, pressure: f64) -> f64 {
+    prefactor * poisson_eq * area * pressure
+}
+
+/// Pair pressure from the inputs of one contact, for either variant.
+#[inline]
+pub fn pair_pressure(
+    mode: PressureMode,
+    trace_i: f64,
+    trace_j: f64,
+    sigma: Option<(&Stress, &Stress)>,
+    normal: &Vector3<f64>,
+) -> Option<f64> {
+    match mode {
+        PressureMode::Trace => Some(trace_pressure(trace_i, trace_j)),
+        PressureMode::Lateral => sigma.map(|(a, b)| lateral_pressure(a, b, normal)),
+    }
+}

@@ -1,0 +1,130 @@
+//! Pair constants (MODEL.md §3): effective moduli per type pair, and the per-contact constants
+//! that depend on the radii and masses (R*, m*, k1, k2, kc, δ*_max).
+
+use super::damping::log_damping_factor;
+use super::params::{Exponent, K2Mode, Material, Options, PairCoefficients, ParamError};
+
+/// Whether a pair law describes two particles or a particle against a wall.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PairKind {
+    Particle,
+    Wall,
+}
+
+/// A validated law for one type pair (or particle type × wall type), with the constants that do
+/// not depend on the particles' sizes. Immutable and cheap to share between threads.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PairLaw {
+    pub kind: PairKind,
+    pub options: Options,
+    pub coefficients: PairCoefficients,
+    /// Effective Young's modulus E*, Pa (Eq. 2).
+    pub effective_youngs_modulus: f64,
+    /// Effective shear modulus G*, Pa (Eq. 3).
+    pub effective_shear_modulus: f64,
+    /// Pair Poisson ratio ν_eq of the multi-contact term (Eq. 5).
+    pub poisson_eq: f64,
+    /// Log-damping factor β_e = ln e/√(ln²e + π²) (Eq. 25), ≤ 0.
+    pub damping_factor: f64,
+}
+
+impl PairLaw {
+    /// Validate the inputs and precompute the pair constants.
+    pub fn new(
+        material_i: &Material,
+        material_j: &Material,
+        coefficients: &PairCoefficients,
+        options: &Options,
+        kind: PairKind,
+    ) -> Result<PairLaw, ParamError> {
+        material_i.validate()?;
+        material_j.validate()?;
+        coefficients.validate(options.exponent)?;
+        let (ei, ni) = (material_i.youngs_modulus, material_i.poissons_ratio);
+        let (ej, nj) = (material_j.youngs_modulus, material_j.poissons_ratio);
+        let effective_youngs_modulus = 1.0 / ((1.0 - ni * ni) / ei + (1.0 - nj * nj) / ej);
+        let effective_shear_modulus =
+            1.0 / (2.0 * (2.0 - ni) * (1.0 + ni) / ei + 2.0 * (2.0 - nj) * (1.0 + nj) / ej);
+        let poisson_eq = if ni + nj > 0.0 {
+            2.0 * ni * nj / (ni + nj)
+        } else {
+            0.0
+        };
+        Ok(PairLaw {
+            kind,
+            options: *options,
+            coefficients: *coefficients,
+            effective_youngs_modulus,
+            effective_shear_modulus,
+            poisson_eq,
+            damping_factor: log_damping_factor(coefficients.coefficient_restitution),
+        })
+    }
+
+    /// Per-contact constants for particle radii `radius_i`, `radius_j` (m) and masses (kg).
+    /// For walls `radius_j` and `mass_j` are ignored; `mass_j <= 0` means an immovable partner.
+    #[inline]
+    pub fn contact_constants(
+        &self,
+        radius_i: f64,
+        radius_j: f64,
+        mass_i: f64,
+        mass_j: f64,
+    ) -> ContactConstants {
+        let (effective_radius, effective_mass) = match self.kind {
+            PairKind::Wall => (radius_i, mass_i),
+            PairKind::Particle => (
+                radius_i * radius_j / (radius_i + radius_j),
+                if mass_j > 0.0 {
+                    mass_i * mass_j / (mass_i + mass_j)
+                } else {
+                    mass_i
+                },
+            ),
+        };
+        let c = &self.coefficients;
+        let loading = match self.options.exponent {
+            Exponent::ThreeHalves => {
+                4.0 / 3.0 * self.effective_youngs_modulus * effective_radius.sqrt()
+            }
+            Exponent::Linear => c.loading_stiffness,
+        };
+        let unloading_max = c.unloading_stiffness * loading;
+        let plastic = unloading_max > loading;
+        // Eq. 8: δ*_max = k2/(k2−k1)·φ_f·2R*; undefined (no saturation) for an elastic law or in
+        // constant-k2 mode.
+        let saturation_overlap = if plastic && self.options.k2_mode == K2Mode::Growing {
+            unloading_max / (unloading_max - loading) * c.plasticity_depth * 2.0 * effective_radius
+        } else {
+            f64::INFINITY
+        };
+        ContactConstants {
+            effective_radius,
+            effective_mass,
+            loading_stiffness: loading,
+            unloading_stiffness_max: unloading_max,
+            adhesion_stiffness: c.adhesion_stiffness * loading,
+            saturation_overlap,
+            plastic,
+        }
+    }
+}
+
+/// Constants of one contact (depend on the two radii and masses).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactConstants {
+    /// R*, m (Eq. 1; R_i for walls).
+    pub effective_radius: f64,
+    /// m*, kg (Eq. 4).
+    pub effective_mass: f64,
+    /// k1, N·m^-n (Eq. 6).
+    pub loading_stiffness: f64,
+    /// k2 = (k2/k1)·k1, the ceiling of k2*, N·m^-n.
+    pub unloading_stiffness_max: f64,
+    /// kc = (kc/k1)·k1, N·m^-n.
+    pub adhesion_stiffness: f64,
+    /// δ*_max, m (Eq. 8); infinite when the law cannot saturate.
+    pub saturation_overlap: f64,
+    /// k2 > k1: the law is hysteretic (otherwise purely elastic, no history).
+    pub plastic: bool,
+}

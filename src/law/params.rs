@@ -1,0 +1,339 @@
+//! Material parameters, law options and their validation.
+//!
+//! Names follow LIGGGHTS' global properties (`youngsModulus`, `coefficientRestitution`, …) so that
+//! a material file, a LIGGGHTS deck and an error message all use the same words.
+
+use std::fmt;
+
+/// Overlap exponent n of the hysteretic law (MODEL.md §4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Exponent {
+    /// n = 3/2: the paper's law, stiffnesses in N·m^-3/2.
+    ThreeHalves,
+    /// n = 1: LIGGGHTS `luding`, stiffnesses in N/m (`LoadingStiffness` required).
+    Linear,
+}
+
+/// Dependence of the unloading coefficient k2* on the maximum overlap.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum K2Mode {
+    /// k2* grows from k1 to k2 with δ_max/δ*_max (MODEL.md Eq. 10).
+    Growing,
+    /// k2* ≡ k2 (MODEL.md Eq. 17, LIGGGHTS `edinburgh fixKc on`).
+    Constant,
+}
+
+/// How δ_max is lowered on the adhesive branch (MODEL.md Eq. 16).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ResetMode {
+    /// δ_max = ((k2*+kc)/(k2*−k1))^(1/n)·δ with the pre-reset k2*.
+    Liggghts,
+    /// δ_max solved so that the un/reloading branch passes through the current point.
+    SelfConsistent,
+    /// (k2*+kc)/(k2*−k1)·δ without the exponent: reproduces LIGGGHTS `edinburgh` (a bug for n ≠ 1).
+    LiggghtsLinearBug,
+}
+
+/// Pair pressure P of the multi-contact term.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PressureMode {
+    /// P = (T_i + T_j)/3 (MODEL.md Eq. 20).
+    Trace,
+    /// P = tr σ̄ − e_n·σ̄·e_n with σ̄ = (σ_i+σ_j)/2 (MODEL.md Eq. 24).
+    Lateral,
+}
+
+/// Multi-contact term on particle–wall contacts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WallMode {
+    /// No multi-contact term on wall contacts (they still count in T_i).
+    Off,
+    /// The wall acts as a mirror particle in the same stress state: P = 2T_i/3.
+    Mirror,
+}
+
+/// Normal force used by CDT rolling friction (MODEL.md §8).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CdtForce {
+    /// max(0, F_hys + F0 + F_mc).
+    ElasticActual,
+    /// k1·δ^n, the virgin-loading force (LIGGGHTS `luding`).
+    LiggghtsVirgin,
+}
+
+/// Tangential model (MODEL.md §7).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tangential {
+    /// LIGGGHTS `tangential history`.
+    History,
+    /// LIGGGHTS `tangential no_history` (viscous with a Coulomb limit).
+    NoHistory,
+    /// No tangential force.
+    Off,
+}
+
+/// Rolling model (MODEL.md §8).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rolling {
+    /// No rolling resistance.
+    Off,
+    /// Constant directional torque (LIGGGHTS `rolling_friction cdt`).
+    Cdt,
+}
+
+/// The law's options; `Options::default()` is the decisions table of MODEL.md.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Options {
+    pub exponent: Exponent,
+    pub k2_mode: K2Mode,
+    pub reset: ResetMode,
+    pub pressure: PressureMode,
+    pub mc_wall: WallMode,
+    pub cdt_force: CdtForce,
+    pub tangential: Tangential,
+    pub rolling: Rolling,
+    /// Tangential viscous damping (LIGGGHTS `tangential_damping`, default on).
+    pub tangential_damping: bool,
+    /// Clamp the total normal force at ≥ 0 (LIGGGHTS `limitForce`; default off).
+    pub limit_force: bool,
+    /// Keep the torsional component of the CDT torque (default off).
+    pub torsion_torque: bool,
+    /// Clamp the pair pressure P at ≥ 0 (default off: the formula is linear).
+    pub clamp_pressure: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            exponent: Exponent::ThreeHalves,
+            k2_mode: K2Mode::Growing,
+            reset: ResetMode::Liggghts,
+            pressure: PressureMode::Trace,
+            mc_wall: WallMode::Off,
+            cdt_force: CdtForce::ElasticActual,
+            tangential: Tangential::History,
+            rolling: Rolling::Off,
+            tangential_damping: true,
+            limit_force: false,
+            torsion_torque: false,
+            clamp_pressure: false,
+        }
+    }
+}
+
+impl Options {
+    /// One line naming every option, printed by every run so that a curve can be traced to its law.
+    pub fn describe(&self) -> String {
+        format!(
+            "exponent={} k2_mode={} reset={} pressure={} mc_wall={} cdt_force={} tangential={} rolling={} tangential_damping={} limit_force={} torsion_torque={} clamp_pressure={}",
+            match self.exponent {
+                Exponent::ThreeHalves => "3/2",
+                Exponent::Linear => "1",
+            },
+            match self.k2_mode {
+                K2Mode::Growing => "growing",
+                K2Mode::Constant => "constant",
+            },
+            match self.reset {
+                ResetMode::Liggghts => "liggghts",
+                ResetMode::SelfConsistent => "self_consistent",
+                ResetMode::LiggghtsLinearBug => "liggghts_linear_bug",
+            },
+            match self.pressure {
+                PressureMode::Trace => "trace",
+                PressureMode::Lateral => "lateral",
+            },
+            match self.mc_wall {
+                WallMode::Off => "off",
+                WallMode::Mirror => "mirror",
+            },
+            match self.cdt_force {
+                CdtForce::ElasticActual => "elastic_actual",
+                CdtForce::LiggghtsVirgin => "liggghts_virgin",
+            },
+            match self.tangential {
+                Tangential::History => "history",
+                Tangential::NoHistory => "no_history",
+                Tangential::Off => "off",
+            },
+            match self.rolling {
+                Rolling::Off => "off",
+                Rolling::Cdt => "cdt",
+            },
+            on_off(self.tangential_damping),
+            on_off(self.limit_force),
+            on_off(self.torsion_torque),
+            on_off(self.clamp_pressure),
+        )
+    }
+}
+
+fn on_off(b: bool) -> &'static str {
+    if b {
+        "on"
+    } else {
+        "off"
+    }
+}
+
+/// Per-atom-type elastic properties.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Material {
+    /// `youngsModulus`, Pa, > 0.
+    pub youngs_modulus: f64,
+    /// `poissonsRatio`, in [0, 0.5).
+    pub poissons_ratio: f64,
+}
+
+/// Per-type-pair coefficients of the contact law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairCoefficients {
+    /// `coefficientRestitution` e, in (0.05, 1].
+    pub coefficient_restitution: f64,
+    /// `coefficientFriction` μ (sliding), ≥ 0.
+    pub coefficient_friction: f64,
+    /// `coefficientRollingFriction` μ_r, ≥ 0.
+    pub coefficient_rolling_friction: f64,
+    /// `UnloadingStiffness` k2/k1, ≥ 1 (1: purely elastic).
+    pub unloading_stiffness: f64,
+    /// `coefficientAdhesionStiffness` kc/k1, ≥ 0.
+    pub adhesion_stiffness: f64,
+    /// `coefficientPlasticityDepth` φ_f, in (0, 1).
+    pub plasticity_depth: f64,
+    /// `pullOffForce` F0, N (attraction if < 0).
+    pub pull_off_force: f64,
+    /// `multicontactPrefactor` β, ≥ 0.
+    pub multicontact_prefactor: f64,
+    /// `LoadingStiffness` k1, N/m: required (> 0) for the linear exponent, must be 0 otherwise.
+    pub loading_stiffness: f64,
+}
+
+impl PairCoefficients {
+    /// Elastic Hertz–Mindlin pair (k2 = k1, no adhesion, β = 0) with the given restitution and friction.
+    pub fn hertz(coefficient_restitution: f64, coefficient_friction: f64) -> Self {
+        PairCoefficients {
+            coefficient_restitution,
+            coefficient_friction,
+            coefficient_rolling_friction: 0.0,
+            unloading_stiffness: 1.0,
+            adhesion_stiffness: 0.0,
+            plasticity_depth: 0.5,
+            pull_off_force: 0.0,
+            multicontact_prefactor: 0.0,
+            loading_stiffness: 0.0,
+        }
+    }
+}
+
+/// A parameter outside its allowed range, NaN or infinite.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamError {
+    /// The LIGGGHTS / material-file name of the parameter.
+    pub name: &'static str,
+    /// The offending value.
+    pub value: f64,
+    /// The allowed range, in words.
+    pub allowed: &'static str,
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "parameter {} = {} is out of range: allowed {}",
+            self.name, self.value, self.allowed
+        )
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+fn check(
+    name: &'static str,
+    value: f64,
+    allowed: &'static str,
+    ok: impl Fn(f64) -> bool,
+) -> Result<(), ParamError> {
+    if value.is_finite() && ok(value) {
+        Ok(())
+    } else {
+        Err(ParamError {
+            name,
+            value,
+            allowed,
+        })
+    }
+}
+
+impl Material {
+    /// Check every field; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check("youngsModulus", self.youngs_modulus, "> 0 Pa", |v| v > 0.0)?;
+        check("poissonsRatio", self.poissons_ratio, "[0, 0.5)", |v| {
+            (0.0..0.5).contains(&v)
+        })
+    }
+}
+
+impl PairCoefficients {
+    /// Check every field against its range for the given exponent.
+    pub fn validate(&self, exponent: Exponent) -> Result<(), ParamError> {
+        check(
+            "coefficientRestitution",
+            self.coefficient_restitution,
+            "(0.05, 1]",
+            |v| v > 0.05 && v <= 1.0,
+        )?;
+        check(
+            "coefficientFriction",
+            self.coefficient_friction,
+            ">= 0",
+            |v| v >= 0.0,
+        )?;
+        check(
+            "coefficientRollingFriction",
+            self.coefficient_rolling_friction,
+            ">= 0",
+            |v| v >= 0.0,
+        )?;
+        check(
+            "UnloadingStiffness",
+            self.unloading_stiffness,
+            ">= 1 (k2/k1)",
+            |v| v >= 1.0,
+        )?;
+        check(
+            "coefficientAdhesionStiffness",
+            self.adhesion_stiffness,
+            ">= 0 (kc/k1)",
+            |v| v >= 0.0,
+        )?;
+        check(
+            "coefficientPlasticityDepth",
+            self.plasticity_depth,
+            "(0, 1)",
+            |v| v > 0.0 && v < 1.0,
+        )?;
+        check("pullOffForce", self.pull_off_force, "finite (N)", |_| true)?;
+        check(
+            "multicontactPrefactor",
+            self.multicontact_prefactor,
+            ">= 0",
+            |v| v >= 0.0,
+        )?;
+        match exponent {
+            Exponent::Linear => check(
+                "LoadingStiffness",
+                self.loading_stiffness,
+                "> 0 N/m (required by the linear exponent)",
+                |v| v > 0.0,
+            ),
+            Exponent::ThreeHalves => check(
+                "LoadingStiffness",
+                self.loading_stiffness,
+                "0 (k1 = 4/3 E* sqrt(R*) is derived for the exponent 3/2)",
+                |v| v == 0.0,
+            ),
+        }
+    }
+}
