@@ -179,8 +179,21 @@ impl PairLaw {
         input: &ContactInput,
         history: &mut ContactHistory,
     ) -> Result<ContactOutput, LawError> {
-        let wall = self.kind == PairKind::Wall;
         let c = self.contact_constants(input.radius_i, input.radius_j, input.mass_i, input.mass_j);
+        self.evaluate_with_constants(&c, input, history)
+    }
+
+    /// [`PairLaw::evaluate`] with per-contact constants computed once by the caller (an engine
+    /// can cache them per contact: they depend only on the radii and masses).
+    #[inline]
+    pub fn evaluate_with_constants(
+        &self,
+        c: &ContactConstants,
+        input: &ContactInput,
+        history: &mut ContactHistory,
+    ) -> Result<ContactOutput, LawError> {
+        let c = *c;
+        let wall = self.kind == PairKind::Wall;
         let delta = input.overlap;
         if !(delta > 0.0) {
             if delta.is_nan() {
