@@ -4,6 +4,9 @@
 //! The physics is specified in `MODEL.md` (shared with the project); equation numbers in the
 //! code refer to it.
 
+pub mod cli;
 pub mod ffi;
 pub mod law;
 pub mod material;
+pub mod output;
+pub mod plot;

@@ -1,1 +1,30 @@
-fn main() {}
+//! `mcdem`: the command line. Each subcommand lives in `mcdem::cli`.
+
+use clap::{Parser, Subcommand};
+
+use mcdem::cli::contact::{self, ContactArgs};
+
+/// MC-DEM tools: the multi-contact contact law of Giannis et al. (2021) for powder compaction.
+#[derive(Parser)]
+#[command(name = "mcdem", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Drive one contact quasi-statically through an overlap path and write the force–overlap loop
+    Contact(ContactArgs),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Contact(args) => contact::run(args),
+    };
+    if let Err(message) = result {
+        eprintln!("mcdem: error: {message}");
+        std::process::exit(1);
+    }
+}

@@ -224,7 +224,8 @@ impl PairLaw {
         let n = &input.normal;
 
         // Hysteretic force and history (Eqs. 9–16).
-        let hys = hysteretic_force(
+        let sqrt_rd = (c.effective_radius * delta).sqrt();
+        let mut hys = hysteretic_force(
             opts.exponent,
             opts.reset,
             &c,
@@ -232,6 +233,12 @@ impl PairLaw {
             delta,
             history.max_overlap,
         );
+        // The elastic limit written exactly as LIGGGHTS `hertz` does (kn = 4/3·E*·√(R*δ),
+        // F = kn·δ), so that k2 = k1 reproduces the built-in model to the last bit.
+        let hertz_kn = (4.0 / 3.0 * self.effective_youngs_modulus) * sqrt_rd;
+        if !c.plastic && opts.exponent == Exponent::ThreeHalves {
+            hys.force = hertz_kn * delta + coef.pull_off_force;
+        }
 
         // Multi-contact term (Eq. 18): P from the previous step's particle stresses.
         let beta = coef.multicontact_prefactor;
@@ -268,7 +275,6 @@ impl PairLaw {
         // Damping (Eqs. 25–27).
         let rel_v = input.velocity_i - input.velocity_j;
         let vn = rel_v.dot(n);
-        let sqrt_rd = (c.effective_radius * delta).sqrt();
         let (sn, kt) = match opts.exponent {
             Exponent::ThreeHalves => (
                 2.0 * self.effective_youngs_modulus * sqrt_rd,
@@ -339,6 +345,17 @@ impl PairLaw {
             CdtForce::ElasticActual => elastic.max(0.0),
             CdtForce::LiggghtsVirgin => c.loading_stiffness * pow_n(opts.exponent, delta),
         };
+        // LIGGGHTS' kn (kn·δ is the force its CDT model uses); exact Hertz kn in the elastic limit.
+        let kn = if opts.cdt_force == CdtForce::ElasticActual
+            && !c.plastic
+            && opts.exponent == Exponent::ThreeHalves
+            && mc == 0.0
+            && coef.pull_off_force == 0.0
+        {
+            hertz_kn
+        } else {
+            cdt_force / delta
+        };
         let (mut torque_i, mut torque_j) = (torque_t_i, torque_t_j);
         if opts.rolling == Rolling::Cdt {
             let w = if wall {
@@ -370,7 +387,7 @@ impl PairLaw {
             hysteretic_force: hys.force,
             multicontact_force: mc,
             damping_force,
-            kn: cdt_force / delta,
+            kn,
             kt,
             gamman,
             gammat,

@@ -1,0 +1,3 @@
+//! The `mcdem` command line: one module per subcommand; `src/main.rs` only dispatches.
+
+pub mod contact;

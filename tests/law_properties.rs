@@ -1,0 +1,286 @@
+//! Property tests of the contact law (issue 2): Hertz limit, dissipation over closed cycles,
+//! continuity across branch switches, finiteness over the whole parameter range.
+
+mod common;
+
+use common::*;
+use mcdem::law::normal::pow_n;
+use mcdem::law::{
+    Branch, ContactHistory, ContactInput, Exponent, Material, Options, PairCoefficients, PairKind,
+    PairLaw, ResetMode,
+};
+use nalgebra::Vector3;
+use proptest::prelude::*;
+
+fn input(overlap: f64, ri: f64, rj: f64) -> ContactInput<'static> {
+    ContactInput {
+        normal: Vector3::x(),
+        overlap,
+        radius_i: ri,
+        radius_j: rj,
+        mass_i: mass(ri),
+        mass_j: mass(rj),
+        dt: 1e-8,
+        ..Default::default()
+    }
+}
+
+/// A random overlap path: `legs` turning points (fractions of `span`) visited in steps of `step`.
+fn path(turns: &[f64], span: f64, steps_per_leg: usize) -> Vec<f64> {
+    let mut out = vec![0.0];
+    let mut at = 0.0;
+    for &t in turns {
+        let target = t * span;
+        for k in 1..=steps_per_leg {
+            out.push(at + (target - at) * k as f64 / steps_per_leg as f64);
+        }
+        at = target;
+    }
+    out
+}
+
+fn coefficients(k2: f64, kc: f64, phi: f64, beta: f64) -> PairCoefficients {
+    PairCoefficients {
+        coefficient_restitution: 0.352,
+        coefficient_friction: 0.5,
+        coefficient_rolling_friction: 0.1,
+        unloading_stiffness: k2,
+        adhesion_stiffness: kc,
+        plasticity_depth: phi,
+        pull_off_force: 0.0,
+        multicontact_prefactor: beta,
+        loading_stiffness: 0.0,
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// With k2 = k1 the law is Hertz exactly (LIGGGHTS' kn·δ with kn = 4/3 E*√(R*δ), bit for
+    /// bit), on any path, with or without adhesion settings.
+    #[test]
+    fn elastic_limit_is_hertz(turns in prop::collection::vec(0.0f64..1.0, 1..6),
+                              kc in 0.0f64..2.0, ri in 2e-5f64..2e-4, rj in 2e-5f64..2e-4) {
+        let law = PairLaw::new(&particle(), &particle(), &coefficients(1.0, kc, 0.5, 0.0),
+                               &Options::default(), PairKind::Particle).unwrap();
+        let c = law.contact_constants(ri, rj, mass(ri), mass(rj));
+        let mut h = ContactHistory::default();
+        for d in path(&turns, 0.5 * ri.min(rj), 50) {
+            let out = law.evaluate(&input(d, ri, rj), &mut h).unwrap();
+            let kn = 4.0 / 3.0 * law.effective_youngs_modulus * (c.effective_radius * d).sqrt();
+            let expected = if d > 0.0 { kn * d } else { 0.0 };
+            prop_assert_eq!(out.normal_force, expected);
+            if d > 0.0 {
+                prop_assert_eq!(out.kn, kn);
+            }
+            prop_assert!(d <= 0.0 || out.branch == Branch::Elastic);
+        }
+    }
+
+    /// The work put into a contact over a closed cycle (from first touch back to separation) is
+    /// never negative: the law only dissipates.
+    #[test]
+    fn closed_cycles_dissipate(turns in prop::collection::vec(0.05f64..1.0, 1..6),
+                               k2 in 1.0f64..200.0, kc in 0.0f64..1.0, phi in 0.01f64..0.99,
+                               self_consistent in any::<bool>()) {
+        let o = Options {
+            reset: if self_consistent { ResetMode::SelfConsistent } else { ResetMode::Liggghts },
+            ..Options::default()
+        };
+        let law = PairLaw::new(&particle(), &particle(), &coefficients(k2, kc, phi, 0.0), &o,
+                               PairKind::Particle).unwrap();
+        let mut turns = turns;
+        turns.push(0.0);
+        let mut h = ContactHistory::default();
+        let (mut work, mut last_d, mut last_f) = (0.0, 0.0, 0.0);
+        let mut scale = 0.0f64;
+        for d in path(&turns, 0.2 * R, 400) {
+            let f = law.evaluate(&input(d, R, R), &mut h).unwrap().normal_force;
+            work += 0.5 * (f + last_f) * (d - last_d);
+            scale = scale.max(f.abs() * d.abs());
+            last_d = d;
+            last_f = f;
+        }
+        prop_assert!(work >= -1e-9 * scale, "work {work:e} J over a closed cycle (scale {scale:e})");
+    }
+
+    /// Between consecutive steps the force changes by at most the steepest tangent (n k2 δ^(n−1))
+    /// times the step, except right after an adhesive reset (the documented jump of Eq. 16).
+    #[test]
+    fn force_is_continuous_across_branches(turns in prop::collection::vec(0.0f64..1.0, 1..8),
+                                           k2 in 1.0f64..200.0, kc in 0.0f64..1.0,
+                                           phi in 0.005f64..0.99) {
+        let law = PairLaw::new(&particle(), &particle(), &coefficients(k2, kc, phi, 0.0),
+                               &Options::default(), PairKind::Particle).unwrap();
+        let c = law.contact_constants(R, R, mass(R), mass(R));
+        let span = 0.2 * R;
+        let steepest = 1.5 * c.unloading_stiffness_max.max(c.adhesion_stiffness) * span.sqrt();
+        let mut h = ContactHistory::default();
+        let (mut last_d, mut last_f, mut last_branch) = (0.0, 0.0, Branch::None);
+        for d in path(&turns, span, 300) {
+            let out = law.evaluate(&input(d, R, R), &mut h).unwrap();
+            if last_branch != Branch::Adhesive {
+                let bound = steepest * (d - last_d).abs() * (1.0 + 1e-9) + 1e-15;
+                prop_assert!((out.normal_force - last_f).abs() <= bound,
+                    "jump {:e} N at δ = {d:e} ({:?} → {:?}), bound {bound:e}",
+                    out.normal_force - last_f, last_branch, out.branch);
+            }
+            last_d = d;
+            last_f = out.normal_force;
+            last_branch = out.branch;
+        }
+    }
+
+    /// Every output stays finite for δ up to 2R*, k2/k1 up to 1e4, ν = 0, zero velocities.
+    #[test]
+    fn finite_over_the_range(turns in prop::collection::vec(0.0f64..1.0, 1..5),
+                             k2 in 1.0f64..1e4, kc in 0.0f64..10.0, phi in 0.001f64..0.999,
+                             nu in prop::sample::select(vec![0.0, 0.1, 0.3, 0.499]),
+                             beta in 0.0f64..3.0, trace in -1e8f64..1e9,
+                             ri in 1e-6f64..1e-3, rj in 1e-6f64..1e-3, wall in any::<bool>()) {
+        let m = Material { youngs_modulus: 2.58e8, poissons_ratio: nu };
+        let kind = if wall { PairKind::Wall } else { PairKind::Particle };
+        let o = Options { rolling: mcdem::law::Rolling::Cdt, ..Options::default() };
+        let law = PairLaw::new(&m, &m, &coefficients(k2, kc, phi, beta), &o, kind).unwrap();
+        let c = law.contact_constants(ri, rj, mass(ri), mass(rj));
+        // Walls: the law's range ends at R_i; particles: 2R* < 2 min(R_i, R_j).
+        let span = if wall { 0.999 * ri } else { 2.0 * c.effective_radius };
+        let mut h = ContactHistory::default();
+        for d in path(&turns, span, 40) {
+            let mut inp = input(d, ri, rj);
+            inp.trace_i = trace;
+            inp.trace_j = trace;
+            inp.omega_i = Vector3::new(0.0, 0.0, 1.0);
+            let out = law.evaluate(&inp, &mut h).unwrap();
+            prop_assert!(out.normal_force.is_finite() && out.kn.is_finite() && out.kt.is_finite()
+                && out.gamman.is_finite() && out.stress_i.is_finite()
+                && out.force_i.iter().all(|v| v.is_finite())
+                && out.torque_i.iter().all(|v| v.is_finite()));
+            prop_assert!(h.max_overlap.is_finite());
+        }
+    }
+}
+
+#[test]
+fn overlap_beyond_the_range_is_an_error() {
+    let law = law(paper_coefficients(0.352, 1.3), Options::default());
+    let err = law
+        .evaluate(&input(2.0 * R, R, R), &mut ContactHistory::default())
+        .unwrap_err();
+    assert!(
+        err.message.contains("beyond the law's range"),
+        "{}",
+        err.message
+    );
+    let wall_law = PairLaw::new(
+        &particle(),
+        &wall(),
+        &paper_coefficients(0.352, 0.0),
+        &Options::default(),
+        PairKind::Wall,
+    )
+    .unwrap();
+    assert!(wall_law
+        .evaluate(&input(R, R, R), &mut ContactHistory::default())
+        .is_err());
+    assert!(law
+        .evaluate(&input(f64::NAN, R, R), &mut ContactHistory::default())
+        .is_err());
+}
+
+#[test]
+fn evaluation_without_history_update_has_no_side_effects() {
+    let law = law(paper_coefficients(0.352, 0.0), Options::default());
+    let mut h = ContactHistory::default();
+    let mut inp = input(5e-6, R, R);
+    inp.velocity_j = Vector3::new(0.0, 0.01, 0.0);
+    law.evaluate(&inp, &mut h).unwrap();
+    let before = h;
+    inp.overlap = 4.2e-6;
+    inp.update_history = false;
+    let a = law.evaluate(&inp, &mut h).unwrap();
+    let b = law.evaluate(&inp, &mut h).unwrap();
+    assert_eq!(h, before);
+    assert_eq!(a, b);
+    assert_eq!(a.branch, Branch::Adhesive);
+    // As a flat LIGGGHTS history array.
+    assert_eq!(h.as_slice()[0], h.max_overlap);
+    assert_eq!(&h.as_slice()[1..], &h.tangential_displacement);
+}
+
+#[test]
+fn parameters_are_validated_with_their_names() {
+    let mut c = paper_coefficients(0.352, 1.3);
+    let check = |c: &PairCoefficients, name: &str| {
+        let e = PairLaw::new(
+            &particle(),
+            &particle(),
+            c,
+            &Options::default(),
+            PairKind::Particle,
+        )
+        .unwrap_err();
+        assert_eq!(e.name, name);
+        assert!(
+            e.to_string().contains(name) && e.to_string().contains("allowed"),
+            "{e}"
+        );
+    };
+    c.coefficient_restitution = 0.05;
+    check(&c, "coefficientRestitution");
+    c.coefficient_restitution = f64::NAN;
+    check(&c, "coefficientRestitution");
+    c = paper_coefficients(0.352, 1.3);
+    c.unloading_stiffness = 0.9;
+    check(&c, "UnloadingStiffness");
+    c = paper_coefficients(0.352, 1.3);
+    c.plasticity_depth = 1.0;
+    check(&c, "coefficientPlasticityDepth");
+    c = paper_coefficients(0.352, -1.0);
+    check(&c, "multicontactPrefactor");
+    c = paper_coefficients(0.352, 1.3);
+    c.coefficient_friction = f64::INFINITY;
+    check(&c, "coefficientFriction");
+    c = paper_coefficients(0.352, 1.3);
+    c.loading_stiffness = 10.0;
+    check(&c, "LoadingStiffness");
+    let bad = Material {
+        youngs_modulus: 2.58e8,
+        poissons_ratio: 0.5,
+    };
+    let e = PairLaw::new(
+        &bad,
+        &particle(),
+        &paper_coefficients(0.352, 1.3),
+        &Options::default(),
+        PairKind::Particle,
+    )
+    .unwrap_err();
+    assert_eq!(e.name, "poissonsRatio");
+    let linear = Options {
+        exponent: Exponent::Linear,
+        ..Options::default()
+    };
+    let e = PairLaw::new(
+        &particle(),
+        &particle(),
+        &paper_coefficients(0.352, 1.3),
+        &linear,
+        PairKind::Particle,
+    )
+    .unwrap_err();
+    assert_eq!(e.name, "LoadingStiffness");
+}
+
+#[test]
+fn plastic_overlap_matches_the_zero_force_point() {
+    // On the un/reloading branch F = k2*(δⁿ − δ0ⁿ): F(δ0) = 0.
+    let law = law(paper_coefficients(1.0, 0.0), Options::default());
+    let c = law.contact_constants(R, R, mass(R), mass(R));
+    let mut h = ContactHistory::default();
+    law.evaluate(&input(8e-6, R, R), &mut h).unwrap();
+    let d0 = mcdem::law::normal::plastic_overlap(Exponent::ThreeHalves, &c, h.max_overlap);
+    let k2s = mcdem::law::normal::unloading_coefficient(&c, h.max_overlap);
+    let f = law.evaluate(&input(d0, R, R), &mut h.clone()).unwrap();
+    assert!(f.normal_force.abs() <= 1e-12 * k2s * pow_n(Exponent::ThreeHalves, 8e-6));
+}
