@@ -185,7 +185,7 @@ impl PairLaw {
 
     /// [`PairLaw::evaluate`] with per-contact constants computed once by the caller (an engine
     /// can cache them per contact: they depend only on the radii and masses).
-    #[inline]
+    #[inline(always)]
     pub fn evaluate_with_constants(
         &self,
         c: &ContactConstants,
@@ -255,7 +255,7 @@ impl PairLaw {
             } else {
                 input.stress
             };
-            let pressure = pair_pressure(opts.pressure, ti, tj, stress, n).ok_or(LawError {
+            let pressure = pair_pressure(opts.pressure, ti, tj, stress, n).ok_or_else(|| LawError {
                 message: "the lateral pressure variant needs the particle stress tensors".into(),
             })?;
             let pressure = if opts.clamp_pressure {

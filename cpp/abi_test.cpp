@@ -1,0 +1,208 @@
+// A C++ client of the mcdem C ABI (mcdem.h). The Rust tests in tests/abi.rs call these
+// functions and compare what C++ got through the ABI with the Rust law called directly.
+#include "mcdem.h"
+
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace {
+
+// Owns one mcdem_law; throws with the library's message when creation fails.
+class Law {
+public:
+    Law(const mcdem_material &i, const mcdem_material &j, const mcdem_pair_coefficients &c,
+        const mcdem_options &o, bool wall) {
+        char message[256];
+        status_ = mcdem_law_new(&i, &j, &c, &o, wall ? 1 : 0, &law_, message, sizeof message);
+        if (status_ != MCDEM_OK) throw std::runtime_error(message);
+    }
+    ~Law() { mcdem_law_free(law_); }
+    Law(const Law &) = delete;
+    Law &operator=(const Law &) = delete;
+
+    mcdem_contact_output evaluate(const mcdem_contact_input &in, mcdem_history &h) const {
+        mcdem_contact_output out;
+        char message[256];
+        const int status = mcdem_contact_evaluate(law_, &in, &h, &out, message, sizeof message);
+        if (status != MCDEM_OK) throw std::runtime_error(message);
+        return out;
+    }
+
+private:
+    mcdem_law *law_ = nullptr;
+    int status_ = MCDEM_OK;
+};
+
+const double kRadius = 1e-4;  // m, MODEL.md §17 common set-up
+const double kDensity = 1541.1;
+
+double mass(double r) { return kDensity * 4.0 / 3.0 * M_PI * r * r * r; }
+
+mcdem_material particle() { return mcdem_material{2.58e8, 0.3}; }
+mcdem_material wall() { return mcdem_material{7.62e10, 0.31}; }
+
+mcdem_pair_coefficients paper(double restitution, double beta) {
+    mcdem_pair_coefficients c;
+    c.coefficient_restitution = restitution;
+    c.coefficient_friction = 0.561;
+    c.coefficient_rolling_friction = 0.3;
+    c.unloading_stiffness = 120.0;
+    c.adhesion_stiffness = 0.5;
+    c.plasticity_depth = 0.99;
+    c.pull_off_force = 0.0;
+    c.multicontact_prefactor = beta;
+    c.loading_stiffness = 0.0;
+    return c;
+}
+
+mcdem_contact_input contact(double overlap) {
+    mcdem_contact_input in;
+    std::memset(&in, 0, sizeof in);
+    in.normal[0] = 1.0;
+    in.overlap = overlap;
+    in.radius_i = kRadius;
+    in.radius_j = kRadius;
+    in.mass_i = mass(kRadius);
+    in.mass_j = mass(kRadius);
+    in.dt = 1e-8;
+    in.update_history = 1;
+    return in;
+}
+
+void copy_message(const std::exception &e, char *buffer, size_t len) {
+    if (buffer && len) {
+        std::strncpy(buffer, e.what(), len - 1);
+        buffer[len - 1] = 0;
+    }
+}
+
+}  // namespace
+
+extern "C" {
+
+// 1 if mcdem_options_default gives the decisions table of MODEL.md.
+int mcdem_cpp_defaults_ok() {
+    mcdem_options o;
+    std::memset(&o, 0xff, sizeof o);
+    mcdem_options_default(&o);
+    return o.exponent == MCDEM_EXPONENT_THREE_HALVES && o.k2_mode == MCDEM_K2_GROWING &&
+           o.reset == MCDEM_RESET_LIGGGHTS && o.pressure == MCDEM_PRESSURE_TRACE &&
+           o.mc_wall == MCDEM_MC_WALL_OFF && o.cdt_force == MCDEM_CDT_ELASTIC_ACTUAL &&
+           o.tangential == MCDEM_TANGENTIAL_HISTORY && o.rolling == MCDEM_ROLLING_OFF &&
+           o.tangential_damping == 1 && o.limit_force == 0 && o.torsion_torque == 0 &&
+           o.clamp_pressure == 0;
+}
+
+// Creation with a bad coefficient of restitution: returns the status, the message in buffer.
+int mcdem_cpp_invalid_restitution(char *buffer, size_t len) {
+    mcdem_options o;
+    mcdem_options_default(&o);
+    mcdem_pair_coefficients c = paper(0.01, 1.3);
+    mcdem_material m = particle();
+    mcdem_law *law = nullptr;
+    const int status = mcdem_law_new(&m, &m, &c, &o, 0, &law, buffer, len);
+    mcdem_law_free(law);
+    return status;
+}
+
+// The MODEL.md T3 path (quasi-static, default options): forces, branches, delta_max.
+int mcdem_cpp_t3_path(const double *overlaps, int n, double *forces, int *branches,
+                      double *max_overlaps, char *buffer, size_t len) {
+    try {
+        mcdem_options o;
+        mcdem_options_default(&o);
+        Law law(particle(), particle(), paper(1.0, 0.0), o, false);
+        mcdem_history h = {0.0, {0.0, 0.0, 0.0}};
+        for (int k = 0; k < n; ++k) {
+            const mcdem_contact_output out = law.evaluate(contact(overlaps[k]), h);
+            forces[k] = out.fn;
+            branches[k] = out.branch;
+            max_overlaps[k] = h.delta_max;
+        }
+        return 0;
+    } catch (const std::exception &e) {
+        copy_message(e, buffer, len);
+        return 1;
+    }
+}
+
+// MODEL.md T11 (Hertz, tangential history, CDT) replayed through the ABI. Writes f_y and
+// tau_z of i and j at steps 1000, 5000, 9000, 10000 and 12001 (15 values), the slip step.
+int mcdem_cpp_t11(double *values, int *slip_step, char *buffer, size_t len) {
+    try {
+        mcdem_options o;
+        mcdem_options_default(&o);
+        o.rolling = MCDEM_ROLLING_CDT;
+        mcdem_pair_coefficients c = paper(0.352, 0.0);
+        c.unloading_stiffness = 1.0;
+        c.adhesion_stiffness = 0.0;
+        c.plasticity_depth = 0.5;
+        Law law(particle(), particle(), c, o, false);
+        mcdem_history h = {0.0, {0.0, 0.0, 0.0}};
+        const int report[5] = {1000, 5000, 9000, 10000, 12001};
+        int r = 0;
+        double y = 0.0;
+        *slip_step = -1;
+        for (int step = 1; step <= 12003; ++step) {
+            const bool moving = step <= 12000;
+            if (moving) y = step * 1e-8 * 0.01;
+            const double xj[3] = {1.98e-4, y, 0.0};
+            const double dist = std::sqrt(xj[0] * xj[0] + xj[1] * xj[1] + xj[2] * xj[2]);
+            mcdem_contact_input in = contact(2.0 * kRadius - dist);
+            for (int d = 0; d < 3; ++d) in.normal[d] = -xj[d] / dist;
+            if (moving) in.velocity_j[1] = 0.01;
+            else in.omega_j[2] = 100.0;
+            const mcdem_contact_output out = law.evaluate(in, h);
+            if (out.sliding && *slip_step < 0) *slip_step = step;
+            if (r < 5 && step == report[r]) {
+                values[3 * r] = out.force_i[1];
+                values[3 * r + 1] = out.torque_i[2];
+                values[3 * r + 2] = out.torque_j[2];
+                ++r;
+            }
+        }
+        return 0;
+    } catch (const std::exception &e) {
+        copy_message(e, buffer, len);
+        return 1;
+    }
+}
+
+// MODEL.md T9: MCC-A particle against the plate material at overlap delta (m).
+double mcdem_cpp_wall_force(double overlap) {
+    mcdem_options o;
+    mcdem_options_default(&o);
+    Law law(particle(), wall(), paper(1.0, 0.0), o, true);
+    mcdem_history h = {0.0, {0.0, 0.0, 0.0}};
+    mcdem_contact_input in = contact(overlap);
+    in.normal[0] = 0.0;
+    in.normal[2] = 1.0;
+    return law.evaluate(in, h).fn;
+}
+
+// An overlap beyond the law's range: returns the status, the message in buffer.
+int mcdem_cpp_overlap_error(char *buffer, size_t len) {
+    mcdem_options o;
+    mcdem_options_default(&o);
+    mcdem_material m = particle();
+    mcdem_pair_coefficients c = paper(0.352, 1.3);
+    mcdem_law *law = nullptr;
+    if (mcdem_law_new(&m, &m, &c, &o, 0, &law, buffer, len) != MCDEM_OK) return -1;
+    mcdem_history h = {0.0, {0.0, 0.0, 0.0}};
+    mcdem_contact_input in = contact(2.0 * kRadius);
+    mcdem_contact_output out;
+    const int status = mcdem_contact_evaluate(law, &in, &h, &out, buffer, len);
+    mcdem_law_free(law);
+    return status;
+}
+
+// The flat history view: MCDEM_HISTORY_LEN doubles, delta_max first.
+int mcdem_cpp_history_layout() {
+    return sizeof(mcdem_history) == MCDEM_HISTORY_LEN * sizeof(double) &&
+           offsetof(mcdem_history, delta_max) == 0;
+}
+
+}  // extern "C"

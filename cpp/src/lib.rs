@@ -1,0 +1,29 @@
+//! Declarations of the C++ client functions in `abi_test.cpp` (compiled by build.rs). Linking
+//! this crate also links the `mcdem` library that implements the ABI.
+
+use std::ffi::c_char;
+
+extern "C" {
+    pub fn mcdem_cpp_defaults_ok() -> i32;
+    pub fn mcdem_cpp_invalid_restitution(buffer: *mut c_char, len: usize) -> i32;
+    pub fn mcdem_cpp_t3_path(
+        overlaps: *const f64,
+        n: i32,
+        forces: *mut f64,
+        branches: *mut i32,
+        max_overlaps: *mut f64,
+        buffer: *mut c_char,
+        len: usize,
+    ) -> i32;
+    pub fn mcdem_cpp_t11(values: *mut f64, slip_step: *mut i32, buffer: *mut c_char, len: usize)
+        -> i32;
+    pub fn mcdem_cpp_wall_force(overlap: f64) -> f64;
+    pub fn mcdem_cpp_overlap_error(buffer: *mut c_char, len: usize) -> i32;
+    pub fn mcdem_cpp_history_layout() -> i32;
+}
+
+/// A message buffer's text up to its NUL.
+pub fn message(buffer: &[u8]) -> String {
+    let end = buffer.iter().position(|&b| b == 0).unwrap_or(buffer.len());
+    String::from_utf8_lossy(&buffer[..end]).into_owned()
+}

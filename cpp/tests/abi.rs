@@ -1,0 +1,148 @@
+//! The C++ client (abi_test.cpp) gets, through the C ABI, exactly what the Rust law gives when
+//! called directly, and the MODEL.md §17 values.
+
+use mcdem::law::{
+    Branch, ContactHistory, ContactInput, Material, Options, PairCoefficients, PairKind, PairLaw,
+};
+use mcdem_abi_test::*;
+use nalgebra::Vector3;
+
+const R: f64 = 1e-4;
+
+fn mass(r: f64) -> f64 {
+    1541.1 * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3)
+}
+
+fn particle() -> Material {
+    Material {
+        youngs_modulus: 2.58e8,
+        poissons_ratio: 0.3,
+    }
+}
+
+fn paper(restitution: f64) -> PairCoefficients {
+    PairCoefficients {
+        coefficient_restitution: restitution,
+        coefficient_friction: 0.561,
+        coefficient_rolling_friction: 0.3,
+        unloading_stiffness: 120.0,
+        adhesion_stiffness: 0.5,
+        plasticity_depth: 0.99,
+        pull_off_force: 0.0,
+        multicontact_prefactor: 0.0,
+        loading_stiffness: 0.0,
+    }
+}
+
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * a.abs().max(b.abs())
+}
+
+#[test]
+fn defaults_and_layout_seen_from_cpp() {
+    assert_eq!(unsafe { mcdem_cpp_defaults_ok() }, 1);
+    assert_eq!(unsafe { mcdem_cpp_history_layout() }, 1);
+}
+
+#[test]
+fn invalid_parameter_is_reported_with_its_name() {
+    let mut buf = [0u8; 256];
+    let status = unsafe { mcdem_cpp_invalid_restitution(buf.as_mut_ptr().cast(), buf.len()) };
+    assert_eq!(status, 1, "MCDEM_ERR_INVALID_PARAMETER");
+    let text = message(&buf);
+    assert!(text.contains("coefficientRestitution") && text.contains("(0.05, 1]"), "{text}");
+}
+
+#[test]
+fn overlap_beyond_range_is_a_numerical_error() {
+    let mut buf = [0u8; 256];
+    let status = unsafe { mcdem_cpp_overlap_error(buf.as_mut_ptr().cast(), buf.len()) };
+    assert_eq!(status, 2, "MCDEM_ERR_NUMERICAL");
+    assert!(message(&buf).contains("beyond the law's range"));
+}
+
+#[test]
+fn t3_path_equals_the_rust_law() {
+    let path = [
+        2e-6, 5e-6, 4.8e-6, 4.6e-6, 4.4e-6, 4.2e-6, 4.2e-6, 4.3e-6, 4.6e-6, 4.878e-6, 5e-6, 6e-6,
+    ];
+    let n = path.len();
+    let (mut f, mut b, mut d) = (vec![0.0; n], vec![0i32; n], vec![0.0; n]);
+    let mut buf = [0u8; 256];
+    let status = unsafe {
+        mcdem_cpp_t3_path(
+            path.as_ptr(),
+            n as i32,
+            f.as_mut_ptr(),
+            b.as_mut_ptr(),
+            d.as_mut_ptr(),
+            buf.as_mut_ptr().cast(),
+            buf.len(),
+        )
+    };
+    assert_eq!(status, 0, "{}", message(&buf));
+    let law = PairLaw::new(
+        &particle(),
+        &particle(),
+        &paper(1.0),
+        &Options::default(),
+        PairKind::Particle,
+    )
+    .unwrap();
+    let mut h = ContactHistory::default();
+    for k in 0..n {
+        let inp = ContactInput {
+            normal: Vector3::x(),
+            overlap: path[k],
+            radius_i: R,
+            radius_j: R,
+            mass_i: mass(R),
+            mass_j: mass(R),
+            dt: 1e-8,
+            ..Default::default()
+        };
+        let out = law.evaluate(&inp, &mut h).unwrap();
+        assert_eq!(f[k], out.normal_force, "force at step {k}");
+        assert_eq!(b[k], out.branch as i32);
+        assert_eq!(d[k], h.max_overlap);
+    }
+    // MODEL.md T3 printed values.
+    assert!(close(f[1], 1.494263e-2, 5e-7));
+    assert!(close(f[5], -5.751962e-3, 5e-7));
+    assert_eq!(b[5], Branch::Adhesive as i32);
+    assert!(close(d[5], 4.878027e-6, 5e-7));
+    assert!(close(f[6], -5.331010e-3, 5e-7));
+    assert!(close(f[11], 1.964260e-2, 5e-7));
+}
+
+#[test]
+fn t11_tangential_and_rolling_through_the_abi() {
+    let mut v = [0.0; 15];
+    let mut slip = 0;
+    let mut buf = [0u8; 256];
+    let status =
+        unsafe { mcdem_cpp_t11(v.as_mut_ptr(), &mut slip, buf.as_mut_ptr().cast(), buf.len()) };
+    assert_eq!(status, 0, "{}", message(&buf));
+    assert_eq!(slip, 9074);
+    // LIGGGHTS' printed values (10 significant digits).
+    let expected = [
+        (0, 2.473809498e-4),
+        (1, 2.467972727e-8),
+        (2, 2.467972727e-8),
+        (3, 1.173496404e-3),
+        (6, 2.098900926e-3),
+        (9, 2.097556590e-3),
+        (12, 2.076103396e-3),
+        (13, 2.643524993e-7),
+        (14, 1.512550531e-7),
+    ];
+    for (k, e) in expected {
+        assert!(close(v[k], e, 5e-10), "value {k}: {} vs {e}", v[k]);
+    }
+}
+
+#[test]
+fn t9_wall_force_from_cpp() {
+    let f = unsafe { mcdem_cpp_wall_force(2e-6) };
+    assert!(close(f, 1.065624e-2, 5e-7), "{f}");
+}

@@ -1,0 +1,60 @@
+//! A fixed loop of contact evaluations, for instruction counting with
+//! `valgrind --tool=callgrind target/release/examples/contact_loop` (counts are repeatable on a
+//! shared machine, unlike timings). Prints ns per evaluation as a rough figure too.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use mcdem::law::{
+    ContactHistory, ContactInput, Material, Options, PairCoefficients, PairKind, PairLaw, Rolling,
+};
+use nalgebra::Vector3;
+
+fn main() {
+    let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(1_000_000);
+    let m = Material { youngs_modulus: 2.58e8, poissons_ratio: 0.3 };
+    let c = PairCoefficients {
+        coefficient_restitution: 0.352,
+        coefficient_friction: 0.561,
+        coefficient_rolling_friction: 0.3,
+        unloading_stiffness: 120.0,
+        adhesion_stiffness: 0.5,
+        plasticity_depth: 0.99,
+        pull_off_force: 0.0,
+        multicontact_prefactor: 1.3,
+        loading_stiffness: 0.0,
+    };
+    let o = Options { rolling: Rolling::Cdt, ..Options::default() };
+    let law = PairLaw::new(&m, &m, &c, &o, PairKind::Particle).unwrap();
+    let r = 1e-4;
+    let mass = 1541.1 * 4.0 / 3.0 * std::f64::consts::PI * r * r * r;
+    let mut input = ContactInput {
+        normal: Vector3::new(0.6, 0.0, 0.8),
+        overlap: 4.6e-6,
+        radius_i: r,
+        radius_j: 0.8 * r,
+        mass_i: mass,
+        mass_j: 0.512 * mass,
+        velocity_i: Vector3::new(0.0, 0.01, -0.02),
+        velocity_j: Vector3::new(0.001, 0.0, 0.0),
+        omega_i: Vector3::new(0.0, 0.0, 3.0),
+        omega_j: Vector3::new(1.0, 0.0, 0.0),
+        trace_i: 2e7,
+        trace_j: 3e7,
+        dt: 1e-8,
+        update_history: true,
+        ..Default::default()
+    };
+    let k = law.contact_constants(input.radius_i, input.radius_j, input.mass_i, input.mass_j);
+    let mut h = ContactHistory { max_overlap: 5e-6, tangential_displacement: [0.0; 3] };
+    let mut sum = 0.0;
+    let t = Instant::now();
+    for i in 0..n {
+        input.overlap = 4.6e-6 + 1e-12 * (i & 7) as f64;
+        let out = law.evaluate_with_constants(&k, black_box(&input), &mut h).unwrap();
+        sum += out.force_i.x;
+        h.max_overlap = 5e-6;
+    }
+    let ns = t.elapsed().as_nanos() as f64 / n as f64;
+    println!("{n} evaluations, {ns:.1} ns each (checksum {sum:e})");
+}
