@@ -1,0 +1,138 @@
+//! `mcdem contact` end to end: the README's example, its CSV and plot, and clear errors that
+//! leave no output behind.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn mcdem() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_mcdem"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("mcdem-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn readme_example_writes_the_loop() {
+    let dir = scratch("loop");
+    let csv = dir.join("loop.csv");
+    let png = dir.join("loop.png");
+    let out = mcdem()
+        .args(["contact", "--material"])
+        .arg(root().join("inputs/materials/mcc-a.toml"))
+        .args(["--radius", "1e-4", "--radius2", "1e-4", "--path", "0,5e-6,4.2e-6,6e-6"])
+        .args(["--increment", "1e-9", "--out"])
+        .arg(&csv)
+        .arg("--plot")
+        .arg(&png)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("options: exponent=3/2"), "{stdout}");
+    let mut reader = csv::Reader::from_path(&csv).unwrap();
+    let headers = reader.headers().unwrap().clone();
+    let col = |name: &str| headers.iter().position(|h| h == name).unwrap();
+    let (d, f, b) = (col("delta"), col("fn"), col("branch"));
+    let rows: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
+    assert_eq!(rows.len(), 5000 + 800 + 1800 + 1);
+    let delta = |k: usize| rows[k][d].parse::<f64>().unwrap();
+    // MODEL.md T3: 1.494263e-2 N at the peak (5 µm, step 5000), adhesive at 4.2 µm (step 5800).
+    assert_eq!((delta(5000), delta(5800)), (5e-6, 4.2e-6));
+    let peak: f64 = rows[5000][f].parse().unwrap();
+    assert!((peak - 1.494263e-2).abs() < 5e-9, "{peak}");
+    assert_eq!(&rows[5800][b], "adhesive");
+    let end: f64 = rows.last().unwrap()[f].parse().unwrap();
+    assert!((end - 1.964260e-2).abs() < 5e-9, "{end}");
+    let png_bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&png_bytes[1..4], b"PNG");
+}
+
+#[test]
+fn wall_contact_and_svg() {
+    let dir = scratch("wall");
+    let out = mcdem()
+        .args(["contact", "--wall", "--material"])
+        .arg(root().join("inputs/materials/mcc-p.toml"))
+        .args(["--radius", "5e-5", "--path", "0,2e-6,0", "--increment", "1e-8", "--out"])
+        .arg(dir.join("w.csv"))
+        .arg("--plot")
+        .arg(dir.join("w.svg"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let svg = std::fs::read_to_string(dir.join("w.svg")).unwrap();
+    assert!(svg.contains("<svg"));
+    let csv = std::fs::read_to_string(dir.join("w.csv")).unwrap();
+    assert!(csv.lines().count() == 402 && csv.contains(",loading,"));
+}
+
+#[test]
+fn bad_arguments_fail_clearly_and_write_nothing() {
+    let dir = scratch("bad");
+    let csv = dir.join("never.csv");
+    let material = root().join("inputs/materials/mcc-a.toml");
+    // Unknown flag: clap's usage error.
+    let out = mcdem().args(["contact", "--bogus"]).output().unwrap();
+    assert!(!out.status.success());
+    // Negative radius.
+    let out = mcdem()
+        .args(["contact", "--material"])
+        .arg(&material)
+        .args(["--radius", "-1", "--path", "0,1e-6", "--out"])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--radius"));
+    // A bad material value names the parameter and its range.
+    let bad = dir.join("bad.toml");
+    let text = std::fs::read_to_string(&material)
+        .unwrap()
+        .replace("coefficientPlasticityDepth = 0.99", "coefficientPlasticityDepth = 1.5");
+    std::fs::write(&bad, text).unwrap();
+    let out = mcdem()
+        .args(["contact", "--material"])
+        .arg(&bad)
+        .args(["--radius", "1e-4", "--path", "0,1e-6", "--out"])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(err.contains("coefficientPlasticityDepth") && err.contains("(0, 1)"), "{err}");
+    // An overlap beyond the law's range stops the run, and no partial CSV remains.
+    let out = mcdem()
+        .args(["contact", "--material"])
+        .arg(&material)
+        .args(["--radius", "1e-4", "--path", "0,3e-4", "--increment", "1e-6", "--out"])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("beyond the law's range"));
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n != "bad.toml")
+        .collect();
+    assert!(left.is_empty(), "left behind: {left:?}");
+    // Unknown key in a material file.
+    std::fs::write(&bad, "youngsModulus = 1e8\nfoo = 1\n").unwrap();
+    let out = mcdem()
+        .args(["contact", "--material"])
+        .arg(&bad)
+        .args(["--radius", "1e-4", "--path", "0,1e-6", "--out"])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("foo"));
+}
