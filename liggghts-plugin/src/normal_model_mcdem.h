@@ -283,7 +283,7 @@ public:
         // contact_distance_factor * (r_i + r_j): make that factor exceed 1
         neighbor->register_contact_dist_factor(1.01);
 
-        build_laws();
+        build_laws(registry.max_type());
 
         stress_fix_ = mcdem_liggghts::find_or_create_stress_fix(modify, caller());
         if (is_wall_) {
@@ -309,6 +309,7 @@ public:
         const int i = sidata.i;
         const int j = sidata.j;
 
+        if (sidata.itype > ntypes_ || sidata.jtype > ntypes_) missing_law(sidata);
         const mcdem_law *law = laws_[sidata.itype * (ntypes_ + 1) + sidata.jtype];
         if (!law) missing_law(sidata);
         double **trace = stress_fix_->array_atom;
@@ -463,10 +464,12 @@ private:
         return true;
     }
 
-    /** One validated law per type pair (walls: per particle type and this wall's type). */
-    void build_laws() {
+    /** One validated law per type pair (walls: per particle type and this wall's type), for
+     *  the types 1..max_type LIGGGHTS' property registry uses (the largest type of any atom,
+     *  wall or mesh), like LIGGGHTS' own models. */
+    void build_laws(int max_type) {
         free_laws();
-        ntypes_ = atom->ntypes;
+        ntypes_ = max_type;
         const int n = ntypes_;
         const bool linear = exponent_ == MCDEM_EXPONENT_LINEAR;
         const bool cdt = rolling_ == MCDEM_ROLLING_CDT;
@@ -577,8 +580,9 @@ private:
 
     void missing_law(const SurfacesIntersectData &sidata) {
         char message[mcdem_liggghts::MESSAGE_LEN];
-        std::snprintf(message, sizeof message, "%s: no law for types %d and %d", caller(), sidata.itype,
-                      sidata.jtype);
+        std::snprintf(message, sizeof message,
+                      "%s: no law for types %d and %d (laws were built for types 1..%d at the start of "
+                      "the run)", caller(), sidata.itype, sidata.jtype, ntypes_);
         error->one(FLERR, message);
     }
 
