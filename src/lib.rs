@@ -4,7 +4,9 @@
 //! The physics is specified in `MODEL.md` (shared with the project); equation numbers in the
 //! code refer to it.
 
+pub mod analysis;
 pub mod cli;
+pub mod deck;
 pub mod ffi;
 pub mod law;
 pub mod material;

@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 
+use mcdem::cli::compare::{self, CompareArgs};
 use mcdem::cli::contact::{self, ContactArgs};
 
 /// MC-DEM tools: the multi-contact contact law of Giannis et al. (2021) for powder compaction.
@@ -16,12 +17,15 @@ struct Cli {
 enum Command {
     /// Drive one contact quasi-statically through an overlap path and write the force–overlap loop
     Contact(ContactArgs),
+    /// Compare two curves (R², RMSE, largest differences) for loading and unloading
+    Compare(CompareArgs),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Contact(args) => contact::run(args),
+        Command::Compare(args) => compare::run(args),
     };
     if let Err(message) = result {
         eprintln!("mcdem: error: {message}");

@@ -89,7 +89,11 @@ pub fn overlap_steps(path: &[f64], increment: f64) -> Vec<f64> {
         let (a, b) = (w[0], w[1]);
         // Whole number of increments when the leg is a multiple of it (up to round-off).
         let q = (b - a).abs() / increment;
-        let n = if (q - q.round()).abs() <= 1e-9 * q.max(1.0) { q.round() } else { q.ceil() };
+        let n = if (q - q.round()).abs() <= 1e-9 * q.max(1.0) {
+            q.round()
+        } else {
+            q.ceil()
+        };
         let n = n.max(1.0) as usize;
         for k in 1..=n {
             out.push(if k == n {

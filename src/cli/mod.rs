@@ -1,3 +1,4 @@
 //! The `mcdem` command line: one module per subcommand; `src/main.rs` only dispatches.
 
+pub mod compare;
 pub mod contact;

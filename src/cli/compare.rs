@@ -1,0 +1,80 @@
+//! `mcdem compare A B`: two curves on a common grid, loading and unloading separately.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use crate::analysis::compare::{compare_curves, Metrics};
+use crate::analysis::curve::Table;
+use crate::plot::{self, Figure, Series};
+
+/// Arguments of `mcdem compare`.
+#[derive(Args, Debug)]
+pub struct CompareArgs {
+    /// Reference curve file (CSV with a header row, LIGGGHTS fix ave/time or print output)
+    pub reference: PathBuf,
+    /// Curve compared with the reference
+    pub other: PathBuf,
+    /// x column, by name or 1-based number
+    #[arg(long, default_value = "strain")]
+    pub x: String,
+    /// y column, by name or 1-based number
+    #[arg(long, default_value = "stress")]
+    pub y: String,
+    /// Columns in the second file when they are named differently (default: --x and --y)
+    #[arg(long)]
+    pub x2: Option<String>,
+    #[arg(long)]
+    pub y2: Option<String>,
+    /// Points of the common grid per branch
+    #[arg(long, default_value_t = 200)]
+    pub points: usize,
+    /// Overlay both curves in this .png or .svg file
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+}
+
+fn print_branch(name: &str, m: &Metrics) {
+    println!(
+        "{name:<10} R2 = {:.6}  RMSE = {:.6e}  max |diff| = {:.6e} at x = {:.6e}  max rel = {:.4e} at x = {:.6e}  ({} points on [{:.6e}, {:.6e}])",
+        m.r_squared, m.rmse, m.max_abs.0, m.max_abs.1, m.max_rel.0, m.max_rel.1, m.points, m.x_range.0, m.x_range.1
+    );
+}
+
+/// Run `mcdem compare`.
+pub fn run(args: &CompareArgs) -> Result<(), String> {
+    let ra = args.reference.display().to_string();
+    let rb = args.other.display().to_string();
+    let a = Table::load(&args.reference)?.curve(&args.x, &args.y, &ra)?;
+    let b = Table::load(&args.other)?.curve(
+        args.x2.as_deref().unwrap_or(&args.x),
+        args.y2.as_deref().unwrap_or(&args.y),
+        &rb,
+    )?;
+    let (loading, unloading) = compare_curves(&a, &b, args.points)?;
+    println!("reference: {ra}\ncompared:  {rb}");
+    print_branch("loading", &loading);
+    match &unloading {
+        Some(m) => print_branch("unloading", m),
+        None => println!("unloading  (none: a curve has no unloading branch)"),
+    }
+    if let Some(path) = &args.plot {
+        let fig = Figure {
+            title: format!("{} against {}", args.y, args.x),
+            x_label: args.x.clone(),
+            y_label: args.y.clone(),
+            series: vec![
+                Series {
+                    label: ra,
+                    points: a.x.iter().copied().zip(a.y.iter().copied()).collect(),
+                },
+                Series {
+                    label: rb,
+                    points: b.x.iter().copied().zip(b.y.iter().copied()).collect(),
+                },
+            ],
+        };
+        plot::save(&fig, path)?;
+    }
+    Ok(())
+}
