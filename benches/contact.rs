@@ -55,7 +55,8 @@ fn setup() -> (PairLaw, ContactInput<'static>) {
 
 fn bench(c: &mut Criterion) {
     let (law, input) = setup();
-    let constants = law.contact_constants(input.radius_i, input.radius_j, input.mass_i, input.mass_j);
+    let constants =
+        law.contact_constants(input.radius_i, input.radius_j, input.mass_i, input.mass_j);
     // On the un/reloading branch: the history holds a larger δ_max; each call advances ξ.
     let start = ContactHistory {
         max_overlap: 5e-6,

@@ -11,8 +11,14 @@ use mcdem::law::{
 use nalgebra::Vector3;
 
 fn main() {
-    let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(1_000_000);
-    let m = Material { youngs_modulus: 2.58e8, poissons_ratio: 0.3 };
+    let n: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1_000_000);
+    let m = Material {
+        youngs_modulus: 2.58e8,
+        poissons_ratio: 0.3,
+    };
     let c = PairCoefficients {
         coefficient_restitution: 0.352,
         coefficient_friction: 0.561,
@@ -24,7 +30,10 @@ fn main() {
         multicontact_prefactor: 1.3,
         loading_stiffness: 0.0,
     };
-    let o = Options { rolling: Rolling::Cdt, ..Options::default() };
+    let o = Options {
+        rolling: Rolling::Cdt,
+        ..Options::default()
+    };
     let law = PairLaw::new(&m, &m, &c, &o, PairKind::Particle).unwrap();
     let r = 1e-4;
     let mass = 1541.1 * 4.0 / 3.0 * std::f64::consts::PI * r * r * r;
@@ -46,12 +55,17 @@ fn main() {
         ..Default::default()
     };
     let k = law.contact_constants(input.radius_i, input.radius_j, input.mass_i, input.mass_j);
-    let mut h = ContactHistory { max_overlap: 5e-6, tangential_displacement: [0.0; 3] };
+    let mut h = ContactHistory {
+        max_overlap: 5e-6,
+        tangential_displacement: [0.0; 3],
+    };
     let mut sum = 0.0;
     let t = Instant::now();
     for i in 0..n {
         input.overlap = 4.6e-6 + 1e-12 * (i & 7) as f64;
-        let out = law.evaluate_with_constants(&k, black_box(&input), &mut h).unwrap();
+        let out = law
+            .evaluate_with_constants(&k, black_box(&input), &mut h)
+            .unwrap();
         sum += out.force_i.x;
         h.max_overlap = 5e-6;
     }

@@ -27,14 +27,25 @@ fn readme_example_writes_the_loop() {
     let out = mcdem()
         .args(["contact", "--material"])
         .arg(root().join("inputs/materials/mcc-a.toml"))
-        .args(["--radius", "1e-4", "--radius2", "1e-4", "--path", "0,5e-6,4.2e-6,6e-6"])
+        .args([
+            "--radius",
+            "1e-4",
+            "--radius2",
+            "1e-4",
+            "--path",
+            "0,5e-6,4.2e-6,6e-6",
+        ])
         .args(["--increment", "1e-9", "--out"])
         .arg(&csv)
         .arg("--plot")
         .arg(&png)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("options: exponent=3/2"), "{stdout}");
     let mut reader = csv::Reader::from_path(&csv).unwrap();
@@ -61,13 +72,25 @@ fn wall_contact_and_svg() {
     let out = mcdem()
         .args(["contact", "--wall", "--material"])
         .arg(root().join("inputs/materials/mcc-p.toml"))
-        .args(["--radius", "5e-5", "--path", "0,2e-6,0", "--increment", "1e-8", "--out"])
+        .args([
+            "--radius",
+            "5e-5",
+            "--path",
+            "0,2e-6,0",
+            "--increment",
+            "1e-8",
+            "--out",
+        ])
         .arg(dir.join("w.csv"))
         .arg("--plot")
         .arg(dir.join("w.svg"))
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let svg = std::fs::read_to_string(dir.join("w.svg")).unwrap();
     assert!(svg.contains("<svg"));
     let csv = std::fs::read_to_string(dir.join("w.csv")).unwrap();
@@ -94,9 +117,10 @@ fn bad_arguments_fail_clearly_and_write_nothing() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--radius"));
     // A bad material value names the parameter and its range.
     let bad = dir.join("bad.toml");
-    let text = std::fs::read_to_string(&material)
-        .unwrap()
-        .replace("coefficientPlasticityDepth = 0.99", "coefficientPlasticityDepth = 1.5");
+    let text = std::fs::read_to_string(&material).unwrap().replace(
+        "coefficientPlasticityDepth = 0.99",
+        "coefficientPlasticityDepth = 1.5",
+    );
     std::fs::write(&bad, text).unwrap();
     let out = mcdem()
         .args(["contact", "--material"])
@@ -107,12 +131,23 @@ fn bad_arguments_fail_clearly_and_write_nothing() {
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
-    assert!(err.contains("coefficientPlasticityDepth") && err.contains("(0, 1)"), "{err}");
+    assert!(
+        err.contains("coefficientPlasticityDepth") && err.contains("(0, 1)"),
+        "{err}"
+    );
     // An overlap beyond the law's range stops the run, and no partial CSV remains.
     let out = mcdem()
         .args(["contact", "--material"])
         .arg(&material)
-        .args(["--radius", "1e-4", "--path", "0,3e-4", "--increment", "1e-6", "--out"])
+        .args([
+            "--radius",
+            "1e-4",
+            "--path",
+            "0,3e-4",
+            "--increment",
+            "1e-6",
+            "--out",
+        ])
         .arg(&csv)
         .output()
         .unwrap();

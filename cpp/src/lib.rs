@@ -15,8 +15,12 @@ extern "C" {
         buffer: *mut c_char,
         len: usize,
     ) -> i32;
-    pub fn mcdem_cpp_t11(values: *mut f64, slip_step: *mut i32, buffer: *mut c_char, len: usize)
-        -> i32;
+    pub fn mcdem_cpp_t11(
+        values: *mut f64,
+        slip_step: *mut i32,
+        buffer: *mut c_char,
+        len: usize,
+    ) -> i32;
     pub fn mcdem_cpp_wall_force(overlap: f64) -> f64;
     pub fn mcdem_cpp_overlap_error(buffer: *mut c_char, len: usize) -> i32;
     pub fn mcdem_cpp_history_layout() -> i32;

@@ -50,7 +50,10 @@ fn invalid_parameter_is_reported_with_its_name() {
     let status = unsafe { mcdem_cpp_invalid_restitution(buf.as_mut_ptr().cast(), buf.len()) };
     assert_eq!(status, 1, "MCDEM_ERR_INVALID_PARAMETER");
     let text = message(&buf);
-    assert!(text.contains("coefficientRestitution") && text.contains("(0.05, 1]"), "{text}");
+    assert!(
+        text.contains("coefficientRestitution") && text.contains("(0.05, 1]"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -120,8 +123,14 @@ fn t11_tangential_and_rolling_through_the_abi() {
     let mut v = [0.0; 15];
     let mut slip = 0;
     let mut buf = [0u8; 256];
-    let status =
-        unsafe { mcdem_cpp_t11(v.as_mut_ptr(), &mut slip, buf.as_mut_ptr().cast(), buf.len()) };
+    let status = unsafe {
+        mcdem_cpp_t11(
+            v.as_mut_ptr(),
+            &mut slip,
+            buf.as_mut_ptr().cast(),
+            buf.len(),
+        )
+    };
     assert_eq!(status, 0, "{}", message(&buf));
     assert_eq!(slip, 9074);
     // LIGGGHTS' printed values (10 significant digits).

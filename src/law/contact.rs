@@ -255,9 +255,11 @@ impl PairLaw {
             } else {
                 input.stress
             };
-            let pressure = pair_pressure(opts.pressure, ti, tj, stress, n).ok_or_else(|| LawError {
-                message: "the lateral pressure variant needs the particle stress tensors".into(),
-            })?;
+            let pressure =
+                pair_pressure(opts.pressure, ti, tj, stress, n).ok_or_else(|| LawError {
+                    message: "the lateral pressure variant needs the particle stress tensors"
+                        .into(),
+                })?;
             let pressure = if opts.clamp_pressure {
                 pressure.max(0.0)
             } else {
