@@ -197,9 +197,7 @@ impl PairLaw {
         let delta = input.overlap;
         if !(delta > 0.0) {
             if delta.is_nan() {
-                return Err(LawError {
-                    message: "overlap is NaN".into(),
-                });
+                return Err(nan_overlap());
             }
             if input.update_history {
                 history.reset();
@@ -208,16 +206,7 @@ impl PairLaw {
         }
         let limit = overlap_limit(self.kind, input.radius_i, input.radius_j);
         if delta >= limit {
-            return Err(LawError {
-                message: format!(
-                    "overlap {delta:e} m is beyond the law's range (must be < {limit:e} m: {})",
-                    if wall {
-                        "the particle centre would cross the wall"
-                    } else {
-                        "twice the smaller radius"
-                    }
-                ),
-            });
+            return Err(beyond_range(delta, limit, wall));
         }
         let opts = &self.options;
         let coef = &self.coefficients;
@@ -256,10 +245,7 @@ impl PairLaw {
                 input.stress
             };
             let pressure =
-                pair_pressure(opts.pressure, ti, tj, stress, n).ok_or_else(|| LawError {
-                    message: "the lateral pressure variant needs the particle stress tensors"
-                        .into(),
-                })?;
+                pair_pressure(opts.pressure, ti, tj, stress, n).ok_or_else(lateral_needs_stress)?;
             let pressure = if opts.clamp_pressure {
                 pressure.max(0.0)
             } else {
@@ -410,19 +396,53 @@ impl PairLaw {
             sliding,
             constants: c,
         };
-        if !(out.normal_force.is_finite()
-            && out.force_i.iter().all(|v| v.is_finite())
-            && out.torque_i.iter().all(|v| v.is_finite())
-            && out.torque_j.iter().all(|v| v.is_finite()))
-        {
-            return Err(LawError {
-                message: format!(
-                    "non-finite contact force at overlap {delta:e} m (F_hys = {:e} N, F_mc = {mc:e} N, F_d = {damping_force:e} N)",
-                    hys.force
-                ),
-            });
+        // One test for all outputs: a NaN or an infinity anywhere makes the sum non-finite.
+        let probe = out.normal_force + out.force_i.sum() + out.torque_i.sum() + out.torque_j.sum();
+        if !probe.is_finite() {
+            return Err(non_finite(delta, hys.force, mc, damping_force));
         }
         Ok(out)
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn nan_overlap() -> LawError {
+    LawError {
+        message: "overlap is NaN".into(),
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn beyond_range(delta: f64, limit: f64, wall: bool) -> LawError {
+    LawError {
+        message: format!(
+            "overlap {delta:e} m is beyond the law's range (must be < {limit:e} m: {})",
+            if wall {
+                "the particle centre would cross the wall"
+            } else {
+                "twice the smaller radius"
+            }
+        ),
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn lateral_needs_stress() -> LawError {
+    LawError {
+        message: "the lateral pressure variant needs the particle stress tensors".into(),
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn non_finite(delta: f64, hysteretic: f64, multicontact: f64, damping: f64) -> LawError {
+    LawError {
+        message: format!(
+            "non-finite contact force at overlap {delta:e} m (F_hys = {hysteretic:e} N, F_mc = {multicontact:e} N, F_d = {damping:e} N)"
+        ),
     }
 }
 
