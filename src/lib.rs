@@ -6,9 +6,9 @@
 
 pub mod analysis;
 pub mod cli;
-pub mod deck;
 pub mod ffi;
 pub mod law;
 pub mod material;
 pub mod output;
 pub mod plot;
+pub mod pack;
