@@ -10,5 +10,5 @@ pub mod ffi;
 pub mod law;
 pub mod material;
 pub mod output;
-pub mod plot;
 pub mod pack;
+pub mod plot;

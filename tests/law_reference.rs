@@ -406,15 +406,13 @@ fn fcc_iterates(delta: f64, steps: usize) -> (Vec<f64>, f64) {
     let v = particle_volume(R);
     let mut trace = 0.0;
     let mut forces = Vec::new();
-    let mut stress_sum = 0.0;
     for _ in 0..steps {
         let mut inp = input(delta);
         inp.trace_i = trace;
         inp.trace_j = trace;
         let out = law.evaluate(&inp, &mut ContactHistory::default()).unwrap();
         forces.push(out.normal_force);
-        stress_sum = 12.0 * out.stress_i;
-        trace = stress_sum / v;
+        trace = 12.0 * out.stress_i / v;
     }
     (forces, trace)
 }

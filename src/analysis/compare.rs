@@ -38,7 +38,7 @@ pub fn compare_branch(a: &Curve, b: &Curve, n: usize) -> Result<Metrics, String>
     let (a0, a1) = range(a);
     let (b0, b1) = range(b);
     let (lo, hi) = (a0.max(b0), a1.min(b1));
-    if !(hi > lo) {
+    if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
         return Err(format!(
             "the curves do not overlap in x: [{a0:e}, {a1:e}] against [{b0:e}, {b1:e}]"
         ));

@@ -195,10 +195,10 @@ impl PairLaw {
         let c = *c;
         let wall = self.kind == PairKind::Wall;
         let delta = input.overlap;
-        if !(delta > 0.0) {
-            if delta.is_nan() {
-                return Err(nan_overlap());
-            }
+        if delta.is_nan() {
+            return Err(nan_overlap());
+        }
+        if delta <= 0.0 {
             if input.update_history {
                 history.reset();
             }

@@ -17,7 +17,11 @@ fn phi(t: f64) -> f64 {
 pub enum Distribution {
     /// ln x normal with median x50 and different spreads below and above it, so that it passes
     /// through x10, x50 and x90 exactly.
-    TwoPieceLogNormal { x50: f64, sigma_low: f64, sigma_high: f64 },
+    TwoPieceLogNormal {
+        x50: f64,
+        sigma_low: f64,
+        sigma_high: f64,
+    },
     /// Rosin–Rammler–Sperling–Bennett Q3 = 1 − exp(−(x/x′)ⁿ) through x10 and x90.
     Rrsb { scale: f64, exponent: f64 },
 }
@@ -50,7 +54,11 @@ impl Distribution {
             return 0.0;
         }
         match *self {
-            Distribution::TwoPieceLogNormal { x50, sigma_low, sigma_high } => {
+            Distribution::TwoPieceLogNormal {
+                x50,
+                sigma_low,
+                sigma_high,
+            } => {
                 let u = (x / x50).ln();
                 phi(u / if u < 0.0 { sigma_low } else { sigma_high })
             }
@@ -61,7 +69,11 @@ impl Distribution {
     /// dQ3/d(ln x).
     pub fn density_ln(&self, x: f64) -> f64 {
         match *self {
-            Distribution::TwoPieceLogNormal { x50, sigma_low, sigma_high } => {
+            Distribution::TwoPieceLogNormal {
+                x50,
+                sigma_low,
+                sigma_high,
+            } => {
                 let u = (x / x50).ln();
                 let s = if u < 0.0 { sigma_low } else { sigma_high };
                 (-0.5 * (u / s).powi(2)).exp() / (s * (2.0 * std::f64::consts::PI).sqrt())
@@ -76,12 +88,18 @@ impl Distribution {
     /// A range that holds all but ~1e-12 of the volume.
     fn support(&self) -> (f64, f64) {
         match *self {
-            Distribution::TwoPieceLogNormal { x50, sigma_low, sigma_high } => {
-                (x50 * (-7.5 * sigma_low).exp(), x50 * (7.5 * sigma_high).exp())
-            }
-            Distribution::Rrsb { scale, exponent } => {
-                (scale * 1e-12f64.powf(1.0 / exponent), scale * 28f64.powf(1.0 / exponent))
-            }
+            Distribution::TwoPieceLogNormal {
+                x50,
+                sigma_low,
+                sigma_high,
+            } => (
+                x50 * (-7.5 * sigma_low).exp(),
+                x50 * (7.5 * sigma_high).exp(),
+            ),
+            Distribution::Rrsb { scale, exponent } => (
+                scale * 1e-12f64.powf(1.0 / exponent),
+                scale * 28f64.powf(1.0 / exponent),
+            ),
         }
     }
 }
@@ -109,7 +127,11 @@ pub struct Truncated {
 
 impl Truncated {
     /// Truncate; `None` bounds mean "untruncated on that side".
-    pub fn new(distribution: Distribution, lower: Option<f64>, upper: Option<f64>) -> Result<Self, String> {
+    pub fn new(
+        distribution: Distribution,
+        lower: Option<f64>,
+        upper: Option<f64>,
+    ) -> Result<Self, String> {
         let (lo, hi) = distribution.support();
         let lower = lower.unwrap_or(lo).max(lo);
         let upper = upper.unwrap_or(hi).min(hi);
@@ -118,7 +140,11 @@ impl Truncated {
                 "truncation [{lower:e}, {upper:e}] m leaves no particles of the distribution"
             ));
         }
-        Ok(Truncated { distribution, lower, upper })
+        Ok(Truncated {
+            distribution,
+            lower,
+            upper,
+        })
     }
 
     /// Integral of f(x)·dQ3 over the truncation range, by Simpson's rule in ln x.
@@ -183,7 +209,11 @@ impl Truncated {
                 let target = rng.gen::<f64>() * total;
                 let k = cdf.partition_point(|&c| c < target).clamp(1, m);
                 let (c0, c1) = (cdf[k - 1], cdf[k]);
-                let t = if c1 > c0 { (target - c0) / (c1 - c0) } else { 0.5 };
+                let t = if c1 > c0 {
+                    (target - c0) / (c1 - c0)
+                } else {
+                    0.5
+                };
                 (a + h * (k as f64 - 1.0 + t)).exp()
             })
             .collect()
@@ -211,7 +241,9 @@ pub fn lower_cutoff_for_count(
         ));
     }
     if count(hi)? > target {
-        return Err(format!("no lower cut-off gives as few as {target} particles"));
+        return Err(format!(
+            "no lower cut-off gives as few as {target} particles"
+        ));
     }
     for _ in 0..100 {
         let mid = (lo * hi).sqrt();
@@ -252,7 +284,10 @@ mod tests {
     #[test]
     fn counts_of_model_md_13_1() {
         let n = |d: Distribution, lower: Option<f64>| {
-            Truncated::new(d, lower, None).unwrap().count(BOX, PHI).round()
+            Truncated::new(d, lower, None)
+                .unwrap()
+                .count(BOX, PHI)
+                .round()
         };
         assert_eq!(n(mcc_a(), None), 779.0);
         assert_eq!(n(mcc_p(), None), 27_310.0);
@@ -265,7 +300,9 @@ mod tests {
         // Number-mean volume diameter of MCC-A with the fines cut to give 698 particles: MODEL.md
         // prints 93.8 µm; the exact value is (6·φV/(π·698))^(1/3) = 93.85 µm.
         let cut = lower_cutoff_for_count(mcc_a(), None, BOX, PHI, 698.0).unwrap();
-        let d = Truncated::new(mcc_a(), Some(cut), None).unwrap().number_mean_volume_diameter();
+        let d = Truncated::new(mcc_a(), Some(cut), None)
+            .unwrap()
+            .number_mean_volume_diameter();
         assert!((d - 93.85e-6).abs() < 0.01e-6, "{d:e}");
     }
 
@@ -287,10 +324,16 @@ mod tests {
         let d = t.sample_diameters(400_000, &mut rng);
         assert!(d.iter().all(|&x| x >= t.lower && x <= t.upper));
         // Mean particle volume of the sample ≈ 1/(number per solid volume).
-        let mean_v: f64 = d.iter().map(|x| std::f64::consts::PI / 6.0 * x * x * x).sum::<f64>()
+        let mean_v: f64 = d
+            .iter()
+            .map(|x| std::f64::consts::PI / 6.0 * x * x * x)
+            .sum::<f64>()
             / d.len() as f64;
         let expected = 1.0 / t.number_per_solid_volume();
-        assert!((mean_v / expected - 1.0).abs() < 0.01, "{mean_v:e} vs {expected:e}");
+        assert!(
+            (mean_v / expected - 1.0).abs() < 0.01,
+            "{mean_v:e} vs {expected:e}"
+        );
         // Same seed, same sample.
         let mut again = rand_chacha::ChaCha8Rng::seed_from_u64(7);
         assert_eq!(t.sample_diameters(10, &mut again), d[..10].to_vec());
