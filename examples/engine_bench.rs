@@ -1,0 +1,222 @@
+//! Throughput of the engine on a dense packing:
+//! `cargo run --release --example engine_bench -- [cells] [steps] [threads] [law] [scene]`.
+//!
+//! * scene `plates` (default): a jittered, polydisperse fcc packing of 4·cells²·(cells/2)
+//!   spheres at ~12 contacts per particle, periodic in x and y, between a fixed bottom plate
+//!   and a top plate (both two-triangle meshes) moving down, with gravity;
+//! * scene `fcc`: the packing of `tests/liggghts/bench_dense.in` (4·cells³ spheres, periodic
+//!   fcc with 6 µm overlaps and random 2 µm displacements, no walls), for a side-by-side with
+//!   LIGGGHTS;
+//! * law `paper` (default): Table 3 ratios, β = 1.3, tangential history, CDT rolling;
+//!   law `hertz`: the elastic limit (LIGGGHTS `hertz tangential history`).
+//!
+//! `nve/sphere` on all particles. Prints ns per particle-step.
+
+use std::time::Instant;
+
+use mcdem::engine::{
+    sphere_mass, Domain, Gravity, LawTable, NeighborSettings, ParticleSpec, Simulation, TriMesh,
+    GROUP_ALL,
+};
+use mcdem::law::{Material, Options, PairCoefficients, PairKind, PairLaw, Rolling};
+use nalgebra::Vector3;
+
+fn main() {
+    let args: Vec<usize> = std::env::args()
+        .skip(1)
+        .take(3)
+        .map(|a| a.parse().expect("numbers: cells steps threads"))
+        .collect();
+    let cells = args.first().copied().unwrap_or(12);
+    let steps = args.get(1).copied().unwrap_or(500);
+    let threads = args.get(2).copied().unwrap_or(1);
+    let words: Vec<String> = std::env::args().skip(4).collect();
+    let hertz = words.first().map(|w| w == "hertz").unwrap_or(false);
+    let fcc = words.get(1).map(|w| w == "fcc").unwrap_or(false);
+
+    let r = 1e-4;
+    let overlap = 0.03 * r;
+    let a = (2.0 * r - overlap) * std::f64::consts::SQRT_2;
+    let (nx, nz) = (cells, cells / 2);
+    let (lx, lz) = (nx as f64 * a, nz as f64 * a);
+    let particle = Material {
+        youngs_modulus: 2.58e8,
+        poissons_ratio: 0.3,
+    };
+    let steel = Material {
+        youngs_modulus: 7.62e10,
+        poissons_ratio: 0.31,
+    };
+    let coefficients = PairCoefficients {
+        coefficient_restitution: 0.352,
+        coefficient_friction: 0.561,
+        coefficient_rolling_friction: 0.3,
+        unloading_stiffness: 120.0,
+        adhesion_stiffness: 0.5,
+        plasticity_depth: 0.99,
+        pull_off_force: 0.0,
+        multicontact_prefactor: 1.3,
+        loading_stiffness: 0.0,
+    };
+    let (coefficients, options) = if hertz {
+        (
+            PairCoefficients::hertz(0.352, 0.561),
+            Options::default(),
+        )
+    } else {
+        (
+            coefficients,
+            Options {
+                rolling: Rolling::Cdt,
+                ..Options::default()
+            },
+        )
+    };
+    let mut laws = LawTable::new(2);
+    laws.set_material(1, particle).unwrap();
+    laws.set_material(2, steel).unwrap();
+    laws.set_pair(
+        1,
+        1,
+        PairLaw::new(&particle, &particle, &coefficients, &options, PairKind::Particle).unwrap(),
+    )
+    .unwrap();
+    laws.set_wall(
+        1,
+        2,
+        PairLaw::new(&particle, &steel, &coefficients, &options, PairKind::Wall).unwrap(),
+    )
+    .unwrap();
+    if fcc {
+        return run_fcc(cells, steps, threads, laws);
+    }
+    let bottom = 0.0;
+    let top = lz - 0.5 * a + 2.0 * r - overlap;
+    let domain = Domain::new(
+        Vector3::new(0.0, 0.0, bottom - r),
+        Vector3::new(lx, lx, top + 2.0 * r),
+        [true, true, false],
+    )
+    .unwrap();
+    let mut sim = Simulation::new(domain, laws, 5e-9, NeighborSettings { skin: 0.1 * r }).unwrap();
+    sim.set_threads(threads).unwrap();
+    let mut state = 99u64;
+    let mut rnd = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let basis = [[0.0, 0.0, 0.0], [0.5, 0.5, 0.0], [0.5, 0.0, 0.5], [0.0, 0.5, 0.5]];
+    let mut id = 1;
+    for k in 0..nz {
+        for j in 0..nx {
+            for i in 0..nx {
+                for b in basis {
+                    let x = Vector3::new(
+                        (i as f64 + b[0]) * a + 0.004 * r * rnd(),
+                        (j as f64 + b[1]) * a + 0.004 * r * rnd(),
+                        r - overlap + (k as f64 + b[2]) * a + 0.004 * r * rnd(),
+                    );
+                    let radius = r * (1.0 + 0.004 * rnd());
+                    let spec = ParticleSpec::new(id, 1, radius, sphere_mass(radius, 1541.1), x);
+                    sim.add_particle(&spec).unwrap();
+                    id += 1;
+                }
+            }
+        }
+    }
+    let lower = TriMesh::rectangle(2, bottom, [0.0, 0.0], [lx, lx]);
+    let upper = TriMesh::rectangle(2, top, [0.0, 0.0], [lx, lx]);
+    sim.add_mesh(&lower, 2, GROUP_ALL).unwrap();
+    let punch = sim.add_mesh(&upper, 2, GROUP_ALL).unwrap();
+    sim.add_move_mesh_linear(punch, Vector3::new(0.0, 0.0, -0.01))
+        .unwrap();
+    sim.add_nve_sphere(GROUP_ALL);
+    sim.set_gravity(Some(Gravity {
+        acceleration: Vector3::new(0.0, 0.0, -9.81),
+        group: GROUP_ALL,
+    }));
+    sim.setup().unwrap();
+    let n = sim.particles.len();
+    println!(
+        "{n} particles, {:.2} contacts per particle (pairs counted for both), {}, threads {threads}",
+        2.0 * sim.contact_count() as f64 / n as f64,
+        sim.kernel_config()
+    );
+    let warm = steps / 10;
+    for _ in 0..warm {
+        sim.step().unwrap();
+    }
+    let builds = sim.neighbor_builds();
+    let start = Instant::now();
+    for _ in 0..steps {
+        sim.step().unwrap();
+    }
+    let elapsed = start.elapsed().as_secs_f64();
+    println!(
+        "{steps} steps in {elapsed:.3} s: {:.1} ns per particle-step; {} neighbour builds; \
+         contacts {}; gain max {:.3} mean {:.3}; punch force {:.4e} N",
+        elapsed / (steps as f64 * n as f64) * 1e9,
+        sim.neighbor_builds() - builds,
+        sim.contact_count(),
+        sim.gain_stats().max,
+        sim.gain_stats().mean,
+        sim.mesh_force(punch).z
+    );
+    println!("{}", sim.timestep_report());
+}
+
+/// The packing of `tests/liggghts/bench_dense.in`.
+fn run_fcc(n: usize, steps: usize, threads: usize, laws: LawTable) {
+    let a = 2.743574e-4;
+    let l = n as f64 * a;
+    let domain = Domain::new(Vector3::zeros(), Vector3::repeat(l), [true; 3]).unwrap();
+    let mut sim = Simulation::new(domain, laws, 1e-8, NeighborSettings { skin: 2e-5 }).unwrap();
+    sim.set_threads(threads).unwrap();
+    let mut state = 123457u64;
+    let mut rnd = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let basis = [[0.0, 0.0, 0.0], [0.5, 0.5, 0.0], [0.5, 0.0, 0.5], [0.0, 0.5, 0.5]];
+    let mut id = 1;
+    for k in 0..n {
+        for j in 0..n {
+            for i in 0..n {
+                for b in basis {
+                    let x = Vector3::new(
+                        (i as f64 + b[0]) * a + 4e-6 * rnd(),
+                        (j as f64 + b[1]) * a + 4e-6 * rnd(),
+                        (k as f64 + b[2]) * a + 4e-6 * rnd(),
+                    );
+                    let spec = ParticleSpec::new(id, 1, 1e-4, sphere_mass(1e-4, 1541.1), x);
+                    sim.add_particle(&spec).unwrap();
+                    id += 1;
+                }
+            }
+        }
+    }
+    sim.add_nve_sphere(GROUP_ALL);
+    sim.setup().unwrap();
+    let count = sim.particles.len();
+    println!(
+        "{count} particles, {:.2} contacts per particle, {}, threads {threads}",
+        2.0 * sim.contact_count() as f64 / count as f64,
+        sim.kernel_config()
+    );
+    for _ in 0..steps / 10 {
+        sim.step().unwrap();
+    }
+    let start = Instant::now();
+    for _ in 0..steps {
+        sim.step().unwrap();
+    }
+    let elapsed = start.elapsed().as_secs_f64();
+    println!(
+        "{steps} steps in {elapsed:.3} s: {:.1} ns per particle-step",
+        elapsed / (steps as f64 * count as f64) * 1e9
+    );
+}

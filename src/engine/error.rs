@@ -1,0 +1,103 @@
+//! Errors of the engine: each names the particle(s), the step and what to do.
+
+use std::fmt;
+
+/// What a particle was in contact with, for error messages.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Partner {
+    /// Another particle, by id (tag).
+    Particle(u64),
+    /// A primitive plane wall, by its handle index.
+    Plane(usize),
+    /// A triangle of a mesh wall, by mesh handle index and triangle index.
+    Mesh { mesh: usize, triangle: usize },
+}
+
+impl fmt::Display for Partner {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Partner::Particle(id) => write!(f, "particle {id}"),
+            Partner::Plane(k) => write!(f, "plane wall {k}"),
+            Partner::Mesh { mesh, triangle } => write!(f, "mesh {mesh} (triangle {triangle})"),
+        }
+    }
+}
+
+/// Everything that can stop a run.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EngineError {
+    /// The scene is not runnable as set up (missing law, box too small, bad argument…).
+    Config(String),
+    /// A particle left the box through a non-periodic boundary.
+    LeftBox {
+        id: u64,
+        step: u64,
+        /// 0, 1, 2 for x, y, z.
+        axis: usize,
+        position: [f64; 3],
+    },
+    /// A position, velocity or force became NaN or infinite.
+    NotFinite {
+        id: u64,
+        step: u64,
+        /// Which quantity ("position", "velocity", …).
+        quantity: &'static str,
+    },
+    /// The contact law refused a contact (overlap beyond its range, non-finite force).
+    Law {
+        id: u64,
+        partner: Partner,
+        step: u64,
+        /// Overlap δ of the contact, m.
+        overlap: f64,
+        message: String,
+    },
+    /// The multi-contact feedback gain g_i (MODEL.md Eq. 37) reached the model limit.
+    Gain { id: u64, step: u64, gain: f64 },
+    /// A mesh file could not be read or is unusable.
+    Mesh(String),
+}
+
+impl fmt::Display for EngineError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        const AXES: [&str; 3] = ["x", "y", "z"];
+        match self {
+            EngineError::Config(m) => write!(f, "engine set-up: {m}"),
+            EngineError::LeftBox {
+                id,
+                step,
+                axis,
+                position,
+            } => write!(
+                f,
+                "particle {id} left the box through the non-periodic {} boundary at step {step} \
+                 (position {:e}, {:e}, {:e} m): enlarge the box, add a wall, or lower the time step",
+                AXES[*axis], position[0], position[1], position[2]
+            ),
+            EngineError::NotFinite { id, step, quantity } => write!(
+                f,
+                "the {quantity} of particle {id} is not finite at step {step}: \
+                 the time step is probably too large for the contact stiffness"
+            ),
+            EngineError::Law {
+                id,
+                partner,
+                step,
+                overlap,
+                message,
+            } => write!(
+                f,
+                "contact of particle {id} with {partner} at step {step} (overlap {overlap:e} m): {message}"
+            ),
+            EngineError::Gain { id, step, gain } => write!(
+                f,
+                "multi-contact feedback gain g = {gain:.4} of particle {id} at step {step} is at or \
+                 above 0.95 (MODEL.md §11): the model is ill-posed there; lower the multi-contact \
+                 prefactor or the load"
+            ),
+            EngineError::Mesh(m) => write!(f, "mesh: {m}"),
+        }
+    }
+}
+
+impl std::error::Error for EngineError {}

@@ -1,0 +1,158 @@
+//! Time integration and prescribed motion, in the exact arithmetic of LIGGGHTS' `fix nve/sphere`,
+//! `fix move linear` and `fix move/mesh linear` (SI units, so LAMMPS' ftm2v = 1).
+
+use nalgebra::Vector3;
+
+use super::domain::Domain;
+use super::particles::Particles;
+use super::walls::MeshHandle;
+
+/// Moment of inertia prefactor of a solid sphere, I = 0.4·m·R² (LIGGGHTS `INERTIA`).
+pub const SPHERE_INERTIA: f64 = 0.4;
+
+/// Handle of a fix in a [`super::Simulation`] (for [`super::Simulation::remove_fix`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct FixHandle(pub usize);
+
+/// `fix move linear`: the given velocity components are prescribed, x = x₀ + V·(t − t₀);
+/// `None` components (LIGGGHTS `NULL`) are integrated like `nve` (translation only).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MoveLinear {
+    /// Group bitmask of the moved particles.
+    pub group: u32,
+    /// Prescribed velocity per component, m/s.
+    pub velocity: [Option<f64>; 3],
+    /// The step at which the fix was created (t₀ = origin_step·dt).
+    pub origin_step: u64,
+    /// Positions when the fix was created (by particle index; particles added later start
+    /// from their position at insertion).
+    pub original: Vec<Vector3<f64>>,
+}
+
+/// Gravity (LIGGGHTS `fix gravity`): f += m·g for the particles of a group.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gravity {
+    /// Acceleration g, m/s² (LIGGGHTS: magnitude × unit direction).
+    pub acceleration: Vector3<f64>,
+    /// Group bitmask.
+    pub group: u32,
+}
+
+/// A fix of the integration stages, applied in the order of creation.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Fix {
+    /// `fix nve/sphere` on a group bitmask.
+    NveSphere { group: u32 },
+    /// `fix move linear`.
+    MoveLinear(MoveLinear),
+    /// `fix move/mesh linear`: the mesh is translated by v·dt every step.
+    MoveMesh {
+        mesh: MeshHandle,
+        velocity: Vector3<f64>,
+    },
+}
+
+/// First half of `nve/sphere`: v += ½dt·f/m, x += dt·v, ω += ½dt·τ/(0.4·m·R²).
+pub(crate) fn nve_initial(p: &mut Particles, group: u32, dt: f64) {
+    let dtf = 0.5 * dt;
+    let dtfrotate = dtf / SPHERE_INERTIA;
+    for i in 0..p.len() {
+        if p.group[i] & group != 0 {
+            let dtfm = dtf / p.mass[i];
+            let v = &mut p.velocity[i];
+            let f = &p.force[i];
+            v.x += dtfm * f.x;
+            v.y += dtfm * f.y;
+            v.z += dtfm * f.z;
+            let x = &mut p.position[i];
+            x.x += dt * v.x;
+            x.y += dt * v.y;
+            x.z += dt * v.z;
+            let r = p.radius[i];
+            let dtirotate = dtfrotate / (r * r * p.mass[i]);
+            let w = &mut p.omega[i];
+            let t = &p.torque[i];
+            w.x += dtirotate * t.x;
+            w.y += dtirotate * t.y;
+            w.z += dtirotate * t.z;
+        }
+    }
+}
+
+/// Second half of `nve/sphere`: v += ½dt·f/m, ω += ½dt·τ/(0.4·m·R²).
+pub(crate) fn nve_final(p: &mut Particles, group: u32, dt: f64) {
+    let dtf = 0.5 * dt;
+    let dtfrotate = dtf / SPHERE_INERTIA;
+    for i in 0..p.len() {
+        if p.group[i] & group != 0 {
+            let dtfm = dtf / p.mass[i];
+            let v = &mut p.velocity[i];
+            let f = &p.force[i];
+            v.x += dtfm * f.x;
+            v.y += dtfm * f.y;
+            v.z += dtfm * f.z;
+            let r = p.radius[i];
+            let dtirotate = dtfrotate / (r * r * p.mass[i]);
+            let w = &mut p.omega[i];
+            let t = &p.torque[i];
+            w.x += dtirotate * t.x;
+            w.y += dtirotate * t.y;
+            w.z += dtirotate * t.z;
+        }
+    }
+}
+
+/// `fix move linear` initial_integrate at step `step`.
+pub(crate) fn move_linear_initial(
+    p: &mut Particles,
+    m: &mut MoveLinear,
+    step: u64,
+    dt: f64,
+    domain: &Domain,
+) {
+    while m.original.len() < p.len() {
+        let k = m.original.len();
+        m.original.push(p.position[k]);
+    }
+    let elapsed = (step - m.origin_step) as f64 * dt;
+    let dtf = 0.5 * dt;
+    for i in 0..p.len() {
+        if p.group[i] & m.group == 0 {
+            continue;
+        }
+        let old = p.position[i];
+        let dtfm = dtf / p.mass[i];
+        for k in 0..3 {
+            match m.velocity[k] {
+                Some(vk) => {
+                    p.velocity[i][k] = vk;
+                    p.position[i][k] = m.original[i][k] + vk * elapsed;
+                }
+                None => {
+                    p.velocity[i][k] += dtfm * p.force[i][k];
+                    p.position[i][k] += dt * p.velocity[i][k];
+                }
+            }
+        }
+        domain.remap_near(&mut p.position[i], &old);
+    }
+}
+
+/// `fix move linear` final_integrate: the free (`None`) components get the second half-kick.
+pub(crate) fn move_linear_final(p: &mut Particles, m: &MoveLinear, dt: f64) {
+    if m.velocity.iter().all(|v| v.is_some()) {
+        return;
+    }
+    let dtf = 0.5 * dt;
+    for i in 0..p.len() {
+        if p.group[i] & m.group == 0 {
+            continue;
+        }
+        let dtfm = dtf / p.mass[i];
+        for k in 0..3 {
+            if m.velocity[k].is_none() {
+                p.velocity[i][k] += dtfm * p.force[i][k];
+            }
+        }
+    }
+}

@@ -1,0 +1,418 @@
+//! The force kernels: particle pairs, plane walls and mesh walls.
+//!
+//! Each kernel is generic over compile-time flags (`MC`: multi-contact stress-trace work,
+//! `H`: per-contact history storage, `T`: torques), so the combination a scene uses is built
+//! without the work of the others; [`super::KernelConfig`] picks the instance once per run.
+//! The law itself ([`PairLaw::evaluate_with_constants`]) is called for every contact: the
+//! engine adds no physics of its own.
+//!
+//! Geometry, as LIGGGHTS `pair gran`: for the pair (i, j) with i < j (index order, which is
+//! insertion order), d = x_i − x_j (minimum image), e_n = d/|d| points from j to i,
+//! δ = R_i + R_j − |d|; the force of the law is the force on i, and j gets its negative.
+
+use std::ops::Range;
+
+use nalgebra::Vector3;
+
+use crate::law::{ContactConstants, ContactHistory, ContactInput, LawError, PairLaw, WallMode};
+
+use super::domain::Periodicity;
+use super::error::{EngineError, Partner};
+use super::laws::LawTable;
+use super::mesh::closest_point_on_triangle;
+use super::walls::{MeshState, PlaneState};
+
+/// Read-only state of one force evaluation.
+pub(crate) struct Frame<'a> {
+    pub(crate) position: &'a [Vector3<f64>],
+    pub(crate) velocity: &'a [Vector3<f64>],
+    pub(crate) omega: &'a [Vector3<f64>],
+    pub(crate) radius: &'a [f64],
+    pub(crate) mass: &'a [f64],
+    pub(crate) atom_type: &'a [u32],
+    pub(crate) id: &'a [u64],
+    /// T_i of the previous step (empty without multi-contact).
+    pub(crate) trace: &'a [f64],
+    pub(crate) laws: &'a LawTable,
+    pub(crate) periodicity: Periodicity,
+    /// Image shifts by code ([`super::neighbor::image_table`]).
+    pub(crate) images: [Vector3<f64>; 27],
+    pub(crate) dt: f64,
+    pub(crate) update_history: bool,
+    pub(crate) step: u64,
+    /// Accumulate the box virial Σ d ⊗ F.
+    pub(crate) virial: bool,
+}
+
+/// Accumulators of one evaluation (the main arrays, or one thread's private copy).
+pub(crate) struct Sums<'a> {
+    pub(crate) force: &'a mut [Vector3<f64>],
+    pub(crate) torque: &'a mut [Vector3<f64>],
+    /// S_i = Σ l·F_n,el (empty without multi-contact).
+    pub(crate) stress: &'a mut [f64],
+    /// Σ β·ν·l·A, the numerator of the gain g_i (empty without multi-contact).
+    pub(crate) gain: &'a mut [f64],
+    /// Number of touching contacts.
+    pub(crate) contacts: u64,
+    /// Σ d ⊗ F as xx, yy, zz, xy, xz, yz, N·m.
+    pub(crate) virial: [f64; 6],
+}
+
+#[inline(always)]
+fn add_virial(v: &mut [f64; 6], d: &Vector3<f64>, f: &Vector3<f64>) {
+    v[0] += d.x * f.x;
+    v[1] += d.y * f.y;
+    v[2] += d.z * f.z;
+    v[3] += 0.5 * (d.x * f.y + d.y * f.x);
+    v[4] += 0.5 * (d.x * f.z + d.z * f.x);
+    v[5] += 0.5 * (d.y * f.z + d.z * f.y);
+}
+
+fn missing_pair_law(a: u32, b: u32) -> EngineError {
+    EngineError::Config(format!(
+        "no particle–particle law for atom types {a} and {b}"
+    ))
+}
+
+fn missing_wall_law(a: u32, w: u32) -> EngineError {
+    EngineError::Config(format!(
+        "no particle–wall law for particle type {a} against wall type {w}"
+    ))
+}
+
+fn law_error(fr: &Frame, i: usize, partner: Partner, overlap: f64, e: LawError) -> EngineError {
+    EngineError::Law {
+        id: fr.id[i],
+        partner,
+        step: fr.step,
+        overlap,
+        message: e.message,
+    }
+}
+
+/// β·ν_eq of a law (0 without multi-contact).
+#[inline(always)]
+fn mc_factor(law: &PairLaw) -> f64 {
+    law.coefficients.multicontact_prefactor * law.poisson_eq
+}
+
+/// Pair contacts of the rows `rows`. `history` is the slice of the list's histories that
+/// starts at the first entry of `rows`.
+#[inline(never)]
+pub(crate) fn pair_rows<const MC: bool, const H: bool, const T: bool>(
+    fr: &Frame,
+    rows: Range<usize>,
+    row_start: &[u32],
+    partner: &[u32],
+    image: &[u8],
+    constants: &[ContactConstants],
+    history: &mut [ContactHistory],
+    sums: &mut Sums,
+) -> Result<(), EngineError> {
+    let base = row_start[rows.start] as usize;
+    let mut scratch: ContactHistory;
+    for i in rows {
+        let (k0, k1) = (row_start[i] as usize, row_start[i + 1] as usize);
+        if k0 == k1 {
+            continue;
+        }
+        let xi = fr.position[i];
+        let ri = fr.radius[i];
+        let mi = fr.mass[i];
+        let ti = fr.atom_type[i];
+        let vi = fr.velocity[i];
+        let wi = fr.omega[i];
+        let trace_i = if MC { fr.trace[i] } else { 0.0 };
+        let mut fi = Vector3::zeros();
+        let mut taui = Vector3::zeros();
+        let mut si = 0.0;
+        let mut gi = 0.0;
+        for k in k0..k1 {
+            let j = partner[k] as usize;
+            let d = xi - fr.position[j] - fr.images[image[k] as usize];
+            let rsq = d.norm_squared();
+            let rj = fr.radius[j];
+            let radsum = ri + rj;
+            let hist: &mut ContactHistory = if H {
+                &mut history[k - base]
+            } else {
+                scratch = ContactHistory::default();
+                &mut scratch
+            };
+            if rsq >= radsum * radsum {
+                // separated: the contact is over (LIGGGHTS surfacesClose)
+                if H {
+                    *hist = ContactHistory::default();
+                }
+                continue;
+            }
+            let tj = fr.atom_type[j];
+            let law = fr
+                .laws
+                .pair(ti, tj)
+                .ok_or_else(|| missing_pair_law(ti, tj))?;
+            let r = rsq.sqrt();
+            let normal = d * (1.0 / r);
+            let delta = radsum - r;
+            let mj = fr.mass[j];
+            let c = &constants[k];
+            let input = ContactInput {
+                normal,
+                overlap: delta,
+                radius_i: ri,
+                radius_j: rj,
+                mass_i: mi,
+                mass_j: mj,
+                velocity_i: vi,
+                velocity_j: fr.velocity[j],
+                omega_i: wi,
+                omega_j: fr.omega[j],
+                trace_i,
+                trace_j: if MC { fr.trace[j] } else { 0.0 },
+                stress: None,
+                dt: fr.dt,
+                update_history: fr.update_history,
+            };
+            let out = law
+                .evaluate_with_constants(c, &input, hist)
+                .map_err(|e| law_error(fr, i, Partner::Particle(fr.id[j]), delta, e))?;
+            fi += out.force_i;
+            sums.force[j] -= out.force_i;
+            if T {
+                taui += out.torque_i;
+                sums.torque[j] += out.torque_j;
+            }
+            if MC {
+                si += out.stress_i;
+                sums.stress[j] += out.stress_j;
+                let bn = mc_factor(law);
+                if bn > 0.0 {
+                    let a = std::f64::consts::PI * c.effective_radius * delta;
+                    gi += bn * a * (ri - 0.5 * delta);
+                    sums.gain[j] += bn * a * (rj - 0.5 * delta);
+                }
+            }
+            if fr.virial {
+                add_virial(&mut sums.virial, &d, &out.force_i);
+            }
+            sums.contacts += 1;
+        }
+        sums.force[i] += fi;
+        if T {
+            sums.torque[i] += taui;
+        }
+        if MC {
+            sums.stress[i] += si;
+            sums.gain[i] += gi;
+        }
+    }
+    Ok(())
+}
+
+/// Contact of particle `i` with a wall along `normal` (from the wall to the centre) with
+/// overlap `delta` > 0; returns the force on the particle.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn wall_contact<const MC: bool, const T: bool>(
+    fr: &Frame,
+    i: usize,
+    law: &PairLaw,
+    normal: Vector3<f64>,
+    delta: f64,
+    wall_velocity: &Vector3<f64>,
+    hist: &mut ContactHistory,
+    sums: &mut Sums,
+    partner: impl FnOnce() -> Partner,
+) -> Result<Vector3<f64>, EngineError> {
+    let ri = fr.radius[i];
+    let c = law.contact_constants(ri, 0.0, fr.mass[i], 0.0);
+    let input = ContactInput {
+        normal,
+        overlap: delta,
+        radius_i: ri,
+        radius_j: 0.0,
+        mass_i: fr.mass[i],
+        mass_j: 0.0,
+        velocity_i: fr.velocity[i],
+        velocity_j: *wall_velocity,
+        omega_i: fr.omega[i],
+        omega_j: Vector3::zeros(),
+        trace_i: if MC { fr.trace[i] } else { 0.0 },
+        trace_j: 0.0,
+        stress: None,
+        dt: fr.dt,
+        update_history: fr.update_history,
+    };
+    let out = law
+        .evaluate_with_constants(&c, &input, hist)
+        .map_err(|e| law_error(fr, i, partner(), delta, e))?;
+    sums.force[i] += out.force_i;
+    if T {
+        sums.torque[i] += out.torque_i;
+    }
+    if MC {
+        sums.stress[i] += out.stress_i;
+        if law.options.mc_wall == WallMode::Mirror {
+            let a = std::f64::consts::PI * c.effective_radius * delta;
+            sums.gain[i] += mc_factor(law) * a * (ri - delta);
+        }
+    }
+    if fr.virial {
+        add_virial(&mut sums.virial, &(normal * (ri - delta)), &out.force_i);
+    }
+    sums.contacts += 1;
+    Ok(out.force_i)
+}
+
+/// Contacts of the candidates of one plane wall.
+pub(crate) fn plane_contacts<const MC: bool, const H: bool, const T: bool>(
+    fr: &Frame,
+    handle: usize,
+    wall: &mut PlaneState,
+    sums: &mut Sums,
+) -> Result<(), EngineError> {
+    let axis = wall.wall.axis;
+    let pos = wall.wall.position;
+    let wtype = wall.wall.wall_type;
+    let zero = Vector3::zeros();
+    let mut scratch: ContactHistory;
+    let mut total = Vector3::zeros();
+    let mut contacts = 0;
+    for &p in &wall.candidates {
+        let i = p as usize;
+        let dist = fr.position[i][axis] - pos;
+        let ri = fr.radius[i];
+        let (sign, delta) = if dist > 0.0 {
+            (1.0, ri - dist)
+        } else {
+            (-1.0, ri + dist)
+        };
+        let hist: &mut ContactHistory = if H {
+            &mut wall.history[i]
+        } else {
+            scratch = ContactHistory::default();
+            &mut scratch
+        };
+        if !(delta > 0.0) {
+            if H {
+                *hist = ContactHistory::default();
+            }
+            continue;
+        }
+        let ti = fr.atom_type[i];
+        let law = fr
+            .laws
+            .wall(ti, wtype)
+            .ok_or_else(|| missing_wall_law(ti, wtype))?;
+        let mut normal = Vector3::zeros();
+        normal[axis] = sign;
+        let f = wall_contact::<MC, T>(fr, i, law, normal, delta, &zero, hist, sums, || {
+            Partner::Plane(handle)
+        })?;
+        total -= f;
+        contacts += 1;
+    }
+    wall.force = total;
+    wall.contacts = contacts;
+    Ok(())
+}
+
+/// Contacts of one mesh wall: one per particle and flat region (module docs of
+/// [`super::mesh`]).
+pub(crate) fn mesh_contacts<const MC: bool, const H: bool, const T: bool>(
+    fr: &Frame,
+    handle: usize,
+    mesh: &mut MeshState,
+    sums: &mut Sums,
+) -> Result<(), EngineError> {
+    let wtype = mesh.wall_type;
+    let velocity = mesh.velocity;
+    let per = fr.periodicity;
+    let mut scratch: ContactHistory;
+    let mut total = Vector3::zeros();
+    let mut contacts = 0;
+    for &p in &mesh.active {
+        let i = p as usize;
+        let xi = fr.position[i];
+        let ri = fr.radius[i];
+        for e in mesh.row_start[i] as usize..mesh.row_start[i + 1] as usize {
+            let entry = mesh.entries[e];
+            let nr = mesh.region_normal[entry.region as usize];
+            let origin = mesh.corners[mesh.region_origin[entry.region as usize] as usize][0];
+            let mut best_sq = f64::INFINITY;
+            let mut best = Vector3::zeros();
+            let mut best_h = f64::NAN; // set when the best point is over the region's interior
+            let mut best_tri = 0u32;
+            for cand in &mesh.candidates[entry.first as usize..entry.end as usize] {
+                let s = cand.shift;
+                let q = if s == [0, 0, 0] {
+                    xi
+                } else {
+                    xi + Vector3::new(
+                        s[0] as f64 * per.length[0],
+                        s[1] as f64 * per.length[1],
+                        s[2] as f64 * per.length[2],
+                    )
+                };
+                let t = cand.triangle as usize;
+                let [a, b, c] = &mesh.corners[t];
+                let (cp, face) = closest_point_on_triangle(&q, a, b, c);
+                let h = nr.dot(&(q - origin));
+                if face || (cp - (q - nr * h)).norm_squared() <= mesh.on_face_tol_sq[t] {
+                    // over the region's interior: exactly the plane's distance and normal
+                    if h * h < best_sq {
+                        best_sq = h * h;
+                        best_h = h;
+                        best_tri = cand.triangle;
+                    }
+                } else {
+                    let d = q - cp;
+                    let dsq = d.norm_squared();
+                    if dsq < best_sq {
+                        best_sq = dsq;
+                        best = d;
+                        best_h = f64::NAN;
+                        best_tri = cand.triangle;
+                    }
+                }
+            }
+            let hist: &mut ContactHistory = if H {
+                &mut mesh.history[e]
+            } else {
+                scratch = ContactHistory::default();
+                &mut scratch
+            };
+            if !(best_sq < ri * ri) {
+                if H {
+                    *hist = ContactHistory::default();
+                }
+                continue;
+            }
+            let ti = fr.atom_type[i];
+            let law = fr
+                .laws
+                .wall(ti, wtype)
+                .ok_or_else(|| missing_wall_law(ti, wtype))?;
+            let (normal, delta) = if best_h.is_nan() {
+                let dist = best_sq.sqrt();
+                (best * (1.0 / dist), ri - dist)
+            } else if best_h > 0.0 {
+                (nr, ri - best_h)
+            } else {
+                (-nr, ri + best_h)
+            };
+            let f =
+                wall_contact::<MC, T>(fr, i, law, normal, delta, &velocity, hist, sums, || {
+                    Partner::Mesh {
+                        mesh: handle,
+                        triangle: best_tri as usize,
+                    }
+                })?;
+            total -= f;
+            contacts += 1;
+        }
+    }
+    mesh.force = total;
+    mesh.contacts = contacts;
+    Ok(())
+}

@@ -1,0 +1,60 @@
+//! `mcdem run`'s DEM stepper: a programmatic engine that knows nothing of decks.
+//!
+//! Build a [`Simulation`] from a [`Domain`], a [`LawTable`] and a time step, add particles
+//! ([`ParticleSpec`]), walls ([`PlaneWall`], [`TriMesh`]) and fixes (`nve/sphere`,
+//! `move linear`, `move/mesh linear`, [`Gravity`]), then [`Simulation::setup`] and
+//! [`Simulation::step`] (or [`Simulation::run`]), and query forces, wall forces, stress traces,
+//! gains and time-step estimates.
+//!
+//! # Step order (LIGGGHTS `Verlet`, so that both engines give the same force series)
+//!
+//! [`Simulation::setup`] (LIGGGHTS does one at every `run`): wrap positions into the periodic
+//! box, rebuild the neighbour and wall lists, evaluate all forces *without advancing any
+//! history*. Then each [`Simulation::step`]:
+//! 1. step += 1; initial integration by every fix in creation order: `nve/sphere`
+//!    (v += ½dt·f/m, x += dt·v, ω += ½dt·τ/(0.4·m·R²)), `move linear` (prescribed components
+//!    x = x₀ + V·(step − step₀)·dt, v = V; the others like `nve`), `move/mesh linear` (nodes
+//!    += v·dt);
+//! 2. NaN and fixed-boundary checks; neighbour check (rebuild if any particle or mesh moved
+//!    more than skin/2 since the last build);
+//! 3. forces: clear (gravity m·g fused in), particle pairs, then plane walls, then meshes
+//!    (LIGGGHTS computes walls in `post_force`, after the pair);
+//! 4. final integration (`nve/sphere` half-kick of v and ω; `move linear` free components).
+//!
+//! # Conventions
+//!
+//! * Pairs (i, j) have i < j in index (insertion) order; e_n = (x_i − x_j)/r with the minimum
+//!   image, δ = R_i + R_j − r; the law's force is the force on i, j gets its negative.
+//! * Walls: e_n from the wall to the particle centre, δ = R − distance; the wall's velocity
+//!   enters the relative velocity; the force on a wall is minus the sum of its contact forces.
+//! * A contact exists while δ > 0; its history (δ_max, ξ) is reset when it separates (as the
+//!   LIGGGHTS plugin does with `contact_distance_factor` > 1) and survives neighbour rebuilds.
+//! * Meshes: one contact per sphere and flat region ([`mesh`] module docs).
+//! * Stress trace: lagged, T = 0 in the first evaluation ([`stress`] module docs).
+//! * SI units throughout; atom and wall types are 1-based as in LIGGGHTS; groups are bitmasks
+//!   with [`GROUP_ALL`] = 1.
+
+pub mod domain;
+pub mod error;
+pub mod fixes;
+mod kernel;
+pub mod laws;
+pub mod mesh;
+pub mod neighbor;
+pub mod particles;
+pub mod simulation;
+pub mod stress;
+pub mod timestep;
+pub mod walls;
+
+pub use domain::{Domain, Periodicity};
+pub use error::{EngineError, Partner};
+pub use fixes::{Fix, FixHandle, Gravity, MoveLinear, SPHERE_INERTIA};
+pub use laws::LawTable;
+pub use mesh::TriMesh;
+pub use neighbor::NeighborSettings;
+pub use particles::{sphere_mass, ParticleSpec, Particles, GROUP_ALL};
+pub use simulation::{KernelConfig, PairContact, Simulation};
+pub use stress::{GainStats, GAIN_LIMIT};
+pub use timestep::{rayleigh_timestep, TimestepReport};
+pub use walls::{MeshHandle, PlaneHandle, PlaneWall};

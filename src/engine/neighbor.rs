@@ -1,0 +1,387 @@
+//! Binned half neighbour list with skin (LAMMPS `neighbor … bin`, `neigh_modify check yes`),
+//! and the per-pair contact history carried across rebuilds.
+//!
+//! Rows are per particle index i and hold the partners j > i within R_i + R_j + skin, sorted
+//! by j. The history of pair (i, j) lives next to its list entry; at a rebuild the old and new
+//! rows of i are merged by j, so a contact keeps its history in O(1) per entry and no
+//! partner is ever searched.
+
+use nalgebra::Vector3;
+
+use crate::law::{ContactConstants, ContactHistory};
+
+use super::domain::Domain;
+
+/// Neighbour-list settings (LIGGGHTS `neighbor SKIN bin`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NeighborSettings {
+    /// Skin distance added to R_i + R_j, m. The list is rebuilt when a particle (or a mesh) has
+    /// moved more than half of it since the last build.
+    pub skin: f64,
+}
+
+/// A uniform grid of bins over the box with a counting-sort of particle indices.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Bins {
+    lo: [f64; 3],
+    inv_size: [f64; 3],
+    pub(crate) count: [usize; 3],
+    periodic: [bool; 3],
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Bins {
+    /// Sort `positions` into bins of edge at least `min_size` (m) covering `domain`.
+    pub(crate) fn build(domain: &Domain, min_size: f64, positions: &[Vector3<f64>]) -> Bins {
+        let l = domain.length();
+        let mut count = [1usize; 3];
+        let mut inv_size = [0.0; 3];
+        for k in 0..3 {
+            // at most 1024 bins per dimension keeps the grid small for tiny particles
+            let n = ((l[k] / min_size).floor() as usize).clamp(1, 1024);
+            count[k] = n;
+            inv_size[k] = n as f64 / l[k];
+        }
+        let mut bins = Bins {
+            lo: [domain.lo.x, domain.lo.y, domain.lo.z],
+            inv_size,
+            count,
+            periodic: domain.periodic,
+            start: vec![0; count[0] * count[1] * count[2] + 1],
+            items: vec![0; positions.len()],
+        };
+        let cell: Vec<usize> = positions.iter().map(|x| bins.cell_of(x)).collect();
+        for &c in &cell {
+            bins.start[c + 1] += 1;
+        }
+        for c in 0..bins.start.len() - 1 {
+            bins.start[c + 1] += bins.start[c];
+        }
+        let mut fill = bins.start.clone();
+        for (i, &c) in cell.iter().enumerate() {
+            bins.items[fill[c] as usize] = i as u32;
+            fill[c] += 1;
+        }
+        bins
+    }
+
+    /// Bin coordinates of a point (clamped to the grid).
+    #[inline]
+    pub(crate) fn coords(&self, x: &Vector3<f64>) -> [usize; 3] {
+        let mut c = [0usize; 3];
+        for k in 0..3 {
+            let f = ((x[k] - self.lo[k]) * self.inv_size[k]).floor();
+            c[k] = if f <= 0.0 {
+                0
+            } else {
+                (f as usize).min(self.count[k] - 1)
+            };
+        }
+        c
+    }
+
+    #[inline]
+    fn cell_of(&self, x: &Vector3<f64>) -> usize {
+        let c = self.coords(x);
+        self.flat(c)
+    }
+
+    #[inline]
+    fn flat(&self, c: [usize; 3]) -> usize {
+        (c[2] * self.count[1] + c[1]) * self.count[0] + c[0]
+    }
+
+    /// The distinct bins within one bin of `c` in each dimension (periodic wrap where periodic).
+    pub(crate) fn stencil(&self, c: [usize; 3], out: &mut Vec<usize>) {
+        out.clear();
+        let mut per_dim = [[0usize; 3]; 3];
+        let mut len = [0usize; 3];
+        for k in 0..3 {
+            let n = self.count[k] as isize;
+            for off in -1isize..=1 {
+                let mut v = c[k] as isize + off;
+                if self.periodic[k] {
+                    v = v.rem_euclid(n);
+                } else if v < 0 || v >= n {
+                    continue;
+                }
+                let v = v as usize;
+                if !per_dim[k][..len[k]].contains(&v) {
+                    per_dim[k][len[k]] = v;
+                    len[k] += 1;
+                }
+            }
+        }
+        for &z in &per_dim[2][..len[2]] {
+            for &y in &per_dim[1][..len[1]] {
+                for &x in &per_dim[0][..len[0]] {
+                    out.push(self.flat([x, y, z]));
+                }
+            }
+        }
+    }
+
+    /// Particle indices in bin `cell`.
+    #[inline]
+    pub(crate) fn items(&self, cell: usize) -> &[u32] {
+        &self.items[self.start[cell] as usize..self.start[cell + 1] as usize]
+    }
+}
+
+/// The 27 image shifts by code (x + 3y + 9z with 0, 1, 2 for −L, 0, +L): subtracting
+/// `table[code]` from x_i − x_j gives the minimum image; code 13 is no shift.
+pub(crate) fn image_table(per: &super::domain::Periodicity) -> [Vector3<f64>; 27] {
+    std::array::from_fn(|code| {
+        let mut v = Vector3::zeros();
+        let mut c = code;
+        for k in 0..3 {
+            v[k] = (c % 3) as f64 - 1.0;
+            c /= 3;
+        }
+        // raw d > L/2 (code 2) needs d − L; raw d < −L/2 (code 0) needs d + L
+        Vector3::new(v.x * per.length[0], v.y * per.length[1], v.z * per.length[2])
+    })
+}
+
+/// Pair rows in compressed form with one history per entry.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct PairList {
+    /// Row of particle i is `row_start[i]..row_start[i + 1]`.
+    pub(crate) row_start: Vec<u32>,
+    /// Partner index j (> i) of each entry.
+    pub(crate) partner: Vec<u32>,
+    /// Periodic image of each entry: d = x_i − x_j − image_shift(code) is the minimum image
+    /// (fixed at the build, valid while nothing moved more than skin/2).
+    pub(crate) image: Vec<u8>,
+    /// Contact history of each entry.
+    pub(crate) history: Vec<ContactHistory>,
+    /// Per-contact law constants of each entry (they depend only on the two particles).
+    pub(crate) constants: Vec<ContactConstants>,
+}
+
+impl PairList {
+    pub(crate) fn rows(&self) -> usize {
+        self.row_start.len().saturating_sub(1)
+    }
+}
+
+/// The neighbour list and what it needs to decide on rebuilds.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct NeighborList {
+    pub(crate) skin: f64,
+    pub(crate) pairs: PairList,
+    spare: PairList,
+    /// Positions at the last build.
+    pub(crate) built_at: Vec<Vector3<f64>>,
+    /// The particle bins of the last build (reused by the wall candidate search).
+    pub(crate) bins: Bins,
+    /// Number of builds so far.
+    pub(crate) builds: u64,
+    row: Vec<u32>,
+    stencil: Vec<usize>,
+}
+
+impl NeighborList {
+    pub(crate) fn new(skin: f64) -> NeighborList {
+        NeighborList {
+            skin,
+            ..NeighborList::default()
+        }
+    }
+
+    /// (skin/2)², the squared displacement that triggers a rebuild.
+    pub(crate) fn trigger_sq(&self) -> f64 {
+        0.25 * self.skin * self.skin
+    }
+
+    /// Rebuild the list for the current positions (already wrapped into the box). Histories of
+    /// pairs present before and after are kept; `keep_history = false` drops all of them.
+    pub(crate) fn build(
+        &mut self,
+        domain: &Domain,
+        position: &[Vector3<f64>],
+        radius: &[f64],
+        keep_history: bool,
+        constants: impl Fn(usize, usize) -> ContactConstants,
+    ) {
+        let n = position.len();
+        let rmax = radius.iter().copied().fold(0.0, f64::max);
+        let skin = self.skin;
+        self.bins = Bins::build(domain, 2.0 * rmax + skin, position);
+        let per = domain.periodicity();
+        std::mem::swap(&mut self.pairs, &mut self.spare);
+        let old = &self.spare;
+        let old_rows = if keep_history { old.rows() } else { 0 };
+        let new = &mut self.pairs;
+        new.row_start.clear();
+        new.partner.clear();
+        new.image.clear();
+        new.history.clear();
+        new.constants.clear();
+        new.row_start.push(0);
+        let row = &mut self.row;
+        let stencil = &mut self.stencil;
+        for i in 0..n {
+            let xi = position[i];
+            let ri = radius[i];
+            row.clear();
+            self.bins.stencil(self.bins.coords(&xi), stencil);
+            for &cell in stencil.iter() {
+                for &j in self.bins.items(cell) {
+                    if (j as usize) <= i {
+                        continue;
+                    }
+                    let mut d = xi - position[j as usize];
+                    per.minimum_image(&mut d);
+                    let cut = ri + radius[j as usize] + skin;
+                    if d.norm_squared() < cut * cut {
+                        row.push(j);
+                    }
+                }
+            }
+            row.sort_unstable();
+            // carry the history of pairs that stay in the list (both rows sorted by j)
+            if i < old_rows {
+                let o = &old.partner[old.row_start[i] as usize..old.row_start[i + 1] as usize];
+                let oh = &old.history[old.row_start[i] as usize..old.row_start[i + 1] as usize];
+                let mut k = 0;
+                for &j in row.iter() {
+                    while k < o.len() && o[k] < j {
+                        k += 1;
+                    }
+                    let h = if k < o.len() && o[k] == j {
+                        oh[k]
+                    } else {
+                        ContactHistory::default()
+                    };
+                    new.partner.push(j);
+                    new.history.push(h);
+                }
+            } else {
+                for &j in row.iter() {
+                    new.partner.push(j);
+                    new.history.push(ContactHistory::default());
+                }
+            }
+            new.constants
+                .extend(row.iter().map(|&j| constants(i, j as usize)));
+            new.image.extend(row.iter().map(|&j| {
+                let raw = xi - position[j as usize];
+                let mut code = 0u8;
+                for k in (0..3).rev() {
+                    let s = if per.periodic[k] && raw[k].abs() > per.half[k] {
+                        if raw[k] < 0.0 {
+                            0
+                        } else {
+                            2
+                        }
+                    } else {
+                        1
+                    };
+                    code = 3 * code + s;
+                }
+                code
+            }));
+            new.row_start.push(new.partner.len() as u32);
+        }
+        self.built_at.clear();
+        self.built_at.extend_from_slice(position);
+        self.builds += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dummy_constants() -> ContactConstants {
+        ContactConstants {
+            effective_radius: 0.0,
+            effective_mass: 0.0,
+            loading_stiffness: 0.0,
+            unloading_stiffness_max: 0.0,
+            adhesion_stiffness: 0.0,
+            saturation_overlap: 0.0,
+            plastic: false,
+        }
+    }
+
+    /// The list holds exactly the pairs a brute-force minimum-image search finds.
+    #[test]
+    fn matches_brute_force_and_keeps_history() {
+        let domain = Domain::new(
+            Vector3::new(0.0, 0.0, 0.0),
+            Vector3::new(1.0, 1.2, 0.9),
+            [true, true, false],
+        )
+        .unwrap();
+        let mut state = 12345u64;
+        let mut rnd = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let n = 400;
+        let pos: Vec<Vector3<f64>> = (0..n)
+            .map(|_| Vector3::new(rnd(), 1.2 * rnd(), 0.9 * rnd()))
+            .collect();
+        let rad: Vec<f64> = (0..n).map(|_| 0.02 + 0.03 * rnd()).collect();
+        let mut nl = NeighborList::new(0.01);
+        let none = |_: usize, _: usize| dummy_constants();
+        nl.build(&domain, &pos, &rad, true, none);
+        let per = domain.periodicity();
+        let mut expect = Vec::new();
+        for i in 0..n {
+            for j in i + 1..n {
+                let mut d = pos[i] - pos[j];
+                per.minimum_image(&mut d);
+                let c = rad[i] + rad[j] + 0.01;
+                if d.norm_squared() < c * c {
+                    expect.push((i as u32, j as u32));
+                }
+            }
+        }
+        let mut got = Vec::new();
+        for i in 0..n {
+            for k in nl.pairs.row_start[i]..nl.pairs.row_start[i + 1] {
+                got.push((i as u32, nl.pairs.partner[k as usize]));
+            }
+        }
+        assert_eq!(got, expect);
+        let table = image_table(&per);
+        for i in 0..n {
+            for k in nl.pairs.row_start[i] as usize..nl.pairs.row_start[i + 1] as usize {
+                let j = nl.pairs.partner[k] as usize;
+                let mut d = pos[i] - pos[j];
+                per.minimum_image(&mut d);
+                let e = pos[i] - pos[j] - table[nl.pairs.image[k] as usize];
+                assert!((d - e).norm() < 1e-15, "image of pair {i} {j}");
+            }
+        }
+        // mark every history, rebuild, and check it is carried
+        for (k, h) in nl.pairs.history.iter_mut().enumerate() {
+            h.max_overlap = k as f64 + 1.0;
+        }
+        let before: Vec<(u32, u32, f64)> = got
+            .iter()
+            .zip(&nl.pairs.history)
+            .map(|(&(i, j), h)| (i, j, h.max_overlap))
+            .collect();
+        nl.build(&domain, &pos, &rad, true, none);
+        let after: Vec<(u32, u32, f64)> = (0..n)
+            .flat_map(|i| {
+                let nl = &nl;
+                (nl.pairs.row_start[i]..nl.pairs.row_start[i + 1]).map(move |k| {
+                    (
+                        i as u32,
+                        nl.pairs.partner[k as usize],
+                        nl.pairs.history[k as usize].max_overlap,
+                    )
+                })
+            })
+            .collect();
+        assert_eq!(before, after);
+    }
+}

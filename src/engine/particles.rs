@@ -1,0 +1,162 @@
+//! Particle state as structure-of-arrays (one `Vec` per quantity, like LAMMPS' `atom->x`,
+//! `atom->v`, …). Index order is the order of insertion and never changes.
+
+use std::collections::HashMap;
+
+use nalgebra::Vector3;
+
+use super::error::EngineError;
+
+/// Group bit that every particle carries (LAMMPS group `all`).
+pub const GROUP_ALL: u32 = 1;
+
+/// Mass of a solid sphere, ρ·4/3·π·R³ (kg), computed as LIGGGHTS' `set density` does.
+pub fn sphere_mass(radius: f64, density: f64) -> f64 {
+    4.0 * std::f64::consts::PI / 3.0 * radius * radius * radius * density
+}
+
+/// One particle to insert.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParticleSpec {
+    /// Unique id (LIGGGHTS tag), ≥ 1 by convention.
+    pub id: u64,
+    /// Atom type (material), 1-based as in LIGGGHTS.
+    pub atom_type: u32,
+    /// Group bitmask; [`GROUP_ALL`] is added on insertion.
+    pub group: u32,
+    /// Radius R, m.
+    pub radius: f64,
+    /// Mass m, kg.
+    pub mass: f64,
+    /// Centre, m.
+    pub position: Vector3<f64>,
+    /// Velocity, m/s.
+    pub velocity: Vector3<f64>,
+    /// Angular velocity ω, rad/s.
+    pub omega: Vector3<f64>,
+}
+
+impl ParticleSpec {
+    /// A particle at rest in group `all`.
+    pub fn new(
+        id: u64,
+        atom_type: u32,
+        radius: f64,
+        mass: f64,
+        position: Vector3<f64>,
+    ) -> ParticleSpec {
+        ParticleSpec {
+            id,
+            atom_type,
+            group: GROUP_ALL,
+            radius,
+            mass,
+            position,
+            velocity: Vector3::zeros(),
+            omega: Vector3::zeros(),
+        }
+    }
+}
+
+/// All particles, one array per quantity. Forces and torques hold the result of the last
+/// force evaluation.
+#[derive(Clone, Debug, Default)]
+pub struct Particles {
+    /// Ids (tags).
+    pub id: Vec<u64>,
+    /// Atom types, 1-based.
+    pub atom_type: Vec<u32>,
+    /// Group bitmasks.
+    pub group: Vec<u32>,
+    /// Radii, m.
+    pub radius: Vec<f64>,
+    /// Masses, kg.
+    pub mass: Vec<f64>,
+    /// Centres, m (wrapped into the box at neighbour rebuilds, as LAMMPS does).
+    pub position: Vec<Vector3<f64>>,
+    /// Velocities, m/s.
+    pub velocity: Vec<Vector3<f64>>,
+    /// Angular velocities, rad/s.
+    pub omega: Vec<Vector3<f64>>,
+    /// Forces of the last evaluation, N.
+    pub force: Vec<Vector3<f64>>,
+    /// Torques of the last evaluation, N·m.
+    pub torque: Vec<Vector3<f64>>,
+    index: HashMap<u64, usize>,
+}
+
+impl Particles {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.id.len()
+    }
+
+    /// No particles.
+    pub fn is_empty(&self) -> bool {
+        self.id.is_empty()
+    }
+
+    /// Append a particle and return its index. Ids must be unique; radius and mass positive.
+    pub fn push(&mut self, p: &ParticleSpec) -> Result<usize, EngineError> {
+        if self.index.contains_key(&p.id) {
+            return Err(EngineError::Config(format!(
+                "particle id {} is used twice",
+                p.id
+            )));
+        }
+        if !(p.radius > 0.0 && p.radius.is_finite() && p.mass > 0.0 && p.mass.is_finite()) {
+            return Err(EngineError::Config(format!(
+                "particle {}: radius ({} m) and mass ({} kg) must be positive and finite",
+                p.id, p.radius, p.mass
+            )));
+        }
+        if p.atom_type == 0 {
+            return Err(EngineError::Config(format!(
+                "particle {}: atom types start at 1",
+                p.id
+            )));
+        }
+        let k = self.id.len();
+        self.index.insert(p.id, k);
+        self.id.push(p.id);
+        self.atom_type.push(p.atom_type);
+        self.group.push(p.group | GROUP_ALL);
+        self.radius.push(p.radius);
+        self.mass.push(p.mass);
+        self.position.push(p.position);
+        self.velocity.push(p.velocity);
+        self.omega.push(p.omega);
+        self.force.push(Vector3::zeros());
+        self.torque.push(Vector3::zeros());
+        Ok(k)
+    }
+
+    /// Index of the particle with id `id`.
+    pub fn index_of(&self, id: u64) -> Option<usize> {
+        self.index.get(&id).copied()
+    }
+
+    /// Translational plus rotational kinetic energy Σ ½mv² + ½·0.4·mR²ω², J.
+    pub fn kinetic_energy(&self) -> f64 {
+        (0..self.len())
+            .map(|i| {
+                let m = self.mass[i];
+                let r = self.radius[i];
+                0.5 * m * self.velocity[i].norm_squared()
+                    + 0.5 * 0.4 * m * r * r * self.omega[i].norm_squared()
+            })
+            .sum()
+    }
+
+    /// Total linear momentum Σ m v, kg·m/s.
+    pub fn momentum(&self) -> Vector3<f64> {
+        (0..self.len()).fold(Vector3::zeros(), |acc, i| {
+            acc + self.velocity[i] * self.mass[i]
+        })
+    }
+
+    /// Largest radius, m (0 if empty).
+    pub fn max_radius(&self) -> f64 {
+        self.radius.iter().copied().fold(0.0, f64::max)
+    }
+}

@@ -1,0 +1,71 @@
+//! Stable time-step estimates (MODEL.md §12).
+
+use std::fmt;
+
+use crate::law::Material;
+
+/// Rayleigh time step Δt_R = π·R·√(ρ/G)/(0.1631ν + 0.8766), s, with G = E/(2(1+ν)).
+pub fn rayleigh_timestep(radius: f64, density: f64, material: &Material) -> f64 {
+    let nu = material.poissons_ratio;
+    let shear = material.youngs_modulus / (2.0 * (1.0 + nu));
+    std::f64::consts::PI * radius * (density / shear).sqrt() / (0.1631 * nu + 0.8766)
+}
+
+/// The time-step estimates of a scene, for printing and for refusing a too-large step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TimestepReport {
+    /// The time step in use, s.
+    pub dt: f64,
+    /// Smallest Rayleigh time step over the particles (None without materials), s.
+    pub rayleigh: Option<f64>,
+    /// 2/ω_max of the current contacts (MODEL.md §12: Δt ≤ C·2/ω_max with C ≈ 0.1–0.2), s;
+    /// None without contacts.
+    pub contact: Option<f64>,
+}
+
+impl TimestepReport {
+    /// dt as a fraction of the Rayleigh time step.
+    pub fn rayleigh_fraction(&self) -> Option<f64> {
+        self.rayleigh.map(|r| self.dt / r)
+    }
+
+    /// dt as a fraction of 2/ω_max (the C of MODEL.md §12).
+    pub fn contact_fraction(&self) -> Option<f64> {
+        self.contact.map(|c| self.dt / c)
+    }
+}
+
+impl fmt::Display for TimestepReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "time step {:e} s", self.dt)?;
+        match self.rayleigh {
+            Some(r) => write!(f, "; Rayleigh {:e} s ({:.1} %)", r, 100.0 * self.dt / r)?,
+            None => write!(f, "; Rayleigh n/a (no materials)")?,
+        }
+        match self.contact {
+            Some(c) => write!(
+                f,
+                "; contact 2/omega_max {:e} s (C = {:.3})",
+                c,
+                self.dt / c
+            ),
+            None => write!(f, "; contact estimate n/a (no contacts)"),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rayleigh_matches_model_table() {
+        // MODEL.md §13.2: MCC-A, d = x10 = 82.9 µm → 5.55e-7 s
+        let m = Material {
+            youngs_modulus: 2.58e8,
+            poissons_ratio: 0.3,
+        };
+        let dt = rayleigh_timestep(82.9e-6 / 2.0, 1541.1, &m);
+        assert!((dt / 5.55e-7 - 1.0).abs() < 5e-3, "{dt}");
+    }
+}

@@ -1,0 +1,375 @@
+//! Walls: primitive planes and triangle meshes, their contact candidates (rebuilt with the
+//! neighbour list) and per-contact histories.
+//!
+//! Geometry conventions: the contact normal points from the wall to the particle centre, the
+//! overlap is δ = R − distance, and the wall's velocity enters the relative velocity. The
+//! force a wall feels is minus the sum of the contact forces on the particles (LIGGGHTS
+//! `fix mesh/surface/stress` `f_ID[1..3]`).
+
+use nalgebra::Vector3;
+
+use crate::law::ContactHistory;
+
+use super::domain::Domain;
+use super::error::EngineError;
+use super::mesh::{closest_point_on_triangle, TriMesh};
+
+/// A primitive plane wall (LIGGGHTS `fix wall/gran … primitive type T xplane|yplane|zplane POS`).
+/// Particles on either side are repelled; one contact history per particle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlaneWall {
+    /// Normal axis: 0, 1, 2 for xplane, yplane, zplane.
+    pub axis: usize,
+    /// Position of the plane along the axis, m.
+    pub position: f64,
+    /// Wall (atom) type, selects the particle–wall law.
+    pub wall_type: u32,
+    /// Only particles in this group bitmask see the wall.
+    pub group: u32,
+}
+
+/// Handle of a plane wall in a [`super::Simulation`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct PlaneHandle(pub usize);
+
+/// Handle of a mesh wall in a [`super::Simulation`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct MeshHandle(pub usize);
+
+/// Runtime state of a plane wall.
+#[derive(Clone, Debug)]
+pub(crate) struct PlaneState {
+    pub(crate) wall: PlaneWall,
+    /// Particles within R + skin of the plane at the last build.
+    pub(crate) candidates: Vec<u32>,
+    /// Contact history per particle index.
+    pub(crate) history: Vec<ContactHistory>,
+    /// Force on the wall from the last evaluation, N.
+    pub(crate) force: Vector3<f64>,
+    /// Contacts in the last evaluation.
+    pub(crate) contacts: usize,
+}
+
+impl PlaneState {
+    pub(crate) fn new(wall: PlaneWall) -> PlaneState {
+        PlaneState {
+            wall,
+            candidates: Vec::new(),
+            history: Vec::new(),
+            force: Vector3::zeros(),
+            contacts: 0,
+        }
+    }
+
+    pub(crate) fn build(
+        &mut self,
+        position: &[Vector3<f64>],
+        radius: &[f64],
+        group: &[u32],
+        skin: f64,
+    ) {
+        self.history
+            .resize(position.len(), ContactHistory::default());
+        self.candidates.clear();
+        let (axis, pos) = (self.wall.axis, self.wall.position);
+        for i in 0..position.len() {
+            if group[i] & self.wall.group != 0 && (position[i][axis] - pos).abs() < radius[i] + skin
+            {
+                self.candidates.push(i as u32);
+            } else {
+                // out of reach: the contact, if any, has ended
+                self.history[i] = ContactHistory::default();
+            }
+        }
+    }
+}
+
+/// One (particle, flat region) pair of a mesh within reach.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct MeshEntry {
+    pub(crate) region: u32,
+    pub(crate) first: u32,
+    pub(crate) end: u32,
+}
+
+/// A triangle of a region, seen from a periodic image of the particle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct MeshCandidate {
+    pub(crate) triangle: u32,
+    /// Image shift of the particle in box lengths.
+    pub(crate) shift: [i8; 3],
+}
+
+/// Runtime state of a mesh wall.
+#[derive(Clone, Debug)]
+pub(crate) struct MeshState {
+    pub(crate) wall_type: u32,
+    pub(crate) group: u32,
+    /// Current corners of each triangle, m (moved incrementally like LIGGGHTS' nodes).
+    pub(crate) corners: Vec<[Vector3<f64>; 3]>,
+    /// Flat region of each triangle.
+    pub(crate) region_of: Vec<u32>,
+    /// Unit normal of each region.
+    pub(crate) region_normal: Vec<Vector3<f64>>,
+    /// A triangle of each region whose first corner is the region's reference point.
+    pub(crate) region_origin: Vec<u32>,
+    /// (1e-12 × longest edge)², the tolerance for "exactly over an inner edge or vertex".
+    pub(crate) on_face_tol_sq: Vec<f64>,
+    /// Velocity of the mesh in the current step (sum of its `move/mesh` fixes), m/s.
+    pub(crate) velocity: Vector3<f64>,
+    /// Displacement since the last candidate build, m.
+    pub(crate) moved: Vector3<f64>,
+    /// Force on the mesh from the last evaluation, N.
+    pub(crate) force: Vector3<f64>,
+    pub(crate) contacts: usize,
+    /// Per particle index, its entries `row_start[i]..row_start[i + 1]`.
+    pub(crate) row_start: Vec<u32>,
+    pub(crate) entries: Vec<MeshEntry>,
+    pub(crate) history: Vec<ContactHistory>,
+    pub(crate) candidates: Vec<MeshCandidate>,
+    /// Particles that have entries.
+    pub(crate) active: Vec<u32>,
+}
+
+impl MeshState {
+    pub(crate) fn new(
+        mesh: &TriMesh,
+        wall_type: u32,
+        group: u32,
+    ) -> Result<MeshState, EngineError> {
+        if mesh.triangles.is_empty() {
+            return Err(EngineError::Mesh("the mesh has no triangle".into()));
+        }
+        let corners = mesh.corners();
+        let (region_of, count) = mesh.flat_regions()?;
+        let mut region_origin = vec![u32::MAX; count];
+        let mut region_normal = vec![Vector3::zeros(); count];
+        for (t, &r) in region_of.iter().enumerate() {
+            if region_origin[r as usize] == u32::MAX {
+                region_origin[r as usize] = t as u32;
+                let [a, b, c] = corners[t];
+                region_normal[r as usize] = (b - a).cross(&(c - a)).normalize();
+            }
+        }
+        let on_face_tol_sq = corners
+            .iter()
+            .map(|[a, b, c]| {
+                let l = (b - a).norm().max((c - b).norm()).max((a - c).norm());
+                (1e-12 * l) * (1e-12 * l)
+            })
+            .collect();
+        Ok(MeshState {
+            wall_type,
+            group,
+            corners,
+            region_of,
+            region_normal,
+            region_origin,
+            on_face_tol_sq,
+            velocity: Vector3::zeros(),
+            moved: Vector3::zeros(),
+            force: Vector3::zeros(),
+            contacts: 0,
+            row_start: Vec::new(),
+            entries: Vec::new(),
+            history: Vec::new(),
+            candidates: Vec::new(),
+            active: Vec::new(),
+        })
+    }
+
+    /// Translate every node by `dx` (LIGGGHTS `MultiNodeMesh::move` with an increment).
+    pub(crate) fn translate(&mut self, dx: &Vector3<f64>) {
+        for tri in &mut self.corners {
+            for c in tri.iter_mut() {
+                *c += dx;
+            }
+        }
+        self.moved += dx;
+    }
+
+    /// Rebuild the (particle, region) entries for the current positions; histories of entries
+    /// that persist are kept (rows merged by region).
+    pub(crate) fn build(
+        &mut self,
+        domain: &Domain,
+        position: &[Vector3<f64>],
+        radius: &[f64],
+        group: &[u32],
+        skin: f64,
+        keep_history: bool,
+    ) {
+        let n = position.len();
+        let rmax = radius.iter().copied().fold(0.0, f64::max);
+        let reach = rmax + skin;
+        let grid = TriangleGrid::new(&self.corners, reach);
+        let per = domain.periodicity();
+        let mut shifts: Vec<[i8; 3]> = vec![[0, 0, 0]];
+        for k in 0..3 {
+            if per.periodic[k] {
+                let mut more = Vec::new();
+                for s in &shifts {
+                    for o in [-1i8, 1] {
+                        let mut t = *s;
+                        t[k] = o;
+                        more.push(t);
+                    }
+                }
+                shifts.extend(more);
+            }
+        }
+        let old_row_start = std::mem::take(&mut self.row_start);
+        let old_entries = std::mem::take(&mut self.entries);
+        let old_history = std::mem::take(&mut self.history);
+        let old_rows = if keep_history {
+            old_row_start.len().saturating_sub(1)
+        } else {
+            0
+        };
+        self.candidates.clear();
+        self.active.clear();
+        self.row_start.push(0);
+        let mut found: Vec<(u32, u32, [i8; 3])> = Vec::new();
+        for i in 0..n {
+            found.clear();
+            if group[i] & self.group != 0 {
+                let cut = radius[i] + skin;
+                for s in &shifts {
+                    let q = position[i]
+                        + Vector3::new(
+                            s[0] as f64 * per.length[0],
+                            s[1] as f64 * per.length[1],
+                            s[2] as f64 * per.length[2],
+                        );
+                    for &t in grid.query(&q) {
+                        let [a, b, c] = &self.corners[t as usize];
+                        let (cp, _) = closest_point_on_triangle(&q, a, b, c);
+                        if (q - cp).norm_squared() < cut * cut {
+                            found.push((self.region_of[t as usize], t, *s));
+                        }
+                    }
+                }
+            }
+            found.sort_unstable();
+            let (o0, o1) = if i < old_rows {
+                (old_row_start[i] as usize, old_row_start[i + 1] as usize)
+            } else {
+                (0, 0)
+            };
+            let mut o = o0;
+            let mut k = 0;
+            while k < found.len() {
+                let region = found[k].0;
+                let first = self.candidates.len() as u32;
+                while k < found.len() && found[k].0 == region {
+                    self.candidates.push(MeshCandidate {
+                        triangle: found[k].1,
+                        shift: found[k].2,
+                    });
+                    k += 1;
+                }
+                while o < o1 && old_entries[o].region < region {
+                    o += 1;
+                }
+                let h = if o < o1 && old_entries[o].region == region {
+                    old_history[o]
+                } else {
+                    ContactHistory::default()
+                };
+                self.entries.push(MeshEntry {
+                    region,
+                    first,
+                    end: self.candidates.len() as u32,
+                });
+                self.history.push(h);
+            }
+            if self.entries.len() as u32 > *self.row_start.last().unwrap() {
+                self.active.push(i as u32);
+            }
+            self.row_start.push(self.entries.len() as u32);
+        }
+        self.moved = Vector3::zeros();
+    }
+}
+
+/// A uniform grid of triangle indices over the mesh's bounding box grown by the reach.
+struct TriangleGrid {
+    lo: Vector3<f64>,
+    inv: f64,
+    count: [usize; 3],
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl TriangleGrid {
+    fn new(corners: &[[Vector3<f64>; 3]], reach: f64) -> TriangleGrid {
+        let mut lo = Vector3::repeat(f64::INFINITY);
+        let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+        for t in corners {
+            for c in t {
+                lo = lo.inf(c);
+                hi = hi.sup(c);
+            }
+        }
+        lo -= Vector3::repeat(reach);
+        hi += Vector3::repeat(reach);
+        let ext = hi - lo;
+        let cell = (2.0 * reach).max(ext.max() / 64.0);
+        let count = [0, 1, 2].map(|k| ((ext[k] / cell).ceil() as usize).max(1));
+        let inv = 1.0 / cell;
+        let cells = count[0] * count[1] * count[2];
+        let range = |t: &[Vector3<f64>; 3], k: usize| {
+            let a = t.iter().map(|c| c[k]).fold(f64::INFINITY, f64::min) - reach;
+            let b = t.iter().map(|c| c[k]).fold(f64::NEG_INFINITY, f64::max) + reach;
+            let c0 = (((a - lo[k]) * inv).floor().max(0.0) as usize).min(count[k] - 1);
+            let c1 = (((b - lo[k]) * inv).floor().max(0.0) as usize).min(count[k] - 1);
+            (c0, c1)
+        };
+        let mut start = vec![0u32; cells + 1];
+        let pass = |fill: &mut dyn FnMut(usize, u32)| {
+            for (t, tri) in corners.iter().enumerate() {
+                let (x0, x1) = range(tri, 0);
+                let (y0, y1) = range(tri, 1);
+                let (z0, z1) = range(tri, 2);
+                for z in z0..=z1 {
+                    for y in y0..=y1 {
+                        for x in x0..=x1 {
+                            fill((z * count[1] + y) * count[0] + x, t as u32);
+                        }
+                    }
+                }
+            }
+        };
+        pass(&mut |c, _| start[c + 1] += 1);
+        for c in 0..cells {
+            start[c + 1] += start[c];
+        }
+        let mut items = vec![0u32; start[cells] as usize];
+        let mut fill = start.clone();
+        pass(&mut |c, t| {
+            items[fill[c] as usize] = t;
+            fill[c] += 1;
+        });
+        TriangleGrid {
+            lo,
+            inv,
+            count,
+            start,
+            items,
+        }
+    }
+
+    /// Triangles whose grown bounding box may contain `q` (none if `q` is outside the grid).
+    fn query(&self, q: &Vector3<f64>) -> &[u32] {
+        let mut c = [0usize; 3];
+        for k in 0..3 {
+            let f = (q[k] - self.lo[k]) * self.inv;
+            if !(f >= 0.0 && f < self.count[k] as f64) {
+                return &[];
+            }
+            c[k] = f as usize;
+        }
+        let cell = (c[2] * self.count[1] + c[1]) * self.count[0] + c[0];
+        &self.items[self.start[cell] as usize..self.start[cell + 1] as usize]
+    }
+}

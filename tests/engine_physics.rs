@@ -1,0 +1,454 @@
+//! Physics checks of the engine: collisions, resting contact, walls versus meshes, periodic
+//! images, history across rebuilds, threads, prescribed motion, error reports.
+
+mod engine_support;
+
+use engine_support::*;
+use mcdem::engine::{EngineError, Gravity, Partner, PlaneWall, Simulation, TriMesh, GROUP_ALL};
+use mcdem::law::{Options, PairCoefficients, Tangential};
+use nalgebra::Vector3;
+
+fn plane(axis: usize, position: f64) -> PlaneWall {
+    PlaneWall {
+        axis,
+        position,
+        wall_type: 2,
+        group: GROUP_ALL,
+    }
+}
+
+/// Head-on collision of equal spheres: momentum is conserved exactly and the restitution
+/// coefficient is close to e (LIGGGHTS' Hertz damping maps e exactly only for a linear spring).
+#[test]
+fn head_on_collision_conserves_momentum_and_restitutes() {
+    for (e, tol) in [(0.9, 1e-3), (0.5, 1e-3)] {
+        let mut sim = simulation(
+            domain([-1e-3, -1e-3, -1e-3], [1e-3, 1e-3, 1e-3], [false; 3]),
+            hertz_laws(e, 0.0, e, 0.0),
+            2e-9,
+            1e-5,
+        );
+        let v0 = 0.2;
+        sim.add_particle(&sphere(1, R, [-1.01e-4, 0.0, 0.0], [v0, 0.0, 0.0]))
+            .unwrap();
+        sim.add_particle(&sphere(2, R, [1.01e-4, 0.0, 0.0], [-v0, 0.0, 0.0]))
+            .unwrap();
+        sim.add_nve_sphere(GROUP_ALL);
+        sim.setup().unwrap();
+        let mut touched = false;
+        for _ in 0..200_000 {
+            sim.step().unwrap();
+            let p = sim.particles.momentum();
+            assert!(p.norm() <= 1e-15 * sim.particles.mass[0] * v0, "momentum {p}");
+            if sim.contact_count() > 0 {
+                touched = true;
+            } else if touched {
+                break;
+            }
+        }
+        assert!(touched);
+        let v = &sim.particles.velocity;
+        let cor = (v[1].x - v[0].x) / (2.0 * v0);
+        println!("e = {e}: restitution {cor}");
+        assert!((cor - e).abs() < tol * e, "e = {e}: restitution {cor}");
+    }
+}
+
+/// A sphere settling on a plane under gravity: the plane carries m·g.
+#[test]
+fn resting_sphere_weighs_on_the_plane() {
+    let mut sim = simulation(
+        domain([0.0, 0.0, -1e-4], [6e-4, 6e-4, 6e-4], [true, true, false]),
+        hertz_laws(0.3, 0.5, 0.3, 0.5),
+        1e-8,
+        1e-5,
+    );
+    let floor = sim.add_plane(plane(2, 0.0)).unwrap();
+    sim.add_particle(&sphere(1, R, [3e-4, 3e-4, R], [0.0; 3]))
+        .unwrap();
+    sim.add_nve_sphere(GROUP_ALL);
+    let g = 9.81;
+    sim.set_gravity(Some(Gravity {
+        acceleration: Vector3::new(0.0, 0.0, -g),
+        group: GROUP_ALL,
+    }));
+    sim.run(60_000).unwrap();
+    let weight = sim.particles.mass[0] * g;
+    let f = sim.plane_force(floor);
+    println!("plane force {f}, m g = {weight:e}");
+    assert!((f.z + weight).abs() < 1e-9 * weight, "{f} vs {weight}");
+    assert!(f.x.abs() + f.y.abs() < 1e-12 * weight);
+    assert!(sim.particles.velocity[0].norm() < 1e-9);
+}
+
+/// Force on a sphere at `x` pressed into a floor at z = 0 (primitive or mesh) while it moves
+/// with velocity `v` and spins with ω: one evaluation and a short sliding run.
+fn floor_series(x: [f64; 3], v: [f64; 3], mesh: Option<TriMesh>) -> Vec<[f64; 7]> {
+    let l = 6e-4;
+    let mut sim = simulation(
+        domain([0.0, 0.0, -1e-4], [l, l, 6e-4], [true, true, false]),
+        hertz_laws(0.4, 0.5, 0.4, 0.5),
+        1e-8,
+        1e-5,
+    );
+    match mesh {
+        Some(m) => {
+            sim.add_mesh(&m, 2, GROUP_ALL).unwrap();
+        }
+        None => {
+            sim.add_plane(plane(2, 0.0)).unwrap();
+        }
+    }
+    let mut s = sphere(1, R, x, v);
+    s.omega = Vector3::new(30.0, -20.0, 10.0);
+    sim.add_particle(&s).unwrap();
+    // slide along the floor with prescribed motion, pressing in slowly
+    sim.add_move_linear(GROUP_ALL, [Some(v[0]), Some(v[1]), Some(v[2])]);
+    sim.setup().unwrap();
+    let mut out = Vec::new();
+    for k in 0..400 {
+        if k > 0 {
+            sim.step().unwrap();
+        }
+        let p = &sim.particles;
+        out.push([
+            p.force[0].x,
+            p.force[0].y,
+            p.force[0].z,
+            p.torque[0].x,
+            p.torque[0].y,
+            p.torque[0].z,
+            sim.contact_count() as f64,
+        ]);
+    }
+    out
+}
+
+/// A sphere on a two-triangle plate feels exactly the force of the primitive plane at the
+/// same height: inside a triangle, exactly over the shared diagonal, over a corner vertex
+/// (which is on the periodic seam), and sliding across the periodic boundary.
+#[test]
+fn mesh_plate_equals_primitive_plane() {
+    let l = 6e-4;
+    let z = R - 2e-6;
+    let two = TriMesh::rectangle(2, 0.0, [0.0, 0.0], [l, l]);
+    let grid = TriMesh::grid(2, 0.0, [0.0, 0.0], [l, l], 4, 4);
+    let cases: [([f64; 3], [f64; 3]); 6] = [
+        ([1.7e-4, 2.9e-4, z], [0.01, 0.02, -0.001]), // inside a triangle
+        ([3e-4, 3e-4, z], [0.0, 0.0, -0.001]),       // exactly over the shared edge, static
+        ([2e-4, 2e-4, z], [0.01, 0.01, -0.001]),     // sliding along the shared edge
+        ([0.0, 0.0, z], [0.0, 0.0, -0.001]),         // over the corner vertex / seam
+        ([l - 2e-6, 3e-4, z], [0.05, 0.0, -0.001]),  // sliding across the periodic seam
+        ([1.5e-4, 1.5e-4, z], [0.0, 0.0, -0.001]),   // grid: over an inner vertex (6 triangles)
+    ];
+    for (x, v) in cases {
+        let reference = floor_series(x, v, None);
+        for mesh in [&two, &grid] {
+            let got = floor_series(x, v, Some(mesh.clone()));
+            for (k, (a, b)) in reference.iter().zip(&got).enumerate() {
+                for c in 0..7 {
+                    let scale = reference.iter().map(|r| r[c].abs()).fold(1e-300, f64::max);
+                    assert!(
+                        (a[c] - b[c]).abs() <= 1e-12 * scale,
+                        "x = {x:?}, {} triangles, step {k}, column {c}: plane {} mesh {}",
+                        mesh.triangles.len(),
+                        a[c],
+                        b[c]
+                    );
+                }
+            }
+            assert!(reference.iter().all(|r| r[6] == 1.0), "one contact");
+        }
+    }
+}
+
+/// A contact across the periodic x boundary gives the same forces as the same contact in the
+/// interior.
+#[test]
+fn periodic_image_contact_equals_interior_contact() {
+    let l = 8e-4;
+    let run = |x1: [f64; 3], x2: [f64; 3]| {
+        let mut sim = simulation(
+            domain([0.0, 0.0, 0.0], [l, l, l], [true, true, false]),
+            hertz_laws(0.5, 0.5, 0.5, 0.5),
+            1e-8,
+            1e-5,
+        );
+        let mut a = sphere(1, R, x1, [0.03, -0.01, 0.02]);
+        a.omega = Vector3::new(10.0, 5.0, -8.0);
+        let b = sphere(2, 0.8 * R, x2, [-0.02, 0.01, 0.0]);
+        sim.add_particle(&a).unwrap();
+        sim.add_particle(&b).unwrap();
+        sim.add_nve_sphere(GROUP_ALL);
+        sim.setup().unwrap();
+        let mut out = Vec::new();
+        for _ in 0..300 {
+            sim.step().unwrap();
+            let p = &sim.particles;
+            out.push([p.force[0], p.force[1], p.torque[0], p.torque[1]]);
+        }
+        out
+    };
+    let offset = [1.75e-4, 2e-5, -1e-5];
+    let interior = run(
+        [4e-4, 4e-4, 4e-4],
+        [4e-4 + offset[0], 4e-4 + offset[1], 4e-4 + offset[2]],
+    );
+    let across = run(
+        [l - 0.5e-4, 4e-4, 4e-4],
+        [offset[0] - 0.5e-4, 4e-4 + offset[1], 4e-4 + offset[2]],
+    );
+    let scale = interior
+        .iter()
+        .map(|r| r[0].norm())
+        .fold(0.0, f64::max);
+    assert!(scale > 0.0, "the spheres touch");
+    for (a, b) in interior.iter().zip(&across) {
+        for c in 0..2 {
+            assert!((a[c] - b[c]).norm() <= 1e-9 * scale, "{} vs {}", a[c], b[c]);
+        }
+        let tscale = interior.iter().map(|r| r[2].norm()).fold(0.0, f64::max);
+        for c in 2..4 {
+            assert!((a[c] - b[c]).norm() <= 1e-9 * tscale);
+        }
+    }
+}
+
+/// The same sliding contact with a skin that never triggers a rebuild and with one that
+/// rebuilds every few steps: identical force series, so the history (δ_max, ξ) survives.
+#[test]
+fn history_survives_neighbour_rebuilds() {
+    let run = |skin: f64| {
+        let mut sim = simulation(
+            domain([-1e-3, -1e-3, -1e-3], [1e-3, 1e-3, 1e-3], [false; 3]),
+            laws(
+                &paper_coefficients(0.5, 0.0),
+                &paper_coefficients(0.5, 0.0),
+                &Options::default(),
+            ),
+            1e-8,
+            skin,
+        );
+        let i = sim
+            .add_particle(&sphere(1, R, [0.0, 0.0, 0.0], [0.0; 3]))
+            .unwrap();
+        let mut moving = sphere(2, R, [1.97e-4, -1e-5, 0.0], [0.0; 3]);
+        moving.group |= 2;
+        sim.add_particle(&moving).unwrap();
+        sim.particles.group[i] |= 4;
+        sim.add_move_linear(2, [Some(-0.01), Some(0.5), Some(0.0)]);
+        sim.setup().unwrap();
+        let mut out = Vec::new();
+        for _ in 0..600 {
+            sim.step().unwrap();
+            let c = sim.pair_contacts();
+            out.push((sim.particles.force[0], c.first().map(|c| c.history)));
+        }
+        (out, sim.neighbor_builds())
+    };
+    let (wide, builds_wide) = run(1e-3);
+    let (narrow, builds_narrow) = run(2e-8);
+    println!("builds: wide skin {builds_wide}, narrow skin {builds_narrow}");
+    assert_eq!(builds_wide, 1);
+    assert!(builds_narrow > 50);
+    assert!(wide
+        .iter()
+        .any(|(_, h)| h.is_some_and(|h| h.tangential_displacement[1] != 0.0)));
+    assert_eq!(wide, narrow);
+}
+
+/// A small random packing settling under gravity on a floor, for the thread tests.
+fn settling_packing(threads: usize, steps: usize) -> Simulation {
+    let l = 1.2e-3;
+    let mut sim = simulation(
+        domain([0.0, 0.0, -1e-4], [l, l, 3e-3], [true, true, false]),
+        laws(
+            &paper_coefficients(0.4, 1.3),
+            &paper_coefficients(0.4, 0.0),
+            &Options::default(),
+        ),
+        2e-8,
+        1e-5,
+    );
+    sim.set_threads(threads).unwrap();
+    sim.add_plane(plane(2, 0.0)).unwrap();
+    let mut state = 7u64;
+    let mut rnd = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (n, spacing) = (6, 2.05e-4);
+    let mut id = 1;
+    for k in 0..10 {
+        for j in 0..n {
+            for i in 0..n {
+                let r = R * (0.8 + 0.2 * rnd());
+                let x = [
+                    (i as f64 + 0.5) * spacing,
+                    (j as f64 + 0.5) * spacing,
+                    R + k as f64 * 1.9e-4,
+                ];
+                let v = [0.1 * (rnd() - 0.5), 0.1 * (rnd() - 0.5), -0.2];
+                sim.add_particle(&sphere(id, r, x, v)).unwrap();
+                id += 1;
+            }
+        }
+    }
+    sim.add_nve_sphere(GROUP_ALL);
+    sim.set_gravity(Some(Gravity {
+        acceleration: Vector3::new(0.0, 0.0, -9.81),
+        group: GROUP_ALL,
+    }));
+    sim.run(steps as u64).unwrap();
+    sim
+}
+
+/// One and two threads agree to round-off; two threads are reproducible bit for bit.
+#[test]
+fn threads_agree_to_round_off() {
+    let steps = 300;
+    let one = settling_packing(1, steps);
+    let two = settling_packing(2, steps);
+    let again = settling_packing(2, steps);
+    assert!(one.contact_count() > 100, "{} contacts", one.contact_count());
+    assert_eq!(one.kernel_config(), two.kernel_config());
+    let fscale = one
+        .particles
+        .force
+        .iter()
+        .map(|f| f.norm())
+        .fold(0.0, f64::max);
+    for i in 0..one.particles.len() {
+        assert!((one.particles.position[i] - two.particles.position[i]).norm() < 1e-15);
+        assert!((one.particles.force[i] - two.particles.force[i]).norm() < 1e-9 * fscale);
+        assert_eq!(two.particles.force[i], again.particles.force[i]);
+        assert_eq!(two.particles.position[i], again.particles.position[i]);
+    }
+    let (s1, s2) = (one.stress_sum(), two.stress_sum());
+    let sscale = s1.iter().map(|s| s.abs()).fold(0.0, f64::max);
+    assert!(sscale > 0.0);
+    for i in 0..s1.len() {
+        assert!((s1[i] - s2[i]).abs() <= 1e-9 * sscale);
+    }
+}
+
+/// `move linear` prescribes x = x0 + V·(step − step0)·dt exactly and integrates the `NULL`
+/// components like `nve` (exact for a constant force).
+#[test]
+fn move_linear_prescribes_and_integrates() {
+    let mut sim = simulation(
+        domain([-1e-2, -1e-2, -1e-2], [1e-2, 1e-2, 1e-2], [false; 3]),
+        hertz_laws(0.5, 0.5, 0.5, 0.5),
+        1e-6,
+        1e-5,
+    );
+    sim.add_particle(&sphere(1, R, [1e-3, 2e-3, 3e-3], [0.0, 0.0, 0.0]))
+        .unwrap();
+    sim.run(10).unwrap(); // the fix starts at step 10
+    sim.add_move_linear(GROUP_ALL, [Some(0.25), None, Some(-0.5)]);
+    let g = -9.81;
+    sim.set_gravity(Some(Gravity {
+        acceleration: Vector3::new(0.0, g, 0.0),
+        group: GROUP_ALL,
+    }));
+    sim.run(1000).unwrap();
+    let p = &sim.particles;
+    let t = 1000.0 * 1e-6;
+    assert_eq!(p.position[0].x, 1e-3 + 0.25 * (1000.0 * 1e-6));
+    assert_eq!(p.position[0].z, 3e-3 + -0.5 * (1000.0 * 1e-6));
+    assert_eq!(p.velocity[0].x, 0.25);
+    assert!((p.position[0].y - (2e-3 + 0.5 * g * t * t)).abs() < 1e-15);
+    assert!((p.velocity[0].y - g * t).abs() < 1e-13);
+}
+
+/// Errors name the particles and the step.
+#[test]
+fn errors_name_particles_and_step() {
+    // leaving the fixed z boundary
+    let mut sim = simulation(
+        domain([0.0, 0.0, 0.0], [1e-3, 1e-3, 1e-3], [true, true, false]),
+        hertz_laws(0.5, 0.5, 0.5, 0.5),
+        1e-6,
+        1e-5,
+    );
+    sim.add_particle(&sphere(7, R, [5e-4, 5e-4, 9.9e-4], [0.0, 0.0, 1.0]))
+        .unwrap();
+    sim.add_nve_sphere(GROUP_ALL);
+    match sim.run(100) {
+        Err(EngineError::LeftBox { id, step, axis, .. }) => {
+            assert_eq!((id, step, axis), (7, 11, 2))
+        }
+        other => panic!("{other:?}"),
+    }
+    // overlap beyond the law's range
+    let mut sim = simulation(
+        domain([-1e-3, -1e-3, -1e-3], [1e-3, 1e-3, 1e-3], [false; 3]),
+        hertz_laws(0.5, 0.5, 0.5, 0.5),
+        1e-8,
+        1e-5,
+    );
+    sim.add_particle(&sphere(3, R, [0.0, 0.0, 0.0], [0.0; 3]))
+        .unwrap();
+    sim.add_particle(&sphere(9, 0.4 * R, [0.1 * R, 0.0, 0.0], [0.0; 3]))
+        .unwrap();
+    match sim.setup() {
+        Err(EngineError::Law {
+            id, partner, step, ..
+        }) => {
+            assert_eq!((id, partner, step), (3, Partner::Particle(9), 0));
+        }
+        other => panic!("{other:?}"),
+    }
+    // a missing wall law
+    let mut t = hertz_laws(0.5, 0.5, 0.5, 0.5);
+    t = {
+        let _ = &mut t;
+        t
+    };
+    let mut sim = simulation(
+        domain([-1e-3, -1e-3, -1e-3], [1e-3, 1e-3, 1e-3], [false; 3]),
+        t,
+        1e-8,
+        1e-5,
+    );
+    sim.add_particle(&sphere(1, R, [0.0; 3], [0.0; 3])).unwrap();
+    sim.add_plane(PlaneWall {
+        axis: 2,
+        position: -5e-4,
+        wall_type: 1,
+        group: GROUP_ALL,
+    })
+    .unwrap();
+    let e = sim.setup().unwrap_err();
+    assert!(e.to_string().contains("wall type 1"), "{e}");
+}
+
+/// Without tangential history and with an elastic law the kernel stores no history, and
+/// without β no stress trace: the chosen combination is reported.
+#[test]
+fn kernel_combination_follows_the_laws() {
+    let elastic = PairCoefficients::hertz(0.5, 0.5);
+    let options = Options {
+        tangential: Tangential::NoHistory,
+        ..Options::default()
+    };
+    let mut sim = simulation(
+        domain([-1e-3, -1e-3, -1e-3], [1e-3, 1e-3, 1e-3], [false; 3]),
+        laws(&elastic, &elastic, &options),
+        1e-8,
+        1e-5,
+    );
+    sim.add_particle(&sphere(1, R, [0.0; 3], [0.0; 3])).unwrap();
+    sim.setup().unwrap();
+    let c = sim.kernel_config();
+    assert!(!c.multicontact && !c.history && c.torques && !c.gravity);
+    assert_eq!(
+        c.to_string(),
+        "kernel: multicontact off, contact history off, torques on, gravity off"
+    );
+    sim.set_track_stress(true);
+    sim.setup().unwrap();
+    assert!(sim.kernel_config().multicontact);
+}

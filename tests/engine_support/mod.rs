@@ -1,0 +1,103 @@
+//! Helpers shared by the engine tests (`tests/engine_*.rs`).
+#![allow(dead_code)]
+
+use mcdem::engine::{
+    sphere_mass, Domain, LawTable, NeighborSettings, ParticleSpec, Simulation,
+};
+use mcdem::law::{Material, Options, PairCoefficients, PairKind, PairLaw};
+use nalgebra::Vector3;
+
+/// MODEL.md §17 common set-up: particles E = 2.58e8 Pa, ν = 0.3, ρ = 1541.1 kg/m³, R = 100 µm;
+/// walls E = 7.62e10 Pa, ν = 0.31.
+pub const E: f64 = 2.58e8;
+pub const NU: f64 = 0.3;
+pub const RHO: f64 = 1541.1;
+pub const R: f64 = 1e-4;
+
+pub fn particle_material() -> Material {
+    Material {
+        youngs_modulus: E,
+        poissons_ratio: NU,
+    }
+}
+
+pub fn wall_material() -> Material {
+    Material {
+        youngs_modulus: 7.62e10,
+        poissons_ratio: 0.31,
+    }
+}
+
+/// Type 1 particles, type 2 walls, with the given pair and wall coefficients and options.
+pub fn laws(
+    pair: &PairCoefficients,
+    wall: &PairCoefficients,
+    options: &Options,
+) -> LawTable {
+    let mut t = LawTable::new(2);
+    t.set_material(1, particle_material()).unwrap();
+    t.set_material(2, wall_material()).unwrap();
+    let p = PairLaw::new(
+        &particle_material(),
+        &particle_material(),
+        pair,
+        options,
+        PairKind::Particle,
+    )
+    .unwrap();
+    t.set_pair(1, 1, p).unwrap();
+    let w = PairLaw::new(
+        &particle_material(),
+        &wall_material(),
+        wall,
+        options,
+        PairKind::Wall,
+    )
+    .unwrap();
+    t.set_wall(1, 2, w).unwrap();
+    t
+}
+
+/// Elastic Hertz laws (LIGGGHTS `hertz tangential history`): pair e, μ and wall e, μ.
+pub fn hertz_laws(e: f64, mu: f64, e_wall: f64, mu_wall: f64) -> LawTable {
+    laws(
+        &PairCoefficients::hertz(e, mu),
+        &PairCoefficients::hertz(e_wall, mu_wall),
+        &Options::default(),
+    )
+}
+
+/// The paper's law (Table 3 ratios) with multi-contact prefactor β.
+pub fn paper_coefficients(restitution: f64, beta: f64) -> PairCoefficients {
+    PairCoefficients {
+        coefficient_restitution: restitution,
+        coefficient_friction: 0.561,
+        coefficient_rolling_friction: 0.3,
+        unloading_stiffness: 120.0,
+        adhesion_stiffness: 0.5,
+        plasticity_depth: 0.99,
+        pull_off_force: 0.0,
+        multicontact_prefactor: beta,
+        loading_stiffness: 0.0,
+    }
+}
+
+pub fn domain(lo: [f64; 3], hi: [f64; 3], periodic: [bool; 3]) -> Domain {
+    Domain::new(Vector3::from(lo), Vector3::from(hi), periodic).unwrap()
+}
+
+pub fn simulation(domain: Domain, laws: LawTable, dt: f64, skin: f64) -> Simulation {
+    Simulation::new(domain, laws, dt, NeighborSettings { skin }).unwrap()
+}
+
+/// A type-1 sphere of radius `r` and density [`RHO`].
+pub fn sphere(id: u64, r: f64, x: [f64; 3], v: [f64; 3]) -> ParticleSpec {
+    let mut s = ParticleSpec::new(id, 1, r, sphere_mass(r, RHO), Vector3::from(x));
+    s.velocity = Vector3::from(v);
+    s
+}
+
+/// |a − b| ≤ tol·scale.
+pub fn close(a: f64, b: f64, tol: f64, scale: f64) -> bool {
+    (a - b).abs() <= tol * scale
+}
