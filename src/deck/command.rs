@@ -1,0 +1,698 @@
+//! The typed commands of the supported LIGGGHTS subset. Every value is validated and in SI
+//! units; what LIGGGHTS accepts but mcdem ignores is kept only where the executor reports it.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use super::data::DataFile;
+use super::vars::VariableDef;
+
+/// A command with the place it came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Statement {
+    /// Script file name as given.
+    pub file: Arc<str>,
+    /// 1-based line of the command's first physical line.
+    pub line: usize,
+    /// The line after variable substitution.
+    pub text: String,
+    pub command: Command,
+}
+
+/// One script command.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    /// `units si` (the only unit system supported).
+    Units,
+    /// `atom_style sphere|granular` (the same thing in LIGGGHTS).
+    AtomStyle(AtomStyle),
+    /// `atom_modify map array|hash [sort N binsize] [id yes]`: accepted, no effect on the engine.
+    AtomModify,
+    /// `boundary x y z`, each `p`, `f`, `s`, `m` or a lo/hi pair such as `fm`.
+    Boundary([[BoundaryKind; 2]; 3]),
+    /// `newton on|off [on|off]` (pair setting; mcdem computes each pair once regardless).
+    Newton(bool),
+    /// `communicate single|multi [vel yes|no] [cutoff d]`: accepted, single-process engine.
+    Communicate,
+    /// `processors Px Py Pz`: accepted, single-process engine.
+    Processors,
+    /// `soft_particles yes|no`: lift LIGGGHTS' lower Young's modulus limit (5e6 Pa).
+    SoftParticles(bool),
+    /// `hard_particles yes|no`: lift LIGGGHTS' upper Young's modulus limit (1e9 Pa).
+    HardParticles(bool),
+    /// `region ID block ...`
+    Region(Region),
+    /// `create_box N regionID`
+    CreateBox { atom_types: usize, region: String },
+    /// `read_data FILE` (the file already read and checked).
+    ReadData { path: PathBuf, data: Box<DataFile> },
+    /// `create_atoms TYPE single x y z [units box]`
+    CreateAtoms {
+        atom_type: usize,
+        position: [f64; 3],
+    },
+    /// `set atom|type|group|region ID keyword value ...`
+    Set(Set),
+    /// `group ID style args`
+    Group(Group),
+    /// `neighbor SKIN bin|nsq`: skin distance, m.
+    Neighbor { skin: f64 },
+    /// `neigh_modify ...`
+    NeighModify(NeighModify),
+    /// `pair_style gran model ...` or `pair_style mcdem ...`
+    PairStyle(GranularModel),
+    /// `pair_coeff * *`
+    PairCoeff,
+    /// `timestep DT`, s.
+    Timestep(f64),
+    /// `fix ID group style ...`
+    Fix(Fix),
+    /// `unfix ID`
+    Unfix(String),
+    /// `compute ID group style ...`
+    Compute(Compute),
+    /// `compute_modify ID ...`: accepted without effect (erotate/sphere has no options that
+    /// change its value).
+    ComputeModify { id: String },
+    /// `thermo_style custom ...` (or `one` = `custom step atoms ke cpu`).
+    ThermoStyle(Vec<ThermoColumn>),
+    /// `thermo N`: print thermo output every N steps (0: only at the start and end of runs).
+    Thermo(u64),
+    /// `thermo_modify ...`
+    ThermoModify(ThermoModify),
+    /// `dump ID group style N file ...`
+    Dump(Dump),
+    /// `undump ID`
+    Undump(String),
+    /// `run N ...`
+    Run(Run),
+    /// `print "text" ...` (text already substituted).
+    Print(Print),
+    // ---- control commands, executed by the interpreter itself ----
+    /// `variable NAME style args`
+    Variable { name: String, def: VariableDef },
+    /// `label ID`
+    Label(String),
+    /// `jump FILE [label]` (FILE may be SELF).
+    Jump { file: String, label: Option<String> },
+    /// `next V1 V2 ...`
+    Next(Vec<String>),
+    /// `include FILE`
+    Include(PathBuf),
+    /// `if "cond" then "cmd" ... [elif "cond" "cmd" ...] [else "cmd" ...]`
+    If(If),
+}
+
+impl Command {
+    /// Whether the interpreter executes this command itself (it never reaches the executor).
+    pub fn is_control(&self) -> bool {
+        matches!(
+            self,
+            Command::Variable { .. }
+                | Command::Label(_)
+                | Command::Jump { .. }
+                | Command::Next(_)
+                | Command::Include(_)
+                | Command::If(_)
+        )
+    }
+}
+
+/// `atom_style`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AtomStyle {
+    Sphere,
+    Granular,
+}
+
+/// One side of one dimension in `boundary`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BoundaryKind {
+    /// `p`: periodic.
+    Periodic,
+    /// `f`: fixed.
+    Fixed,
+    /// `s`: shrink-wrapped (mcdem treats it as fixed).
+    Shrink,
+    /// `m`: shrink-wrapped with a minimum (mcdem treats it as fixed).
+    ShrinkMin,
+}
+
+/// `region ID block xlo xhi ylo yhi zlo zhi [units box] [side in|out]`. Bounds may be ±INF.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Region {
+    pub id: String,
+    /// Lower corner, m.
+    pub lo: [f64; 3],
+    /// Upper corner, m.
+    pub hi: [f64; 3],
+    /// `side out`: the region is everything outside the block.
+    pub outside: bool,
+}
+
+/// `set` target.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SetTarget {
+    /// `atom RANGE`: atom IDs.
+    Atoms(IdRange),
+    /// `type RANGE`: atom types.
+    Types(IdRange),
+    Group(String),
+    Region(String),
+}
+
+/// An ID range `*`, `n`, `n*`, `*n` or `m*n` (inclusive).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct IdRange {
+    pub first: u64,
+    /// `u64::MAX` for an open upper end.
+    pub last: u64,
+}
+
+impl IdRange {
+    /// Whether `id` is inside the range.
+    pub fn contains(&self, id: u64) -> bool {
+        id >= self.first && id <= self.last
+    }
+}
+
+/// One `keyword value` of `set`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SetValue {
+    Type(usize),
+    /// Diameter, m (> 0).
+    Diameter(f64),
+    /// Density, kg/m³ (> 0).
+    Density(f64),
+    /// Mass, kg (> 0).
+    Mass(f64),
+    /// Position component (0 = x), m.
+    Position(usize, f64),
+    /// Velocity component, m/s.
+    Velocity(usize, f64),
+    /// Angular velocity component, rad/s.
+    Omega(usize, f64),
+}
+
+/// `set STYLE ID keyword value ...`
+#[derive(Clone, Debug, PartialEq)]
+pub struct Set {
+    pub target: SetTarget,
+    /// Applied in order.
+    pub values: Vec<SetValue>,
+}
+
+/// `group` styles.
+#[derive(Clone, Debug, PartialEq)]
+pub enum GroupStyle {
+    /// `id ...`: atom IDs.
+    Ids(IdSelection),
+    /// `type ...`: atom types.
+    Types(IdSelection),
+    /// `region REGID`: the atoms inside the region now.
+    Region(String),
+    /// `delete`
+    Delete,
+    /// `union G1 G2 ...`
+    Union(Vec<String>),
+    /// `subtract G1 G2 ...`: G1 minus the others.
+    Subtract(Vec<String>),
+    /// `intersect G1 G2 ...`
+    Intersect(Vec<String>),
+}
+
+/// A selection of IDs or types in `group`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum IdSelection {
+    /// Values and `A:B[:C]` sequences.
+    List(Vec<IdSequence>),
+    /// `<`, `<=`, `>`, `>=`, `==`, `!=` followed by a value.
+    Compare(Comparison, u64),
+    /// `<> A B` (inclusive).
+    Between(u64, u64),
+}
+
+impl IdSelection {
+    /// Whether `v` is selected.
+    pub fn contains(&self, v: u64) -> bool {
+        match self {
+            IdSelection::List(seqs) => seqs.iter().any(|s| s.contains(v)),
+            IdSelection::Compare(op, x) => match op {
+                Comparison::Lt => v < *x,
+                Comparison::Le => v <= *x,
+                Comparison::Gt => v > *x,
+                Comparison::Ge => v >= *x,
+                Comparison::Eq => v == *x,
+                Comparison::Ne => v != *x,
+            },
+            IdSelection::Between(a, b) => v >= *a && v <= *b,
+        }
+    }
+}
+
+/// `A`, `A:B` or `A:B:C`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct IdSequence {
+    pub first: u64,
+    pub last: u64,
+    pub step: u64,
+}
+
+impl IdSequence {
+    /// Whether `v` is one of first, first+step, … ≤ last.
+    pub fn contains(&self, v: u64) -> bool {
+        v >= self.first && v <= self.last && (v - self.first) % self.step == 0
+    }
+}
+
+/// Comparison operators of `group ... id < 10`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Comparison {
+    Lt,
+    Le,
+    Gt,
+    Ge,
+    Eq,
+    Ne,
+}
+
+/// `group ID style args`
+#[derive(Clone, Debug, PartialEq)]
+pub struct Group {
+    pub id: String,
+    pub style: GroupStyle,
+}
+
+/// `neigh_modify` settings that matter; `None` leaves the current value.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct NeighModify {
+    pub delay: Option<u64>,
+    pub every: Option<u64>,
+    pub check: Option<bool>,
+    /// LIGGGHTS `contact_distance_factor`: contacts are tracked (and their history kept) up to
+    /// this factor times the contact distance.
+    pub contact_distance_factor: Option<f64>,
+}
+
+/// The normal contact model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NormalModel {
+    /// `hertz`: LIGGGHTS Hertz (elastic, with damping from the restitution).
+    Hertz,
+    /// `mcdem`: the MC-DEM law.
+    Mcdem,
+}
+
+/// The tangential model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TangentialModel {
+    /// `off` (LIGGGHTS' default when `tangential` is omitted).
+    Off,
+    NoHistory,
+    History,
+}
+
+/// The rolling-friction model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RollingModel {
+    Off,
+    /// `cdt`: constant directional torque.
+    Cdt,
+}
+
+/// The model chain of `pair_style gran` and `fix wall/gran`:
+/// `model N [tangential T] [cohesion off] [rolling_friction R] [surface default]` followed by
+/// model settings `key value ...`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GranularModel {
+    pub normal: NormalModel,
+    pub tangential: TangentialModel,
+    pub rolling: RollingModel,
+    /// Model settings in deck order (`limitForce on`, `k2_mode constant`, …), for the engine to
+    /// validate against the chosen model.
+    pub settings: Vec<(String, String)>,
+}
+
+/// `fix ID group style ...`
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fix {
+    pub id: String,
+    pub group: String,
+    pub style: FixStyle,
+}
+
+/// The supported fix styles.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FixStyle {
+    /// `property/global NAME style ...`
+    PropertyGlobal(PropertyGlobal),
+    /// `gravity G vector x y z`: acceleration magnitude (m/s²) and direction (not normalised).
+    Gravity { magnitude: f64, direction: [f64; 3] },
+    /// `nve/sphere`
+    NveSphere,
+    /// `move linear vx vy vz`, `None` for NULL (that component is integrated from the forces).
+    MoveLinear { velocity: [Option<f64>; 3] },
+    /// `wall/gran ...`
+    WallGran(WallGran),
+    /// `mesh/surface ...` or `mesh/surface/stress ...`
+    MeshSurface(MeshSurface),
+    /// `move/mesh mesh ID linear ...`
+    MoveMesh { mesh: String, motion: MeshMotion },
+    /// `ave/time ...`
+    AveTime(AveTime),
+    /// `print N "text" ...`
+    Print(FixPrint),
+    /// `property/atom NAME scalar|vector yes|no yes|no yes|no defaults...`: per-atom values.
+    /// `mcdemStressTrace` is the MC-DEM stress trace of the LIGGGHTS plugin: column 1 is T_i of
+    /// the previous step (Pa), column 2 the accumulator S_i (N·m).
+    PropertyAtom { name: String, defaults: Vec<f64> },
+}
+
+impl FixStyle {
+    /// The LIGGGHTS style name, as written in decks.
+    pub fn name(&self) -> &'static str {
+        match self {
+            FixStyle::PropertyGlobal(_) => "property/global",
+            FixStyle::Gravity { .. } => "gravity",
+            FixStyle::NveSphere => "nve/sphere",
+            FixStyle::MoveLinear { .. } => "move",
+            FixStyle::WallGran(_) => "wall/gran",
+            FixStyle::MeshSurface(m) if m.stress => "mesh/surface/stress",
+            FixStyle::MeshSurface(_) => "mesh/surface",
+            FixStyle::MoveMesh { .. } => "move/mesh",
+            FixStyle::AveTime(_) => "ave/time",
+            FixStyle::Print(_) => "print",
+            FixStyle::PropertyAtom { .. } => "property/atom",
+        }
+    }
+}
+
+/// `fix ID all property/global NAME style [N] values...`
+#[derive(Clone, Debug, PartialEq)]
+pub struct PropertyGlobal {
+    /// The property name (`youngsModulus`, `coefficientRestitution`, …).
+    pub name: String,
+    pub value: PropertyValue,
+}
+
+/// The shape of a global property.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PropertyValue {
+    Scalar(f64),
+    Vector(Vec<f64>),
+    /// `peratomtype` (or `atomtype`): one value per atom type.
+    PerAtomType(Vec<f64>),
+    /// `peratomtypepair N` (or `atomtypepair`): N×N values, row-major.
+    PerAtomTypePair {
+        n: usize,
+        values: Vec<f64>,
+    },
+    /// `matrix NCOLS`: row-major.
+    Matrix {
+        columns: usize,
+        values: Vec<f64>,
+    },
+}
+
+/// The geometry of a `fix wall/gran`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum WallGeometry {
+    /// `primitive type N xplane|yplane|zplane POS`
+    Plane {
+        atom_type: usize,
+        axis: usize,
+        position: f64,
+    },
+    /// `mesh n_meshes K meshes ID1 ... IDK`
+    Meshes(Vec<String>),
+}
+
+/// `fix ID group wall/gran MODEL-CHAIN primitive|mesh ... [settings]`
+#[derive(Clone, Debug, PartialEq)]
+pub struct WallGran {
+    pub model: GranularModel,
+    pub geometry: WallGeometry,
+}
+
+/// A transformation of a mesh when it is read, applied in deck order.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MeshTransform {
+    Scale(f64),
+    /// Translation, m.
+    Move([f64; 3]),
+    /// Rotation about an axis through the origin, degrees.
+    Rotate {
+        axis: [f64; 3],
+        angle_deg: f64,
+    },
+}
+
+/// `fix ID group mesh/surface[/stress] file F type N ...`
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeshSurface {
+    /// STL (ASCII) or legacy VTK file.
+    pub file: PathBuf,
+    pub atom_type: usize,
+    pub transforms: Vec<MeshTransform>,
+    /// `curvature c`: max angle (degrees) between faces of one surface.
+    pub curvature: Option<f64>,
+    /// `curvature_tolerant yes|no`
+    pub curvature_tolerant: bool,
+    /// `precision p`: node merge distance, m.
+    pub precision: Option<f64>,
+    /// `mesh/surface/stress`: the mesh accumulates the force on it (`f_ID[1..3]`), torque about
+    /// the reference point (`f_ID[4..6]`) and per-face stresses.
+    pub stress: bool,
+    /// `reference_point rx ry rz` (mesh/surface/stress), m.
+    pub reference_point: [f64; 3],
+}
+
+/// `fix move/mesh` motions.
+#[derive(Clone, Debug, PartialEq)]
+pub enum MeshMotion {
+    /// `linear vx vy vz`, m/s.
+    Linear([f64; 3]),
+    /// `linear/variable v_vx v_vy v_vz`: equal-style variable names, evaluated every step.
+    LinearVariable([String; 3]),
+}
+
+/// A global value named in `fix ave/time` or `thermo_style`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum OutputRef {
+    /// `c_ID` / `c_ID[k]`
+    Compute(String, Option<usize>),
+    /// `f_ID` / `f_ID[k]`
+    Fix(String, Option<usize>),
+    /// `v_name`
+    Variable(String),
+}
+
+impl OutputRef {
+    /// As written in the deck (`f_plate[3]`).
+    pub fn text(&self) -> String {
+        match self {
+            OutputRef::Compute(id, None) => format!("c_{id}"),
+            OutputRef::Compute(id, Some(k)) => format!("c_{id}[{k}]"),
+            OutputRef::Fix(id, None) => format!("f_{id}"),
+            OutputRef::Fix(id, Some(k)) => format!("f_{id}[{k}]"),
+            OutputRef::Variable(v) => format!("v_{v}"),
+        }
+    }
+}
+
+/// `ave` keyword of `fix ave/time`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Averaging {
+    One,
+    Running,
+    Window(usize),
+}
+
+/// `fix ID group ave/time Nevery Nrepeat Nfreq values ... [keywords]` (mode scalar).
+#[derive(Clone, Debug, PartialEq)]
+pub struct AveTime {
+    pub nevery: u64,
+    pub nrepeat: u64,
+    pub nfreq: u64,
+    pub values: Vec<OutputRef>,
+    pub file: Option<PathBuf>,
+    pub averaging: Averaging,
+    /// `start N`: no sample before this step.
+    pub start: u64,
+    /// `title1`, `title2`: header lines replacing the defaults.
+    pub title1: Option<String>,
+    pub title2: Option<String>,
+}
+
+/// `fix ID group print N "text" [file F | append F] [screen yes|no] [title T]`
+#[derive(Clone, Debug, PartialEq)]
+pub struct FixPrint {
+    pub every: u64,
+    /// The text with its `$` references, substituted at each print.
+    pub text: String,
+    pub file: Option<PathBuf>,
+    /// `append` instead of `file`.
+    pub append: bool,
+    pub screen: bool,
+    /// None: `# Fix print output for fix ID`; Some("none"): no title line.
+    pub title: Option<String>,
+}
+
+/// `compute ID group style`
+#[derive(Clone, Debug, PartialEq)]
+pub struct Compute {
+    pub id: String,
+    pub group: String,
+    pub style: ComputeStyle,
+}
+
+/// Supported compute styles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ComputeStyle {
+    /// `erotate/sphere`: rotational kinetic energy of the group, J.
+    ErotateSphere,
+}
+
+/// One `thermo_style custom` column.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ThermoColumn {
+    /// A keyword from [`super::expr::THERMO_KEYWORDS`].
+    Keyword(String),
+    Ref(OutputRef),
+}
+
+/// `thermo_modify` settings; `None` leaves the current value.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ThermoModify {
+    /// `lost ignore|warn|error`
+    pub lost: Option<String>,
+    /// `norm yes|no`: divide extensive quantities by the atom count.
+    pub norm: Option<bool>,
+    pub flush: Option<bool>,
+    /// `format int|float|N "fmt"`: C formats for integer columns, float columns or column N.
+    pub formats: Vec<(ThermoFormatTarget, String)>,
+}
+
+/// What a `thermo_modify format` applies to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ThermoFormatTarget {
+    Int,
+    Float,
+    /// 1-based column.
+    Column(usize),
+}
+
+/// `dump ID group style N file ...`
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dump {
+    pub id: String,
+    pub group: String,
+    pub every: u64,
+    /// The file name; a `*` is replaced by the step (else the file is rewritten each time).
+    pub file: String,
+    pub style: DumpStyle,
+}
+
+/// Dump styles.
+#[derive(Clone, Debug, PartialEq)]
+pub enum DumpStyle {
+    /// `custom/vtk cols...`: legacy ASCII VTK POLYDATA, one vertex per particle.
+    CustomVtk(Vec<DumpColumn>),
+    /// `mesh/vtk [output face] fields... [meshIDs]`: legacy ASCII VTK POLYDATA of the meshes
+    /// (all when none named).
+    MeshVtk {
+        fields: Vec<MeshField>,
+        meshes: Vec<String>,
+    },
+    /// `mesh/stl [meshIDs]`: ASCII STL of the meshes (all when none named).
+    MeshStl { meshes: Vec<String> },
+}
+
+/// Per-particle columns of `dump custom/vtk` (x y z are the points and always written).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DumpColumn {
+    Id,
+    Type,
+    Mass,
+    Density,
+    /// Position component (written as the points; kept so the column order is preserved).
+    X(usize),
+    V(usize),
+    F(usize),
+    Omega(usize),
+    Torque(usize),
+    Radius,
+    Diameter,
+}
+
+impl DumpColumn {
+    /// The LIGGGHTS column name.
+    pub fn name(self) -> &'static str {
+        const XYZ: [&str; 3] = ["x", "y", "z"];
+        const V: [&str; 3] = ["vx", "vy", "vz"];
+        const F: [&str; 3] = ["fx", "fy", "fz"];
+        const W: [&str; 3] = ["omegax", "omegay", "omegaz"];
+        const T: [&str; 3] = ["tqx", "tqy", "tqz"];
+        match self {
+            DumpColumn::Id => "id",
+            DumpColumn::Type => "type",
+            DumpColumn::Mass => "mass",
+            DumpColumn::Density => "density",
+            DumpColumn::X(k) => XYZ[k],
+            DumpColumn::V(k) => V[k],
+            DumpColumn::F(k) => F[k],
+            DumpColumn::Omega(k) => W[k],
+            DumpColumn::Torque(k) => T[k],
+            DumpColumn::Radius => "radius",
+            DumpColumn::Diameter => "diameter",
+        }
+    }
+}
+
+/// Per-face fields of `dump mesh/vtk`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshField {
+    /// `stress`: normal and shear stress averages per face, Pa.
+    Stress,
+    /// `id`: the mesh's index.
+    Id,
+    /// `vel`: face velocity, m/s.
+    Vel,
+    /// `area`: face area, m².
+    Area,
+}
+
+/// `run N [upto] [start N1] [stop N2] [pre yes|no] [post yes|no] [every M "cmd" ...]`
+#[derive(Clone, Debug, PartialEq)]
+pub struct Run {
+    pub steps: u64,
+    /// `upto`: `steps` is the last step, not a count.
+    pub upto: bool,
+    /// `start` / `stop`: the step range seen by `ramp()` and friends.
+    pub start: Option<u64>,
+    pub stop: Option<u64>,
+    pub pre: bool,
+    pub post: bool,
+    /// `every M c1 c2 ...`: run in M-step segments and execute the commands between them
+    /// (`NULL` = none).
+    pub every: Option<(u64, Vec<String>)>,
+}
+
+/// `print "text" [file F | append F] [screen yes|no] [newline yes|no]`
+#[derive(Clone, Debug, PartialEq)]
+pub struct Print {
+    pub text: String,
+    pub file: Option<PathBuf>,
+    pub append: bool,
+    pub screen: bool,
+    pub newline: bool,
+}
+
+/// `if` with its branches.
+#[derive(Clone, Debug, PartialEq)]
+pub struct If {
+    /// (condition, commands) for `if` and each `elif`, in order.
+    pub branches: Vec<(String, Vec<String>)>,
+    /// Commands of `else`.
+    pub otherwise: Vec<String>,
+}
