@@ -1,0 +1,409 @@
+//! What formulas and outputs can ask of a running deck: thermo keywords, atom values, fix and
+//! compute outputs, group functions ([`EvalContext`] for the executor's state), and the text of
+//! dump snapshots.
+
+use nalgebra::Vector3;
+
+use crate::deck::command::{ComputeStyle, DumpColumn, DumpStyle, MeshField};
+use crate::deck::EvalContext;
+use crate::engine::{Particles, SPHERE_INERTIA};
+
+use super::exec::{FixKind, State};
+use super::output::{ascii_stl, mesh_vtk, particle_vtk, VtkArray};
+
+fn translational_ke(p: &Particles, mask: u32) -> f64 {
+    (0..p.len())
+        .filter(|&i| p.group[i] & mask != 0)
+        .map(|i| 0.5 * p.mass[i] * p.velocity[i].norm_squared())
+        .sum()
+}
+
+fn rotational_ke(p: &Particles, mask: u32) -> f64 {
+    (0..p.len())
+        .filter(|&i| p.group[i] & mask != 0)
+        .map(|i| {
+            let r = p.radius[i];
+            0.5 * SPHERE_INERTIA * p.mass[i] * r * r * p.omega[i].norm_squared()
+        })
+        .sum()
+}
+
+fn dim(word: &str) -> Result<usize, String> {
+    match word {
+        "x" => Ok(0),
+        "y" => Ok(1),
+        "z" => Ok(2),
+        _ => Err(format!("the dimension must be x, y or z, got '{word}'")),
+    }
+}
+
+impl State {
+    fn box_bounds(&self) -> Result<(Vector3<f64>, Vector3<f64>), String> {
+        if let Some(sim) = &self.sim {
+            let d = sim.domain();
+            return Ok((d.lo, d.hi));
+        }
+        self.box_spec
+            .map(|b| (b.lo, b.hi))
+            .ok_or_else(|| "the simulation box does not exist yet".to_string())
+    }
+
+    /// Particle indices of a group.
+    fn members(&self, group: &str) -> Result<Vec<usize>, String> {
+        let m = self.group_mask(group)?;
+        let p = self.parts();
+        Ok((0..p.len()).filter(|&i| p.group[i] & m != 0).collect())
+    }
+
+    /// The text of one snapshot of a dump.
+    pub(crate) fn dump_text(
+        &self,
+        d: &super::exec::DumpEntry,
+        step: u64,
+    ) -> Result<String, String> {
+        match &d.dump.style {
+            DumpStyle::CustomVtk(cols) => {
+                let p = self.parts();
+                let idx: Vec<usize> = (0..p.len()).filter(|&i| p.group[i] & d.mask != 0).collect();
+                let pos: Vec<Vector3<f64>> = idx.iter().map(|&i| p.position[i]).collect();
+                let dv = |f: &dyn Fn(usize) -> f64| idx.iter().map(|&i| f(i)).collect::<Vec<f64>>();
+                let mut arrays = Vec::new();
+                for c in cols {
+                    let name = c.name();
+                    let a = match *c {
+                        DumpColumn::X(_) => continue,
+                        DumpColumn::Id => {
+                            VtkArray::Int(name, idx.iter().map(|&i| p.id[i] as i64).collect())
+                        }
+                        DumpColumn::Type => VtkArray::Int(
+                            name,
+                            idx.iter().map(|&i| p.atom_type[i] as i64).collect(),
+                        ),
+                        DumpColumn::Mass => VtkArray::Double(name, dv(&|i| p.mass[i])),
+                        DumpColumn::Density => VtkArray::Double(name, dv(&|i| self.density[i])),
+                        DumpColumn::V(k) => VtkArray::Double(name, dv(&|i| p.velocity[i][k])),
+                        DumpColumn::F(k) => VtkArray::Double(name, dv(&|i| p.force[i][k])),
+                        DumpColumn::Omega(k) => VtkArray::Double(name, dv(&|i| p.omega[i][k])),
+                        DumpColumn::Torque(k) => VtkArray::Double(name, dv(&|i| p.torque[i][k])),
+                        DumpColumn::Radius => VtkArray::Double(name, dv(&|i| p.radius[i])),
+                        DumpColumn::Diameter => VtkArray::Double(name, dv(&|i| 2.0 * p.radius[i])),
+                    };
+                    arrays.push(a);
+                }
+                Ok(particle_vtk(step, &pos, &arrays))
+            }
+            DumpStyle::MeshVtk { fields, meshes } => {
+                let (tris, ids, vel) = self.mesh_triangles(meshes)?;
+                let mut arrays = Vec::new();
+                for f in fields {
+                    match f {
+                        MeshField::Id => arrays.push(VtkArray::Int(
+                            "meshid",
+                            ids.iter().map(|&k| k as i64).collect(),
+                        )),
+                        MeshField::Area => arrays.push(VtkArray::Double(
+                            "area",
+                            tris.iter()
+                                .map(|[a, b, c]| 0.5 * (b - a).cross(&(c - a)).norm())
+                                .collect(),
+                        )),
+                        MeshField::Vel => arrays.push(VtkArray::Vector("v", vel.clone())),
+                        MeshField::Stress => {
+                            return Err("per-face stresses are not computed by the engine".into())
+                        }
+                    }
+                }
+                Ok(mesh_vtk(step, &tris, &arrays))
+            }
+            DumpStyle::MeshStl { meshes } => {
+                let (tris, _, _) = self.mesh_triangles(meshes)?;
+                Ok(ascii_stl(&format!("mcdem_step_{step}"), &tris))
+            }
+        }
+    }
+
+    /// Current triangles of the named meshes (all when empty), with the mesh index and velocity
+    /// of each triangle.
+    #[allow(clippy::type_complexity)]
+    fn mesh_triangles(
+        &self,
+        names: &[String],
+    ) -> Result<(Vec<[Vector3<f64>; 3]>, Vec<usize>, Vec<Vector3<f64>>), String> {
+        let mut tris = Vec::new();
+        let mut ids = Vec::new();
+        let mut vel = Vec::new();
+        let mut k = 0;
+        for f in &self.fixes {
+            let FixKind::Mesh(m) = &f.kind else { continue };
+            if !names.is_empty() && !names.contains(&f.id) {
+                continue;
+            }
+            let (corners, v) = match (&self.sim, m.handle) {
+                (Some(sim), Some(h)) => (sim.mesh_corners(h).to_vec(), sim.mesh_velocity(h)),
+                _ => (m.mesh.corners(), Vector3::zeros()),
+            };
+            for c in corners {
+                tris.push(c);
+                ids.push(k);
+                vel.push(v);
+            }
+            k += 1;
+        }
+        Ok((tris, ids, vel))
+    }
+}
+
+impl EvalContext for State {
+    fn thermo(&self, keyword: &str) -> Result<f64, String> {
+        let p = self.parts();
+        let elapsed_wall = || self.run.map_or(0.0, |r| r.clock.elapsed().as_secs_f64());
+        let step = self.step() as f64;
+        Ok(match keyword {
+            "step" => step,
+            "elapsed" => self.run.map_or(0.0, |r| step - r.start as f64),
+            "elaplong" => step - self.first_step.unwrap_or(0) as f64,
+            "dt" => self
+                .sim
+                .as_ref()
+                .map_or(self.dt_setting(), |s| s.timestep()),
+            "time" => self.sim.as_ref().map_or(0.0, |s| s.time()),
+            "cpu" => elapsed_wall(),
+            "tpcpu" | "spcpu" | "cpuremain" => {
+                let Some(r) = self.run else { return Ok(0.0) };
+                let t = elapsed_wall();
+                let done = step - r.start as f64;
+                let rate = if t > 0.0 { done / t } else { 0.0 };
+                match keyword {
+                    "spcpu" => rate,
+                    "tpcpu" => rate * self.sim.as_ref().map_or(0.0, |s| s.timestep()),
+                    _ => {
+                        if rate > 0.0 {
+                            (r.stop as f64 - step) / rate
+                        } else {
+                            0.0
+                        }
+                    }
+                }
+            }
+            "part" => 0.0,
+            "atoms" => p.len() as f64,
+            "ke" => translational_ke(p, u32::MAX),
+            "erotate" => rotational_ke(p, u32::MAX),
+            "fmax" => p
+                .force
+                .iter()
+                .flat_map(|f| [f.x.abs(), f.y.abs(), f.z.abs()])
+                .fold(0.0, f64::max),
+            "fnorm" => p.force.iter().map(|f| f.norm_squared()).sum::<f64>().sqrt(),
+            _ => {
+                let (lo, hi) = self.box_bounds()?;
+                let l = hi - lo;
+                match keyword {
+                    "vol" => l.x * l.y * l.z,
+                    "lx" => l.x,
+                    "ly" => l.y,
+                    "lz" => l.z,
+                    "xlo" => lo.x,
+                    "xhi" => hi.x,
+                    "ylo" => lo.y,
+                    "yhi" => hi.y,
+                    "zlo" => lo.z,
+                    "zhi" => hi.z,
+                    _ => return Err("not computed by mcdem".into()),
+                }
+            }
+        })
+    }
+
+    fn atom(&self, what: &str, id: u64) -> Result<f64, String> {
+        let p = self.parts();
+        let i = p
+            .index_of(id)
+            .ok_or_else(|| format!("there is no atom with ID {id}"))?;
+        let comp = |v: &Vector3<f64>, k: usize| v[k];
+        Ok(match what {
+            "id" => p.id[i] as f64,
+            "type" => p.atom_type[i] as f64,
+            "mass" => p.mass[i],
+            "x" | "y" | "z" => comp(&p.position[i], dim(what)?),
+            "vx" | "vy" | "vz" => comp(&p.velocity[i], dim(&what[1..])?),
+            "fx" | "fy" | "fz" => comp(&p.force[i], dim(&what[1..])?),
+            "omegax" | "omegay" | "omegaz" => comp(&p.omega[i], dim(&what[5..])?),
+            "tqx" | "tqy" | "tqz" => comp(&p.torque[i], dim(&what[2..])?),
+            "radius" | "r" => p.radius[i],
+            "density" => self.density[i],
+            _ => return Err(format!("atom value '{what}' is not available")),
+        })
+    }
+
+    fn fix(&self, id: &str, index: Option<usize>) -> Result<f64, String> {
+        let f = self
+            .fixes
+            .iter()
+            .find(|f| f.id == id)
+            .ok_or_else(|| format!("no fix with ID '{id}'"))?;
+        match &f.kind {
+            FixKind::AveTime(a) => {
+                let n = a.spec.values.len();
+                let k = match index {
+                    None if n == 1 => 1,
+                    None => return Err(format!("fix ave/time {id} averages {n} values: write f_{id}[1..{n}]")),
+                    Some(k) if k >= 1 && k <= n => k,
+                    Some(k) => return Err(format!("fix ave/time {id} has {n} values, not {k}")),
+                };
+                Ok(a.output.as_ref().map_or(0.0, |v| v[k - 1]))
+            }
+            FixKind::Mesh(m) if m.surface.stress => {
+                let k = index.ok_or_else(|| {
+                    format!("fix mesh/surface/stress {id} is a vector: f_{id}[1..3] force, [7..9] reference point")
+                })?;
+                let force = match (&self.sim, m.handle) {
+                    (Some(sim), Some(h)) => sim.mesh_force(h),
+                    _ => Vector3::zeros(),
+                };
+                match k {
+                    1..=3 => Ok(force[k - 1]),
+                    4..=6 => Err(format!("f_{id}[{k}]: the engine does not compute the torque on a mesh yet")),
+                    7..=9 => {
+                        // The reference point moves with the mesh (translations only).
+                        let shift = match (&self.sim, m.handle) {
+                            (Some(sim), Some(h)) => {
+                                let now = sim.mesh_corners(h).first().map(|c| c[0]);
+                                let then = m.mesh.corners().first().map(|c| c[0]);
+                                match (now, then) {
+                                    (Some(a), Some(b)) => a - b,
+                                    _ => Vector3::zeros(),
+                                }
+                            }
+                            _ => Vector3::zeros(),
+                        };
+                        Ok(m.surface.reference_point[k - 7] + shift[k - 7])
+                    }
+                    _ => Err(format!("fix mesh/surface/stress {id} has 9 values, not {k}")),
+                }
+            }
+            FixKind::Mesh(_) => Err(format!(
+                "fix mesh/surface {id} has no output: use fix mesh/surface/stress for the force on the mesh"
+            )),
+            _ => Err(format!("fix {} {id} produces no global value", f.style)),
+        }
+    }
+
+    fn fix_atom(&self, id: &str, atom: u64, column: usize) -> Result<f64, String> {
+        let f = self
+            .fixes
+            .iter()
+            .find(|f| f.id == id)
+            .ok_or_else(|| format!("no fix with ID '{id}'"))?;
+        let FixKind::PropertyAtom { name, defaults } = &f.kind else {
+            return Err(format!(
+                "fix {} {id} is not a per-atom fix (fix property/atom)",
+                f.style
+            ));
+        };
+        let i = self
+            .parts()
+            .index_of(atom)
+            .ok_or_else(|| format!("there is no atom with ID {atom}"))?;
+        if column == 0 || column > defaults.len() {
+            return Err(format!(
+                "fix property/atom {id} has {} column(s), not {column}",
+                defaults.len()
+            ));
+        }
+        if name == "mcdemStressTrace" {
+            let Some(sim) = &self.sim else { return Ok(0.0) };
+            let v = if column == 1 {
+                sim.stress_trace()
+            } else {
+                sim.stress_sum()
+            };
+            return Ok(v.get(i).copied().unwrap_or(0.0));
+        }
+        Ok(defaults[column - 1])
+    }
+
+    fn compute(&self, id: &str, index: Option<usize>) -> Result<f64, String> {
+        let c = self
+            .computes
+            .iter()
+            .find(|c| c.id == id)
+            .ok_or_else(|| format!("no compute with ID '{id}'"))?;
+        if let Some(k) = index {
+            return Err(format!(
+                "compute {id} is a scalar: write c_{id}, not c_{id}[{k}]"
+            ));
+        }
+        match c.style {
+            ComputeStyle::ErotateSphere => {
+                Ok(rotational_ke(self.parts(), self.group_mask(&c.group)?))
+            }
+        }
+    }
+
+    fn group(&self, function: &str, args: &[String]) -> Result<f64, String> {
+        let (g, rest) = args.split_first().ok_or("missing the group")?;
+        let idx = self.members(g)?;
+        let p = self.parts();
+        let mass: f64 = idx.iter().map(|&i| p.mass[i]).sum();
+        let need = |n: usize| -> Result<(), String> {
+            if rest.len() == n {
+                Ok(())
+            } else {
+                Err(format!("{function}() takes the group and {n} more argument(s); regions are not supported"))
+            }
+        };
+        Ok(match function {
+            "count" => {
+                need(0)?;
+                idx.len() as f64
+            }
+            "mass" => {
+                need(0)?;
+                mass
+            }
+            "ke" => {
+                need(0)?;
+                let m = self.group_mask(g)?;
+                translational_ke(p, m)
+            }
+            "xcm" | "vcm" => {
+                need(1)?;
+                let k = dim(&rest[0])?;
+                if mass == 0.0 {
+                    return Ok(0.0);
+                }
+                let v = |i: usize| if function == "xcm" { p.position[i][k] } else { p.velocity[i][k] };
+                idx.iter().map(|&i| p.mass[i] * v(i)).sum::<f64>() / mass
+            }
+            "fcm" => {
+                need(1)?;
+                let k = dim(&rest[0])?;
+                idx.iter().map(|&i| p.force[i][k]).sum()
+            }
+            "bound" => {
+                need(1)?;
+                let (k, max) = match rest[0].as_str() {
+                    "xmin" => (0, false),
+                    "xmax" => (0, true),
+                    "ymin" => (1, false),
+                    "ymax" => (1, true),
+                    "zmin" => (2, false),
+                    "zmax" => (2, true),
+                    w => return Err(format!("bound(): expected xmin, xmax, ymin, ymax, zmin or zmax, got '{w}'")),
+                };
+                let vals = idx.iter().map(|&i| p.position[i][k]);
+                if max {
+                    vals.fold(f64::NEG_INFINITY, f64::max)
+                } else {
+                    vals.fold(f64::INFINITY, f64::min)
+                }
+            }
+            f => return Err(format!("group function {f}() is not supported (supported: count mass ke xcm vcm fcm bound)")),
+        })
+    }
+
+    fn run_bounds(&self) -> Option<(u64, u64)> {
+        self.run.map(|r| r.bounds)
+    }
+}

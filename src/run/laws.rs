@@ -1,0 +1,495 @@
+//! From a deck's `fix property/global` values and model chains (`pair_style gran ...`,
+//! `fix wall/gran ...`) to the engine's [`LawTable`], with LIGGGHTS' checks and the mcdem
+//! plugin's model settings.
+
+use std::collections::HashMap;
+
+use crate::deck::command::{
+    GranularModel, NormalModel, PropertyValue, RollingModel, TangentialModel,
+};
+use crate::engine::LawTable;
+use crate::law::{
+    CdtForce, Exponent, K2Mode, Material, Options, PairCoefficients, PairKind, PairLaw, ResetMode,
+    Rolling, Tangential, WallMode,
+};
+
+/// LIGGGHTS' Young's modulus limits without `soft_particles yes` / `hard_particles yes`, Pa.
+pub const SOFT_LIMIT: f64 = 5e6;
+/// See [`SOFT_LIMIT`].
+pub const HARD_LIMIT: f64 = 1e9;
+
+/// Model settings accepted by `model mcdem` (the plugin's list).
+pub const MCDEM_SETTINGS: &[&str] = &[
+    "overlap_exponent",
+    "k2_mode",
+    "reset",
+    "mc_wall",
+    "cdt_force",
+    "tangential_damping",
+    "limitForce",
+    "clamp_pressure",
+    "torsionTorque",
+];
+/// Model settings accepted by `model hertz`.
+pub const HERTZ_SETTINGS: &[&str] = &["tangential_damping", "limitForce", "torsionTorque"];
+
+/// The global properties defined so far, by name.
+#[derive(Clone, Debug, Default)]
+pub struct Properties {
+    map: HashMap<String, PropertyValue>,
+}
+
+impl Properties {
+    /// Define or replace a property.
+    pub fn set(&mut self, name: &str, value: PropertyValue) {
+        self.map.insert(name.to_string(), value);
+    }
+
+    /// Remove a property (its fix was unfixed).
+    pub fn remove(&mut self, name: &str) {
+        self.map.remove(name);
+    }
+
+    fn per_type(&self, name: &str, t: usize, ntypes: usize) -> Result<f64, String> {
+        match self.map.get(name) {
+            None => Err(format!(
+                "missing 'fix ID all property/global {name} peratomtype ...' ({ntypes} values)"
+            )),
+            Some(PropertyValue::PerAtomType(v)) => {
+                if v.len() < ntypes {
+                    return Err(format!(
+                        "property/global {name} has {} values but there are {ntypes} atom types",
+                        v.len()
+                    ));
+                }
+                Ok(v[t - 1])
+            }
+            Some(_) => Err(format!("property/global {name} must be 'peratomtype'")),
+        }
+    }
+
+    fn per_pair(
+        &self,
+        name: &str,
+        a: usize,
+        b: usize,
+        ntypes: usize,
+    ) -> Result<Option<f64>, String> {
+        match self.map.get(name) {
+            None => Ok(None),
+            Some(PropertyValue::PerAtomTypePair { n, values }) => {
+                if *n < ntypes {
+                    return Err(format!(
+                        "property/global {name} is given for {n} atom types but there are {ntypes}"
+                    ));
+                }
+                let v = values[(a - 1) * n + (b - 1)];
+                let w = values[(b - 1) * n + (a - 1)];
+                if v != w {
+                    return Err(format!(
+                        "property/global {name}: the values for types {a}-{b} ({v}) and {b}-{a} ({w}) differ; the matrix must be symmetric"
+                    ));
+                }
+                Ok(Some(v))
+            }
+            Some(_) => Err(format!(
+                "property/global {name} must be 'peratomtypepair N'"
+            )),
+        }
+    }
+
+    fn required(
+        &self,
+        name: &str,
+        a: usize,
+        b: usize,
+        ntypes: usize,
+        why: &str,
+    ) -> Result<f64, String> {
+        self.per_pair(name, a, b, ntypes)?.ok_or_else(|| {
+            format!(
+                "missing 'fix ID all property/global {name} peratomtypepair {ntypes} ...' ({why})"
+            )
+        })
+    }
+}
+
+/// The law options of a model chain (`wall` selects the settings that apply to walls).
+pub fn options(model: &GranularModel) -> Result<Options, String> {
+    let mut o = Options {
+        tangential: match model.tangential {
+            TangentialModel::History => Tangential::History,
+            TangentialModel::NoHistory => Tangential::NoHistory,
+            TangentialModel::Off => Tangential::Off,
+        },
+        rolling: match model.rolling {
+            RollingModel::Cdt => Rolling::Cdt,
+            RollingModel::Off => Rolling::Off,
+        },
+        ..Options::default()
+    };
+    let (name, allowed) = match model.normal {
+        NormalModel::Mcdem => ("mcdem", MCDEM_SETTINGS),
+        NormalModel::Hertz => ("hertz", HERTZ_SETTINGS),
+    };
+    for (key, value) in &model.settings {
+        if !allowed.contains(&key.as_str()) {
+            return Err(format!(
+                "'{key}' is not a setting of model {name} (supported: {})",
+                allowed.join(" ")
+            ));
+        }
+        let choice = |choices: &[&str]| -> Result<usize, String> {
+            choices.iter().position(|c| c == value).ok_or_else(|| {
+                format!(
+                    "{key} '{value}': the value must be one of {}",
+                    choices.join("|")
+                )
+            })
+        };
+        let on_off = || -> Result<bool, String> {
+            match value.as_str() {
+                "on" | "yes" => Ok(true),
+                "off" | "no" => Ok(false),
+                _ => Err(format!("{key} '{value}': the value must be on or off")),
+            }
+        };
+        match key.as_str() {
+            "overlap_exponent" => {
+                o.exponent = match choice(&["1.5", "3/2", "1"])? {
+                    2 => Exponent::Linear,
+                    _ => Exponent::ThreeHalves,
+                }
+            }
+            "k2_mode" => {
+                o.k2_mode = [K2Mode::Growing, K2Mode::Constant][choice(&["growing", "constant"])?]
+            }
+            "reset" => {
+                o.reset = [
+                    ResetMode::Liggghts,
+                    ResetMode::SelfConsistent,
+                    ResetMode::LiggghtsLinearBug,
+                ][choice(&["liggghts", "self_consistent", "liggghts_linear_bug"])?]
+            }
+            "mc_wall" => o.mc_wall = [WallMode::Off, WallMode::Mirror][choice(&["off", "mirror"])?],
+            "cdt_force" => {
+                o.cdt_force = [CdtForce::ElasticActual, CdtForce::LiggghtsVirgin]
+                    [choice(&["elastic_actual", "liggghts_virgin"])?]
+            }
+            "tangential_damping" => o.tangential_damping = on_off()?,
+            "limitForce" => o.limit_force = on_off()?,
+            "clamp_pressure" => o.clamp_pressure = on_off()?,
+            _ => {
+                // torsionTorque (shared with rolling_friction cdt)
+                o.torsion_torque = on_off()?;
+            }
+        }
+    }
+    Ok(o)
+}
+
+/// The material of atom type `t` with LIGGGHTS' Young's modulus limits.
+pub fn material(
+    props: &Properties,
+    t: usize,
+    ntypes: usize,
+    soft: bool,
+    hard: bool,
+) -> Result<Material, String> {
+    let e = props.per_type("youngsModulus", t, ntypes)?;
+    let nu = props.per_type("poissonsRatio", t, ntypes)?;
+    if e < SOFT_LIMIT && !soft {
+        return Err(format!(
+            "youngsModulus of atom type {t} = {e} Pa is below {SOFT_LIMIT} Pa, which LIGGGHTS refuses: add 'soft_particles yes' to the deck"
+        ));
+    }
+    if e > HARD_LIMIT && !hard {
+        return Err(format!(
+            "youngsModulus of atom type {t} = {e} Pa is above {HARD_LIMIT} Pa, which LIGGGHTS refuses: add 'hard_particles yes' to the deck"
+        ));
+    }
+    let m = Material {
+        youngs_modulus: e,
+        poissons_ratio: nu,
+    };
+    m.validate().map_err(|e| format!("atom type {t}: {e}"))?;
+    Ok(m)
+}
+
+/// Pair coefficients of types `a`, `b` as the model requires them.
+pub fn coefficients(
+    props: &Properties,
+    model: &GranularModel,
+    options: &Options,
+    a: usize,
+    b: usize,
+    ntypes: usize,
+) -> Result<PairCoefficients, String> {
+    let e = props.required(
+        "coefficientRestitution",
+        a,
+        b,
+        ntypes,
+        "needed by every model",
+    )?;
+    let friction_needed =
+        model.normal == NormalModel::Mcdem || model.tangential != TangentialModel::Off;
+    let mu = if friction_needed {
+        props.required(
+            "coefficientFriction",
+            a,
+            b,
+            ntypes,
+            "needed by the tangential model",
+        )?
+    } else {
+        0.0
+    };
+    let mur = if model.rolling == RollingModel::Cdt {
+        props.required(
+            "coefficientRollingFriction",
+            a,
+            b,
+            ntypes,
+            "needed by rolling_friction cdt",
+        )?
+    } else {
+        0.0
+    };
+    let mut c = PairCoefficients::hertz(e, mu);
+    c.coefficient_rolling_friction = mur;
+    if model.normal == NormalModel::Mcdem {
+        c.unloading_stiffness =
+            props.required("UnloadingStiffness", a, b, ntypes, "k2/k1, model mcdem")?;
+        c.adhesion_stiffness = props.required(
+            "coefficientAdhesionStiffness",
+            a,
+            b,
+            ntypes,
+            "kc/k1, model mcdem",
+        )?;
+        c.plasticity_depth = props.required(
+            "coefficientPlasticityDepth",
+            a,
+            b,
+            ntypes,
+            "phi_f, model mcdem",
+        )?;
+        c.multicontact_prefactor =
+            props.required("multicontactPrefactor", a, b, ntypes, "beta, model mcdem")?;
+        c.pull_off_force = props.per_pair("pullOffForce", a, b, ntypes)?.unwrap_or(0.0);
+        if options.exponent == Exponent::Linear {
+            c.loading_stiffness = props.required(
+                "LoadingStiffness",
+                a,
+                b,
+                ntypes,
+                "k1 in N/m, needed by overlap_exponent 1",
+            )?;
+        }
+    }
+    Ok(c)
+}
+
+/// One law, with the message naming the types.
+#[allow(clippy::too_many_arguments)]
+pub fn pair_law(
+    props: &Properties,
+    model: &GranularModel,
+    a: usize,
+    b: usize,
+    ntypes: usize,
+    soft: bool,
+    hard: bool,
+    kind: PairKind,
+) -> Result<PairLaw, String> {
+    let o = options(model)?;
+    let ma = material(props, a, ntypes, soft, hard)?;
+    let mb = material(props, b, ntypes, soft, hard)?;
+    let c = coefficients(props, model, &o, a, b, ntypes)?;
+    PairLaw::new(&ma, &mb, &c, &o, kind).map_err(|e| match kind {
+        PairKind::Particle => format!("atom types {a} and {b}: {e}"),
+        PairKind::Wall => format!("particle type {a} against wall type {b}: {e}"),
+    })
+}
+
+/// The full law table: all particle pairs from `pair`, and for each wall type the wall laws from
+/// its model chain (`walls`: wall type → chain).
+pub fn law_table(
+    props: &Properties,
+    ntypes: usize,
+    pair: &GranularModel,
+    walls: &[(usize, GranularModel)],
+    soft: bool,
+    hard: bool,
+) -> Result<LawTable, String> {
+    let mut table = LawTable::new(ntypes);
+    for t in 1..=ntypes {
+        table
+            .set_material(t as u32, material(props, t, ntypes, soft, hard)?)
+            .map_err(|e| e.to_string())?;
+    }
+    for a in 1..=ntypes {
+        for b in a..=ntypes {
+            let law = pair_law(props, pair, a, b, ntypes, soft, hard, PairKind::Particle)?;
+            table
+                .set_pair(a as u32, b as u32, law)
+                .map_err(|e| e.to_string())?;
+        }
+    }
+    for (w, model) in walls {
+        if *w == 0 || *w > ntypes {
+            return Err(format!("the wall's atom type {w} is not in 1..{ntypes}"));
+        }
+        if options(model)?.mc_wall == WallMode::Mirror && pair.normal != NormalModel::Mcdem {
+            return Err("fix wall/gran model mcdem: 'mc_wall mirror' needs the particle stress of a 'pair_style gran model mcdem'".into());
+        }
+        for a in 1..=ntypes {
+            let law = pair_law(props, model, a, *w, ntypes, soft, hard, PairKind::Wall)?;
+            table
+                .set_wall(a as u32, *w as u32, law)
+                .map_err(|e| e.to_string())?;
+        }
+    }
+    Ok(table)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model(normal: NormalModel, settings: &[(&str, &str)]) -> GranularModel {
+        GranularModel {
+            normal,
+            tangential: TangentialModel::History,
+            rolling: RollingModel::Off,
+            settings: settings
+                .iter()
+                .map(|(a, b)| (a.to_string(), b.to_string()))
+                .collect(),
+        }
+    }
+
+    fn props(two: bool) -> Properties {
+        let mut p = Properties::default();
+        let n = if two { 2 } else { 1 };
+        let pair = |v: f64| PropertyValue::PerAtomTypePair {
+            n,
+            values: vec![v; n * n],
+        };
+        p.set(
+            "youngsModulus",
+            PropertyValue::PerAtomType(vec![2.58e8, 7.62e10][..n].to_vec()),
+        );
+        p.set(
+            "poissonsRatio",
+            PropertyValue::PerAtomType(vec![0.3, 0.31][..n].to_vec()),
+        );
+        p.set("coefficientRestitution", pair(0.352));
+        p.set("coefficientFriction", pair(0.561));
+        p.set("UnloadingStiffness", pair(120.0));
+        p.set("coefficientAdhesionStiffness", pair(0.5));
+        p.set("coefficientPlasticityDepth", pair(0.99));
+        p.set("multicontactPrefactor", pair(1.3));
+        p
+    }
+
+    #[test]
+    fn settings_map_to_options() {
+        let o = options(&model(
+            NormalModel::Mcdem,
+            &[
+                ("k2_mode", "constant"),
+                ("limitForce", "on"),
+                ("overlap_exponent", "1"),
+            ],
+        ))
+        .unwrap();
+        assert_eq!(o.k2_mode, K2Mode::Constant);
+        assert!(o.limit_force);
+        assert_eq!(o.exponent, Exponent::Linear);
+        assert_eq!(o.tangential, Tangential::History);
+        let e = options(&model(NormalModel::Hertz, &[("k2_mode", "constant")])).unwrap_err();
+        assert!(
+            e.contains("'k2_mode' is not a setting of model hertz"),
+            "{e}"
+        );
+        let e = options(&model(NormalModel::Mcdem, &[("reset", "sometimes")])).unwrap_err();
+        assert!(
+            e.contains("liggghts|self_consistent|liggghts_linear_bug"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn builds_a_table_with_wall_laws() {
+        let p = props(true);
+        let t = law_table(
+            &p,
+            2,
+            &model(NormalModel::Mcdem, &[]),
+            &[(2, model(NormalModel::Mcdem, &[("mc_wall", "mirror")]))],
+            false,
+            true,
+        )
+        .unwrap();
+        assert!(t.pair(1, 2).is_some() && t.pair(2, 2).is_some());
+        assert_eq!(t.wall(1, 2).unwrap().options.mc_wall, WallMode::Mirror);
+        assert_eq!(
+            t.pair(1, 1).unwrap().coefficients.multicontact_prefactor,
+            1.3
+        );
+    }
+
+    #[test]
+    fn liggghts_modulus_limits_and_missing_properties() {
+        let p = props(true);
+        let e = law_table(&p, 2, &model(NormalModel::Hertz, &[]), &[], false, false).unwrap_err();
+        assert!(e.contains("add 'hard_particles yes'"), "{e}");
+        let mut q = props(false);
+        q.remove("coefficientFriction");
+        let e = law_table(&q, 1, &model(NormalModel::Hertz, &[]), &[], false, false).unwrap_err();
+        assert!(
+            e.contains("missing 'fix ID all property/global coefficientFriction peratomtypepair 1"),
+            "{e}"
+        );
+        let mut r = props(false);
+        r.set("youngsModulus", PropertyValue::PerAtomType(vec![1e6]));
+        let e = law_table(&r, 1, &model(NormalModel::Hertz, &[]), &[], false, false).unwrap_err();
+        assert!(e.contains("soft_particles yes"), "{e}");
+        let mut s = props(true);
+        s.set(
+            "coefficientRestitution",
+            PropertyValue::PerAtomTypePair {
+                n: 2,
+                values: vec![0.3, 0.4, 0.5, 0.3],
+            },
+        );
+        let e = law_table(&s, 2, &model(NormalModel::Hertz, &[]), &[], false, true).unwrap_err();
+        assert!(e.contains("symmetric"), "{e}");
+        let e = law_table(
+            &props(false),
+            2,
+            &model(NormalModel::Hertz, &[]),
+            &[],
+            false,
+            true,
+        )
+        .unwrap_err();
+        assert!(e.contains("1 values but there are 2 atom types"), "{e}");
+    }
+
+    #[test]
+    fn mirror_needs_a_mcdem_pair_style() {
+        let e = law_table(
+            &props(true),
+            2,
+            &model(NormalModel::Hertz, &[]),
+            &[(2, model(NormalModel::Mcdem, &[("mc_wall", "mirror")]))],
+            false,
+            true,
+        )
+        .unwrap_err();
+        assert!(e.contains("mc_wall mirror"), "{e}");
+    }
+}

@@ -1,0 +1,138 @@
+//! `mcdem run`: execute a LIGGGHTS input deck with the Rust engine.
+//!
+//! The [`crate::deck`] interpreter yields one typed command at a time; the executor builds the
+//! scene from the set-up commands, creates the engine [`crate::engine::Simulation`] at the first
+//! `run` (when the box, the laws, the time step and the skin are all known), and advances it
+//! for each `run N`, producing LIGGGHTS-compatible outputs:
+//!
+//! * thermo lines on the screen (`thermo`, `thermo_style custom`, `thermo_modify norm/format`);
+//! * `fix ave/time` files (`# Time-averaged data for fix ID` / `# TimeStep v_a ...` then
+//!   `step value ...` rows with `%g`), `fix print` files and screen lines;
+//! * `dump custom/vtk` (legacy ASCII VTK POLYDATA, one vertex per particle, point data arrays
+//!   named like the columns), `dump mesh/vtk` (triangles with cell data `meshid`, `area`, `v`)
+//!   and `dump mesh/stl` (ASCII STL).
+//!
+//! Files are written as `NAME.partial` and renamed when complete: snapshot files as soon as
+//! they are written, `fix ave/time` / `fix print` files when their fix is removed or the deck
+//! ends. If the deck fails, the partial files are removed, so no half-written output remains.
+//!
+//! What differs from LIGGGHTS, and why, is in the notes the executor prints once per deck
+//! (for example `boundary m` runs as `f`, `neigh_modify delay/every/check` are fixed at
+//! `0 1 yes`, `run pre no` still does a set-up).
+
+mod context;
+mod exec;
+pub mod laws;
+pub mod output;
+mod progress;
+
+use std::fmt;
+use std::path::Path;
+use std::time::Duration;
+
+use crate::deck::DeckError;
+
+pub use exec::Executor;
+
+/// How to report the progress of long runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Progress {
+    /// A progress bar when stdout is a terminal, plain lines on stderr otherwise.
+    #[default]
+    Auto,
+    /// Always the progress bar.
+    Bar,
+    /// Plain progress lines on stderr.
+    Plain,
+    /// Nothing.
+    Off,
+}
+
+/// Options of [`run_deck`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunOptions {
+    pub progress: Progress,
+    /// Threads for the pair loop (1: none).
+    pub threads: usize,
+    /// No screen output (thermo, print, notes, summary) on stdout.
+    pub quiet: bool,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            progress: Progress::Auto,
+            threads: 1,
+            quiet: false,
+        }
+    }
+}
+
+/// What a deck did.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RunSummary {
+    /// Number of `run` commands executed.
+    pub runs: usize,
+    /// Time steps advanced in total.
+    pub steps: u64,
+    /// Particles at the end.
+    pub particles: usize,
+    /// Wall time spent in runs (set-up and stepping).
+    pub run_time: Duration,
+    /// Wall time of the whole deck.
+    pub wall_time: Duration,
+    /// Run time per particle and step, ns (0 without steps).
+    pub ns_per_particle_step: f64,
+    /// Neighbour-list builds in all runs.
+    pub neighbor_builds: u64,
+    /// The output files written (final names).
+    pub outputs: Vec<std::path::PathBuf>,
+}
+
+impl fmt::Display for RunSummary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} run{}, {} steps, {} particles, wall time {:.3} s ({:.3} s in runs), {:.1} ns per particle-step, {} neighbour rebuilds, {} output file{}",
+            self.runs,
+            if self.runs == 1 { "" } else { "s" },
+            self.steps,
+            self.particles,
+            self.wall_time.as_secs_f64(),
+            self.run_time.as_secs_f64(),
+            self.ns_per_particle_step,
+            self.neighbor_builds,
+            self.outputs.len(),
+            if self.outputs.len() == 1 { "" } else { "s" },
+        )
+    }
+}
+
+/// Run the deck at `path` with `-var NAME VALUE` pairs `vars`; screen output goes to stdout.
+/// Relative file names in the deck are relative to the current directory, as in LIGGGHTS.
+pub fn run_deck(
+    path: &Path,
+    vars: &[(String, String)],
+    opts: &RunOptions,
+) -> Result<RunSummary, DeckError> {
+    let interp = crate::deck::Interpreter::from_file(path, vars)?;
+    let mut stdout = std::io::stdout();
+    let mut sink = std::io::sink();
+    let screen: &mut dyn std::io::Write = if opts.quiet { &mut sink } else { &mut stdout };
+    Executor::new(interp, opts.clone(), screen).run()
+}
+
+/// [`run_deck`] on deck text, with screen output into `screen` (for tests and embedding).
+pub fn run_deck_text(
+    name: &str,
+    text: &str,
+    vars: &[(String, String)],
+    opts: &RunOptions,
+    screen: &mut dyn std::io::Write,
+) -> Result<RunSummary, DeckError> {
+    let interp = crate::deck::Interpreter::from_text(name, text, vars)?;
+    Executor::new(interp, opts.clone(), screen).run()
+}
+
+#[cfg(test)]
+mod tests;

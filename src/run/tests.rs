@@ -1,0 +1,240 @@
+//! Executor tests on small decks: output formats, file handling, errors at the right line.
+
+use std::path::{Path, PathBuf};
+
+use super::{run_deck_text, Progress, RunOptions};
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("mcdem-run-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn opts() -> RunOptions {
+    RunOptions {
+        progress: Progress::Off,
+        threads: 1,
+        quiet: false,
+    }
+}
+
+/// One sphere (R = 100 um) above a plane at z = 0, falling under gravity; hertz law.
+fn falling(dir: &Path, extra: &str) -> String {
+    format!(
+        "units si
+atom_style granular
+boundary f f f
+newton off
+region box block -1e-3 1e-3 -1e-3 1e-3 -1e-3 1e-3 units box
+create_box 1 box
+neighbor 2e-5 bin
+neigh_modify delay 0
+fix m1 all property/global youngsModulus peratomtype 2.58e8
+fix m2 all property/global poissonsRatio peratomtype 0.3
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
+pair_style gran model hertz tangential history
+pair_coeff * *
+timestep 1e-8
+create_atoms 1 single 0 0 1.0001e-4 units box
+set atom * diameter 2e-4 density 1500
+fix w all wall/gran model hertz tangential history primitive type 1 zplane 0
+fix g all gravity 9.81 vector 0 0 -1
+fix i all nve/sphere
+compute 1 all erotate/sphere
+variable z equal z[1]
+variable vz equal vz[1]
+fix av all ave/time 10 1 10 v_z v_vz c_1 file {dir}/av.txt
+fix pr all print 25 \"$z ${{vz}}\" file {dir}/pr.txt screen no
+thermo_style custom step atoms ke c_1 vol v_z
+thermo 20
+{extra}",
+        dir = dir.display()
+    )
+}
+
+#[test]
+fn ave_time_print_and_thermo_formats() {
+    let dir = temp_dir("formats");
+    let deck = falling(&dir, "run 50\nrun 30\n");
+    let mut screen = Vec::new();
+    let s = run_deck_text("fall.in", &deck, &[], &opts(), &mut screen).unwrap();
+    assert_eq!((s.runs, s.steps, s.particles), (2, 80, 1));
+    let av = std::fs::read_to_string(dir.join("av.txt")).unwrap();
+    let lines: Vec<&str> = av.lines().collect();
+    assert_eq!(lines[0], "# Time-averaged data for fix av");
+    assert_eq!(lines[1], "# TimeStep v_z v_vz c_1");
+    // A row at the set-up of step 0, then every 10 steps, none repeated at the second set-up.
+    assert_eq!(lines[2], "0 0.00010001 0 0");
+    assert_eq!(lines.len(), 2 + 9);
+    assert!(
+        lines[3].starts_with("10 0.00010001 -9.81e-07 0"),
+        "{}",
+        lines[3]
+    );
+    assert!(lines.last().unwrap().starts_with("80 "));
+    let pr = std::fs::read_to_string(dir.join("pr.txt")).unwrap();
+    let pl: Vec<&str> = pr.lines().collect();
+    assert_eq!(pl[0], "# Fix print output for fix pr");
+    // Steps 25, 50, 75: fix print does not print at the set-up.
+    assert_eq!(pl.len(), 4);
+    assert_eq!(pl[1], "0.000100009999693437 -2.4525e-06");
+    let screen = String::from_utf8(screen).unwrap();
+    assert!(screen.contains("    Step    Atoms         KinEng              1         Volume              z \n       0        1              0              0          8e-09     0.00010001 \n"), "{screen}");
+    assert!(screen.contains("\n      80        1 "), "{screen}");
+    assert!(
+        screen.contains("mcdem run: 2 runs, 80 steps, 1 particles"),
+        "{screen}"
+    );
+    // No partial files remain.
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let name = e.unwrap().file_name().into_string().unwrap();
+        assert!(!name.ends_with(".partial"), "{name}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn errors_name_the_run_line_and_remove_partial_files() {
+    let dir = temp_dir("error");
+    // Strong gravity pulls the sphere out of the box: no wall this time.
+    let deck = falling(&dir, "")
+        .replace(
+            "fix w all wall/gran model hertz tangential history primitive type 1 zplane 0\n",
+            "",
+        )
+        .replace("fix g all gravity 9.81", "fix g all gravity 1e9");
+    let e = run_deck_text(
+        "fall.in",
+        &format!("{deck}run 100000\n"),
+        &[],
+        &opts(),
+        &mut Vec::new(),
+    )
+    .unwrap_err();
+    let lines = deck.lines().count();
+    assert_eq!(e.line, lines + 1, "{e}");
+    assert_eq!(e.command, "run");
+    assert!(e.message.contains("left the box"), "{e}");
+    assert!(!dir.join("av.txt").exists() && !dir.join("av.txt.partial").exists());
+    assert!(!dir.join("pr.txt").exists() && !dir.join("pr.txt.partial").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn custom_vtk_dumps_one_file_per_snapshot() {
+    let dir = temp_dir("vtk");
+    let deck = falling(
+        &dir,
+        &format!(
+            "dump d all custom/vtk 20 {}/p_*.vtk id type radius vx fz\nrun 40\n",
+            dir.display()
+        ),
+    );
+    run_deck_text("fall.in", &deck, &[], &opts(), &mut Vec::new()).unwrap();
+    for step in [0, 20, 40] {
+        let t = std::fs::read_to_string(dir.join(format!("p_{step}.vtk"))).unwrap();
+        assert!(t.starts_with("# vtk DataFile Version 3.0\n"));
+        assert!(t.contains("DATASET POLYDATA\nPOINTS 1 double\n"), "{t}");
+        assert!(t.contains("VERTICES 1 2\n1 0\nPOINT_DATA 1\nFIELD FieldData 5\nid 1 1 int\n1\ntype 1 1 int\n1\nradius 1 1 double\n0.0001\nvx 1 1 double\n0\nfz 1 1 double\n"), "{t}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+const PLATE: &str = "solid plate
+facet normal 0 0 1
+outer loop
+vertex -1e-3 -1e-3 0
+vertex 1e-3 -1e-3 0
+vertex 1e-3 1e-3 0
+endloop
+endfacet
+facet normal 0 0 1
+outer loop
+vertex -1e-3 -1e-3 0
+vertex 1e-3 1e-3 0
+vertex -1e-3 1e-3 0
+endloop
+endfacet
+endsolid plate
+";
+
+#[test]
+fn mesh_walls_report_their_force_and_move() {
+    let dir = temp_dir("mesh");
+    std::fs::write(dir.join("plate.stl"), PLATE).unwrap();
+    let base = falling(&dir, "").replace(
+        "fix w all wall/gran model hertz tangential history primitive type 1 zplane 0\n",
+        &format!(
+            "fix p all mesh/surface/stress file {d}/plate.stl type 1\nfix w all wall/gran model hertz tangential history mesh n_meshes 1 meshes p\nfix mv all move/mesh mesh p linear 0 0 0.01\nvariable fz equal f_p[3]\nvariable rz equal f_p[9]\nfix avm all ave/time 100 1 100 f_p[3] v_rz file {d}/plate_force.txt\ndump m all mesh/vtk 100 {d}/m*.vtk id area vel\ndump s all mesh/stl 100 {d}/s*.stl\n",
+            d = dir.display()
+        ),
+    );
+    let deck = format!("{base}run 200\n");
+    run_deck_text("mesh.in", &deck, &[], &opts(), &mut Vec::new()).unwrap();
+    let t = std::fs::read_to_string(dir.join("plate_force.txt")).unwrap();
+    let rows: Vec<Vec<f64>> = t
+        .lines()
+        .skip(2)
+        .map(|l| l.split(' ').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 3);
+    // The plate moves up by 0.01 m/s * 200 * 1e-8 s = 2e-8 m, 1e-8 m into the sphere.
+    assert!(
+        rows[2][1] < -1e-9,
+        "the particle presses the plate down: {t}"
+    );
+    assert!(
+        (rows[2][2] - 2e-8).abs() < 1e-12,
+        "reference point moved with the mesh: {t}"
+    );
+    let m = std::fs::read_to_string(dir.join("m200.vtk")).unwrap();
+    assert!(m.contains("POLYGONS 2 8\n3 0 1 2\n3 3 4 5\nCELL_DATA 2\nFIELD FieldData 3\nmeshid 1 2 int\n0\n0\narea 1 2 double\n2e-6\n2e-6\nv 3 2 double\n0 0 0.01\n"), "{m}");
+    assert!(std::fs::read_to_string(dir.join("s100.stl"))
+        .unwrap()
+        .starts_with("solid mcdem_step_100\n"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn unsupported_uses_are_refused_with_the_line() {
+    let dir = temp_dir("refuse");
+    let base = falling(&dir, "");
+    let n = base.lines().count();
+    let cases = [
+        ("run 10\npair_style gran model hertz\npair_coeff * *\n", n + 2, "cannot change the pair style"),
+        ("run 10\nfix m5 all property/global coefficientFriction peratomtypepair 1 0.3\nrun 10\n", n + 3, "contact laws changed"),
+        ("dump d all mesh/vtk 10 m*.vtk stress\n", n + 1, "per-face stresses"),
+        ("run 10\nunfix w\n", n + 2, "cannot remove a wall"),
+        ("fix g2 all gravity 1 vector 0 0 1\n", n + 1, "one gravity field"),
+        ("fix av all nve/sphere\n", n + 1, "already used by a fix ave/time"),
+        ("variable q equal x[9]\nprint \"$q\"\n", n + 2, "there is no atom with ID 9"),
+        ("run 10 upto\nrun 5 upto\n", n + 2, "already past it"),
+    ];
+    for (extra, line, text) in cases {
+        let deck = format!("{base}{extra}");
+        let e = run_deck_text("r.in", &deck, &[], &opts(), &mut Vec::new()).unwrap_err();
+        assert_eq!(e.line, line, "{extra}: {e}");
+        assert!(e.to_string().contains(text), "{extra}: {e}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn run_every_executes_commands_between_segments() {
+    let dir = temp_dir("every");
+    let deck = falling(
+        &dir,
+        &format!(
+            "run 30 every 10 \"print 'at $(step)' append {}/every.txt\"\n",
+            dir.display()
+        ),
+    );
+    run_deck_text("e.in", &deck, &[], &opts(), &mut Vec::new()).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(dir.join("every.txt")).unwrap(),
+        "at 10\nat 20\n"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
