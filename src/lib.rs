@@ -6,9 +6,12 @@
 
 pub mod analysis;
 pub mod cli;
+pub mod deck;
+pub mod engine;
 pub mod ffi;
 pub mod law;
 pub mod material;
 pub mod output;
 pub mod pack;
 pub mod plot;
+pub mod run;

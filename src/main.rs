@@ -4,6 +4,8 @@ use clap::{Parser, Subcommand};
 
 use mcdem::cli::compare::{self, CompareArgs};
 use mcdem::cli::contact::{self, ContactArgs};
+use mcdem::cli::pack::{self, PackArgs};
+use mcdem::cli::run::{self, RunArgs};
 
 /// MC-DEM tools: the multi-contact contact law of Giannis et al. (2021) for powder compaction.
 #[derive(Parser)]
@@ -19,6 +21,10 @@ enum Command {
     Contact(ContactArgs),
     /// Compare two curves (R², RMSE, largest differences) for loading and unloading
     Compare(CompareArgs),
+    /// Build an initial packing (data file, plate meshes, summary) from a material's PSD
+    Pack(PackArgs),
+    /// Run a LIGGGHTS input deck in mcdem's own engine
+    Run(RunArgs),
 }
 
 fn main() {
@@ -26,6 +32,8 @@ fn main() {
     let result = match &cli.command {
         Command::Contact(args) => contact::run(args),
         Command::Compare(args) => compare::run(args),
+        Command::Pack(args) => pack::run(args),
+        Command::Run(args) => run::run(args),
     };
     if let Err(message) = result {
         eprintln!("mcdem: error: {message}");

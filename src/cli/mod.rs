@@ -2,3 +2,5 @@
 
 pub mod compare;
 pub mod contact;
+pub mod pack;
+pub mod run;

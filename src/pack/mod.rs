@@ -1,4 +1,9 @@
-//! Packing generation: particle size distributions (`psd`); insertion and growth to a target
-//! solid fraction build on the engine.
+//! Packing generation: particle size distributions ([`psd`]), random insertion ([`insert`]),
+//! growth with relaxation in the engine ([`grow`]) and the output files ([`write`]).
 
+pub mod grow;
+pub mod insert;
 pub mod psd;
+pub mod write;
+
+pub use grow::{build_packing, PackSpec, PackSummary, Packing};
