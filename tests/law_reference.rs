@@ -595,7 +595,12 @@ fn t11_tangential_history_and_cdt() {
                 assert_printed(out.torque_i.z, "2.643524993e-7");
                 assert_printed(out.torque_j.z, "1.512550531e-7");
                 assert_printed(inp.overlap, "1.99636367e-6");
-                let cdt = 0.3 * out.kn * inp.overlap * out.constants.effective_radius;
+                let cdt = 0.3
+                    * out.kn
+                    * inp.overlap
+                    * law
+                        .contact_constants(R, R, mass(R), mass(R))
+                        .effective_radius;
                 assert_printed(cdt, "5.654872e-8");
             }
             _ => {}

@@ -141,8 +141,6 @@ pub struct ContactOutput {
     pub stress_j: f64,
     pub branch: Branch,
     pub sliding: bool,
-    /// The per-contact constants used (R*, m*, k1, …).
-    pub constants: ContactConstants,
 }
 
 /// Numerical trouble in one evaluation: the overlap is outside the law's range or a result is
@@ -202,7 +200,7 @@ impl PairLaw {
             if input.update_history {
                 history.reset();
             }
-            return Ok(ContactOutput::no_contact(c));
+            return Ok(ContactOutput::no_contact(c.loading_stiffness));
         }
         let limit = overlap_limit(self.kind, input.radius_i, input.radius_j);
         if delta >= limit {
@@ -394,7 +392,6 @@ impl PairLaw {
             },
             branch: hys.branch,
             sliding,
-            constants: c,
         };
         // One test for all outputs: a NaN or an infinity anywhere makes the sum non-finite.
         let probe = out.normal_force + out.force_i.sum() + out.torque_i.sum() + out.torque_j.sum();
@@ -447,7 +444,7 @@ fn non_finite(delta: f64, hysteretic: f64, multicontact: f64, damping: f64) -> L
 }
 
 impl ContactOutput {
-    fn no_contact(constants: ContactConstants) -> ContactOutput {
+    fn no_contact(loading_stiffness: f64) -> ContactOutput {
         ContactOutput {
             normal_force: 0.0,
             elastic_normal_force: 0.0,
@@ -459,7 +456,7 @@ impl ContactOutput {
             gamman: 0.0,
             gammat: 0.0,
             sn: 0.0,
-            unloading_coefficient: constants.loading_stiffness,
+            unloading_coefficient: loading_stiffness,
             max_overlap: 0.0,
             force_i: Vector3::zeros(),
             tangential_force: Vector3::zeros(),
@@ -469,7 +466,6 @@ impl ContactOutput {
             stress_j: 0.0,
             branch: Branch::None,
             sliding: false,
-            constants,
         }
     }
 }
