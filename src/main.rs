@@ -6,6 +6,7 @@ use mcdem::cli::compare::{self, CompareArgs};
 use mcdem::cli::contact::{self, ContactArgs};
 use mcdem::cli::pack::{self, PackArgs};
 use mcdem::cli::run::{self, RunArgs};
+use mcdem::cli::validate::{self, ValidateArgs};
 
 /// MC-DEM tools: the multi-contact contact law of Giannis et al. (2021) for powder compaction.
 #[derive(Parser)]
@@ -25,6 +26,8 @@ enum Command {
     Pack(PackArgs),
     /// Run a LIGGGHTS input deck in mcdem's own engine
     Run(RunArgs),
+    /// Run cases in both engines, compare their curves and timings, write a report
+    Validate(ValidateArgs),
 }
 
 fn main() {
@@ -34,6 +37,7 @@ fn main() {
         Command::Compare(args) => compare::run(args),
         Command::Pack(args) => pack::run(args),
         Command::Run(args) => run::run(args),
+        Command::Validate(args) => validate::run(args),
     };
     if let Err(message) = result {
         eprintln!("mcdem: error: {message}");

@@ -3,3 +3,4 @@
 
 pub mod compare;
 pub mod curve;
+pub mod validate;

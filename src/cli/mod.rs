@@ -4,3 +4,4 @@ pub mod compare;
 pub mod contact;
 pub mod pack;
 pub mod run;
+pub mod validate;

@@ -52,6 +52,11 @@ pub struct PackArgs {
     /// Relaxation steps per growth stage
     #[arg(long, default_value_t = 300)]
     pub steps_per_stage: usize,
+    /// Atom types declared in the data file: type 1 are the particles, the others are left for
+    /// walls (LIGGGHTS' `fix mesh/surface ... type T` needs T to be a declared atom type; the
+    /// plates of the compaction decks are type 2)
+    #[arg(long, default_value_t = 2)]
+    pub atom_types: u32,
     /// Output folder
     #[arg(long)]
     pub out_dir: PathBuf,
@@ -62,12 +67,19 @@ pub struct PackArgs {
 
 /// Run `mcdem pack`.
 pub fn run(args: &PackArgs) -> Result<(), String> {
-    let material = MaterialSet::load(&args.material, Exponent::ThreeHalves).map_err(|e| e.to_string())?;
+    let material =
+        MaterialSet::load(&args.material, Exponent::ThreeHalves).map_err(|e| e.to_string())?;
     let psd = material.psd.ok_or_else(|| {
-        format!("{}: no [psd] table (x10, x50, x90 in m)", args.material.display())
+        format!(
+            "{}: no [psd] table (x10, x50, x90 in m)",
+            args.material.display()
+        )
     })?;
     if !(args.edge.is_finite() && args.edge > 0.0) {
-        return Err(format!("--edge = {} must be a positive length in m", args.edge));
+        return Err(format!(
+            "--edge = {} must be a positive length in m",
+            args.edge
+        ));
     }
     let distribution = match args.psd.as_str() {
         "rrsb" => Distribution::rrsb(psd.x10, psd.x90)?,
@@ -108,7 +120,14 @@ pub fn run(args: &PackArgs) -> Result<(), String> {
         "{} packing, edge {:e} m, solid fraction {:.4}, seed {}",
         material.name, args.edge, packing.summary.solid_fraction, args.seed
     );
-    write_data_file(&file(".data"), &title, packing.lo, packing.hi, 1, &packing.particles)?;
+    write_data_file(
+        &file(".data"),
+        &title,
+        packing.lo,
+        packing.hi,
+        args.atom_types.max(1),
+        &packing.particles,
+    )?;
     let (x, y) = ((packing.lo.x, packing.hi.x), (packing.lo.y, packing.hi.y));
     write_plate_stl(&file("-bottom.stl"), "bottom", x, y, packing.lo.z, true)?;
     write_plate_stl(&file("-top.stl"), "top", x, y, packing.hi.z, false)?;

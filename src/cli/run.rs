@@ -21,7 +21,11 @@ pub struct RunArgs {
     #[arg(long, default_value = "auto", value_parser = ["auto", "bar", "plain", "off"])]
     pub progress: String,
     /// Deck variables as LIGGGHTS takes them: -var NAME VALUE (repeatable; also --var)
-    #[arg(trailing_var_arg = true, allow_hyphen_values = true, value_name = "-var NAME VALUE")]
+    #[arg(
+        trailing_var_arg = true,
+        allow_hyphen_values = true,
+        value_name = "-var NAME VALUE"
+    )]
     pub rest: Vec<String>,
 }
 
