@@ -128,16 +128,23 @@ pub fn build_packing(spec: &PackSpec) -> Result<Packing, String> {
     let mut laws = LawTable::new(2);
     laws.set_material(1, m.particle).map_err(engine_error)?;
     laws.set_material(2, m.wall).map_err(engine_error)?;
-    laws.set_pair(1, 1, growth_law(&m.particle, &m.particle, PairKind::Particle)?)
-        .map_err(engine_error)?;
+    laws.set_pair(
+        1,
+        1,
+        growth_law(&m.particle, &m.particle, PairKind::Particle)?,
+    )
+    .map_err(engine_error)?;
     laws.set_wall(1, 2, growth_law(&m.particle, &m.wall, PairKind::Wall)?)
         .map_err(engine_error)?;
     let r_min = final_radii.iter().cloned().fold(f64::INFINITY, f64::min);
     let r_max = final_radii.iter().cloned().fold(0.0, f64::max);
-    let dt = GROWTH_TIMESTEP_FRACTION
-        * rayleigh_timestep(r_min, m.density, &m.particle);
-    let domain = Domain::new(Vector3::zeros(), Vector3::new(edge, edge, edge), [true, true, false])
-        .map_err(engine_error)?;
+    let dt = GROWTH_TIMESTEP_FRACTION * rayleigh_timestep(r_min, m.density, &m.particle);
+    let domain = Domain::new(
+        Vector3::zeros(),
+        Vector3::new(edge, edge, edge),
+        [true, true, false],
+    )
+    .map_err(engine_error)?;
 
     let stage_scale = |k: usize| {
         let f = spec.start_fraction
@@ -158,15 +165,25 @@ pub fn build_packing(spec: &PackSpec) -> Result<Packing, String> {
         .map_err(engine_error)?;
         for (i, (&r, p)) in final_radii.iter().zip(&positions).enumerate() {
             let radius = r * scale;
-            let spec = ParticleSpec::new(i as u64 + 1, 1, radius, sphere_mass(radius, m.density), *p);
+            let spec =
+                ParticleSpec::new(i as u64 + 1, 1, radius, sphere_mass(radius, m.density), *p);
             sim.add_particle(&spec).map_err(engine_error)?;
         }
         for z in [0.0, edge] {
-            sim.add_plane(PlaneWall { axis: 2, position: z, wall_type: 2, group: GROUP_ALL })
-                .map_err(engine_error)?;
+            sim.add_plane(PlaneWall {
+                axis: 2,
+                position: z,
+                wall_type: 2,
+                group: GROUP_ALL,
+            })
+            .map_err(engine_error)?;
         }
         sim.add_nve_sphere(GROUP_ALL);
-        let n = if k > spec.stages { FINAL_QUENCH_STEPS } else { spec.steps_per_stage };
+        let n = if k > spec.stages {
+            FINAL_QUENCH_STEPS
+        } else {
+            spec.steps_per_stage
+        };
         sim.run(n as u64).map_err(engine_error)?;
         steps += n;
         positions = sim.particles.position.clone();
@@ -193,7 +210,11 @@ pub fn build_packing(spec: &PackSpec) -> Result<Packing, String> {
             position: wrap(p.position[i], edge),
         })
         .collect();
-    let solid: f64 = p.radius.iter().map(|r| 4.0 / 3.0 * std::f64::consts::PI * r * r * r).sum();
+    let solid: f64 = p
+        .radius
+        .iter()
+        .map(|r| 4.0 / 3.0 * std::f64::consts::PI * r * r * r)
+        .sum();
     Ok(Packing {
         summary: PackSummary {
             count: p.len(),

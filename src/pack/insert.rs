@@ -26,7 +26,9 @@ pub fn insert_spheres(
     let size = [edge / n[0] as f64, edge / n[1] as f64, height / n[2] as f64];
     let mut cells: Vec<Vec<usize>> = vec![Vec::new(); n[0] * n[1] * n[2]];
     let cell_of = |p: &Vector3<f64>| -> [usize; 3] {
-        std::array::from_fn(|k| ((p[k] / size[k]).floor() as isize).clamp(0, n[k] as isize - 1) as usize)
+        std::array::from_fn(|k| {
+            ((p[k] / size[k]).floor() as isize).clamp(0, n[k] as isize - 1) as usize
+        })
     };
     let mut order: Vec<usize> = (0..radii.len()).collect();
     order.sort_by(|&a, &b| radii[b].total_cmp(&radii[a]));
@@ -35,7 +37,10 @@ pub fn insert_spheres(
     for &i in &order {
         let r = radii[i];
         if 2.0 * r >= height {
-            return Err(format!("a sphere of diameter {:e} m does not fit the box height {height:e} m", 2.0 * r));
+            return Err(format!(
+                "a sphere of diameter {:e} m does not fit the box height {height:e} m",
+                2.0 * r
+            ));
         }
         let mut ok = false;
         for _ in 0..ATTEMPTS {
@@ -114,7 +119,10 @@ mod tests {
             assert!(x.z >= *r && x.z <= 0.5e-3 - r);
         }
         let mut again = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-        assert_eq!(insert_spheres(&radii, 0.5e-3, 0.5e-3, &mut again).unwrap(), p);
+        assert_eq!(
+            insert_spheres(&radii, 0.5e-3, 0.5e-3, &mut again).unwrap(),
+            p
+        );
     }
 
     #[test]

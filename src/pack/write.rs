@@ -62,23 +62,34 @@ pub fn write_data_file(
 
 /// Write an ASCII STL of the rectangle [x0, x1] × [y0, y1] at height z as two triangles, with
 /// vertices exactly on the box faces (LIGGGHTS-NOTES: plates must match a periodic box).
-pub fn write_plate_stl(path: &Path, name: &str, x: (f64, f64), y: (f64, f64), z: f64, normal_up: bool) -> Result<(), String> {
+pub fn write_plate_stl(
+    path: &Path,
+    name: &str,
+    x: (f64, f64),
+    y: (f64, f64),
+    z: f64,
+    normal_up: bool,
+) -> Result<(), String> {
     let io = |e: std::io::Error| format!("writing {}: {e}", path.display());
     let mut f = AtomicFile::create(path).map_err(|e| e.to_string())?;
-    let v = [
-        [x.0, y.0, z],
-        [x.1, y.0, z],
-        [x.1, y.1, z],
-        [x.0, y.1, z],
-    ];
-    let tris: [[usize; 3]; 2] = if normal_up { [[0, 1, 2], [0, 2, 3]] } else { [[0, 2, 1], [0, 3, 2]] };
+    let v = [[x.0, y.0, z], [x.1, y.0, z], [x.1, y.1, z], [x.0, y.1, z]];
+    let tris: [[usize; 3]; 2] = if normal_up {
+        [[0, 1, 2], [0, 2, 3]]
+    } else {
+        [[0, 2, 1], [0, 3, 2]]
+    };
     let nz = if normal_up { 1.0 } else { -1.0 };
     writeln!(f, "solid {name}").map_err(io)?;
     for t in tris {
         writeln!(f, "  facet normal 0 0 {nz:e}").map_err(io)?;
         writeln!(f, "    outer loop").map_err(io)?;
         for &k in &t {
-            writeln!(f, "      vertex {:.17e} {:.17e} {:.17e}", v[k][0], v[k][1], v[k][2]).map_err(io)?;
+            writeln!(
+                f,
+                "      vertex {:.17e} {:.17e} {:.17e}",
+                v[k][0], v[k][1], v[k][2]
+            )
+            .map_err(io)?;
         }
         writeln!(f, "    endloop").map_err(io)?;
         writeln!(f, "  endfacet").map_err(io)?;
