@@ -14,6 +14,18 @@
 
 use std::time::Instant;
 
+/// CPU time of the whole process (all threads), s: unlike wall time, not inflated when the
+/// machine is shared.
+fn cpu_seconds() -> f64 {
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes one timespec.
+    unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut t) };
+    t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64
+}
+
 use mcdem::engine::{
     sphere_mass, Domain, Gravity, LawTable, NeighborSettings, ParticleSpec, Simulation, TriMesh,
     GROUP_ALL,
@@ -59,10 +71,7 @@ fn main() {
         loading_stiffness: 0.0,
     };
     let (coefficients, options) = if hertz {
-        (
-            PairCoefficients::hertz(0.352, 0.561),
-            Options::default(),
-        )
+        (PairCoefficients::hertz(0.352, 0.561), Options::default())
     } else {
         (
             coefficients,
@@ -78,7 +87,14 @@ fn main() {
     laws.set_pair(
         1,
         1,
-        PairLaw::new(&particle, &particle, &coefficients, &options, PairKind::Particle).unwrap(),
+        PairLaw::new(
+            &particle,
+            &particle,
+            &coefficients,
+            &options,
+            PairKind::Particle,
+        )
+        .unwrap(),
     )
     .unwrap();
     laws.set_wall(
@@ -107,7 +123,12 @@ fn main() {
             .wrapping_add(1442695040888963407);
         (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
     };
-    let basis = [[0.0, 0.0, 0.0], [0.5, 0.5, 0.0], [0.5, 0.0, 0.5], [0.0, 0.5, 0.5]];
+    let basis = [
+        [0.0, 0.0, 0.0],
+        [0.5, 0.5, 0.0],
+        [0.5, 0.0, 0.5],
+        [0.0, 0.5, 0.5],
+    ];
     let mut id = 1;
     for k in 0..nz {
         for j in 0..nx {
@@ -150,14 +171,18 @@ fn main() {
     }
     let builds = sim.neighbor_builds();
     let start = Instant::now();
+    let cpu = cpu_seconds();
     for _ in 0..steps {
         sim.step().unwrap();
     }
     let elapsed = start.elapsed().as_secs_f64();
+    let cpu = cpu_seconds() - cpu;
     println!(
-        "{steps} steps in {elapsed:.3} s: {:.1} ns per particle-step; {} neighbour builds; \
+        "{steps} steps in {elapsed:.3} s wall, {cpu:.3} s CPU: {:.1} ns per particle-step wall, \
+         {:.1} CPU; {} neighbour builds; \
          contacts {}; gain max {:.3} mean {:.3}; punch force {:.4e} N",
         elapsed / (steps as f64 * n as f64) * 1e9,
+        cpu / (steps as f64 * n as f64) * 1e9,
         sim.neighbor_builds() - builds,
         sim.contact_count(),
         sim.gain_stats().max,
@@ -181,7 +206,12 @@ fn run_fcc(n: usize, steps: usize, threads: usize, laws: LawTable) {
             .wrapping_add(1442695040888963407);
         (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
     };
-    let basis = [[0.0, 0.0, 0.0], [0.5, 0.5, 0.0], [0.5, 0.0, 0.5], [0.0, 0.5, 0.5]];
+    let basis = [
+        [0.0, 0.0, 0.0],
+        [0.5, 0.5, 0.0],
+        [0.5, 0.0, 0.5],
+        [0.0, 0.5, 0.5],
+    ];
     let mut id = 1;
     for k in 0..n {
         for j in 0..n {
@@ -211,12 +241,16 @@ fn run_fcc(n: usize, steps: usize, threads: usize, laws: LawTable) {
         sim.step().unwrap();
     }
     let start = Instant::now();
+    let cpu = cpu_seconds();
     for _ in 0..steps {
         sim.step().unwrap();
     }
     let elapsed = start.elapsed().as_secs_f64();
+    let cpu = cpu_seconds() - cpu;
     println!(
-        "{steps} steps in {elapsed:.3} s: {:.1} ns per particle-step",
-        elapsed / (steps as f64 * count as f64) * 1e9
+        "{steps} steps in {elapsed:.3} s wall, {cpu:.3} s CPU: {:.1} ns per particle-step wall, \
+         {:.1} CPU",
+        elapsed / (steps as f64 * count as f64) * 1e9,
+        cpu / (steps as f64 * count as f64) * 1e9
     );
 }

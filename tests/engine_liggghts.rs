@@ -32,7 +32,8 @@ hard_particles yes
 
 fn liggghts_available() -> bool {
     let found = Command::new("liggghts")
-        .arg("-h")
+        .args(["-log", "none", "-h"])
+        .current_dir(std::env::temp_dir())
         .output()
         .map(|o| o.status.success() || !o.stdout.is_empty())
         .unwrap_or(false);

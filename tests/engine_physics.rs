@@ -39,7 +39,10 @@ fn head_on_collision_conserves_momentum_and_restitutes() {
         for _ in 0..200_000 {
             sim.step().unwrap();
             let p = sim.particles.momentum();
-            assert!(p.norm() <= 1e-15 * sim.particles.mass[0] * v0, "momentum {p}");
+            assert!(
+                p.norm() <= 1e-15 * sim.particles.mass[0] * v0,
+                "momentum {p}"
+            );
             if sim.contact_count() > 0 {
                 touched = true;
             } else if touched {
@@ -198,10 +201,7 @@ fn periodic_image_contact_equals_interior_contact() {
         [l - 0.5e-4, 4e-4, 4e-4],
         [offset[0] - 0.5e-4, 4e-4 + offset[1], 4e-4 + offset[2]],
     );
-    let scale = interior
-        .iter()
-        .map(|r| r[0].norm())
-        .fold(0.0, f64::max);
+    let scale = interior.iter().map(|r| r[0].norm()).fold(0.0, f64::max);
     assert!(scale > 0.0, "the spheres touch");
     for (a, b) in interior.iter().zip(&across) {
         for c in 0..2 {
@@ -312,7 +312,11 @@ fn threads_agree_to_round_off() {
     let one = settling_packing(1, steps);
     let two = settling_packing(2, steps);
     let again = settling_packing(2, steps);
-    assert!(one.contact_count() > 100, "{} contacts", one.contact_count());
+    assert!(
+        one.contact_count() > 100,
+        "{} contacts",
+        one.contact_count()
+    );
     assert_eq!(one.kernel_config(), two.kernel_config());
     let fscale = one
         .particles

@@ -94,13 +94,17 @@ impl Domain {
 
     /// The first fixed dimension in which `x` is outside `[lo, hi]`, if any.
     pub fn outside(&self, x: &Vector3<f64>) -> Option<usize> {
-        (0..3).find(|&k| !self.periodic[k] && !(x[k] >= self.lo[k] && x[k] <= self.hi[k]))
+        (0..3).find(|&k| {
+            let inside = x[k] >= self.lo[k] && x[k] <= self.hi[k];
+            !self.periodic[k] && !inside
+        })
     }
 }
 
 /// Periodic lengths in the form the force loops use.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Periodicity {
+    /// Periodic per dimension.
     pub periodic: [bool; 3],
     /// Box lengths, m.
     pub length: [f64; 3],

@@ -9,8 +9,13 @@ pub enum Partner {
     Particle(u64),
     /// A primitive plane wall, by its handle index.
     Plane(usize),
-    /// A triangle of a mesh wall, by mesh handle index and triangle index.
-    Mesh { mesh: usize, triangle: usize },
+    /// A triangle of a mesh wall.
+    Mesh {
+        /// Mesh handle index.
+        mesh: usize,
+        /// Triangle index in the mesh (the one of the closest point).
+        triangle: usize,
+    },
 }
 
 impl fmt::Display for Partner {
@@ -30,30 +35,46 @@ pub enum EngineError {
     Config(String),
     /// A particle left the box through a non-periodic boundary.
     LeftBox {
+        /// Particle id.
         id: u64,
+        /// Step at which it was found outside.
         step: u64,
         /// 0, 1, 2 for x, y, z.
         axis: usize,
+        /// Its position, m.
         position: [f64; 3],
     },
     /// A position, velocity or force became NaN or infinite.
     NotFinite {
+        /// Particle id.
         id: u64,
+        /// Step.
         step: u64,
         /// Which quantity ("position", "velocity", …).
         quantity: &'static str,
     },
     /// The contact law refused a contact (overlap beyond its range, non-finite force).
     Law {
+        /// Id of the particle (the lower-index one of a pair).
         id: u64,
+        /// The other particle or the wall.
         partner: Partner,
+        /// Step (0 and later steps also for set-up evaluations).
         step: u64,
         /// Overlap δ of the contact, m.
         overlap: f64,
+        /// The law's explanation.
         message: String,
     },
     /// The multi-contact feedback gain g_i (MODEL.md Eq. 37) reached the model limit.
-    Gain { id: u64, step: u64, gain: f64 },
+    Gain {
+        /// Id of the particle with the largest gain.
+        id: u64,
+        /// Step.
+        step: u64,
+        /// Its gain g_i.
+        gain: f64,
+    },
     /// A mesh file could not be read or is unusable.
     Mesh(String),
 }

@@ -1,5 +1,6 @@
 //! Time integration and prescribed motion, in the exact arithmetic of LIGGGHTS' `fix nve/sphere`,
-//! `fix move linear` and `fix move/mesh linear` (SI units, so LAMMPS' ftm2v = 1).
+//! `fix move linear`, `fix move rotate` and `fix move/mesh linear` (SI units, so LAMMPS'
+//! ftm2v = 1).
 
 use nalgebra::Vector3;
 
@@ -29,6 +30,26 @@ pub struct MoveLinear {
     pub original: Vec<Vector3<f64>>,
 }
 
+/// `fix move rotate`: rigid rotation of a group about the axis through `point` along `axis`
+/// (right-hand rule) at the angular velocity `omega`, from the positions at the fix's creation.
+/// Position, velocity and angular velocity are all prescribed; nothing is integrated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MoveRotate {
+    /// Group bitmask of the moved particles.
+    pub group: u32,
+    /// A point on the rotation axis, m.
+    pub point: Vector3<f64>,
+    /// Unit vector along the axis.
+    pub axis: Vector3<f64>,
+    /// Angular velocity 2π/period, rad/s.
+    pub omega: f64,
+    /// The step at which the fix was created.
+    pub origin_step: u64,
+    /// Positions when the fix was created (by particle index; particles added later start
+    /// from their position at insertion).
+    pub original: Vec<Vector3<f64>>,
+}
+
 /// Gravity (LIGGGHTS `fix gravity`): f += m·g for the particles of a group.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Gravity {
@@ -41,13 +62,20 @@ pub struct Gravity {
 /// A fix of the integration stages, applied in the order of creation.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Fix {
-    /// `fix nve/sphere` on a group bitmask.
-    NveSphere { group: u32 },
+    /// `fix nve/sphere`.
+    NveSphere {
+        /// Group bitmask of the integrated particles.
+        group: u32,
+    },
     /// `fix move linear`.
     MoveLinear(MoveLinear),
+    /// `fix move rotate`.
+    MoveRotate(MoveRotate),
     /// `fix move/mesh linear`: the mesh is translated by v·dt every step.
     MoveMesh {
+        /// The moved mesh.
         mesh: MeshHandle,
+        /// Its velocity, m/s.
         velocity: Vector3<f64>,
     },
 }
@@ -134,6 +162,57 @@ pub(crate) fn move_linear_initial(
                 }
             }
         }
+        domain.remap_near(&mut p.position[i], &old);
+    }
+}
+
+/// `fix move rotate` initial_integrate at step `step` (LAMMPS FixMove, style rotate):
+/// with d = x₀ − P split into c = (d·r̂)r̂ along the axis and a = d − c across it, and b = r̂ × a,
+/// x = P + c + a·cos(ωt) + b·sin(ωt), v = ω r̂ × (a·cos(ωt) + b·sin(ωt)), ω_particle = ω r̂.
+pub(crate) fn move_rotate_initial(
+    p: &mut Particles,
+    m: &mut MoveRotate,
+    step: u64,
+    dt: f64,
+    domain: &Domain,
+) {
+    while m.original.len() < p.len() {
+        let k = m.original.len();
+        m.original.push(p.position[k]);
+    }
+    let angle = m.omega * ((step - m.origin_step) as f64 * dt);
+    let (sine, cosine) = (angle.sin(), angle.cos());
+    let r = m.axis;
+    for i in 0..p.len() {
+        if p.group[i] & m.group == 0 {
+            continue;
+        }
+        let old = p.position[i];
+        let d = m.original[i] - m.point;
+        let along = d.x * r.x + d.y * r.y + d.z * r.z;
+        let c = Vector3::new(along * r.x, along * r.y, along * r.z);
+        let a = d - c;
+        let b = Vector3::new(
+            r.y * a.z - r.z * a.y,
+            r.z * a.x - r.x * a.z,
+            r.x * a.y - r.y * a.x,
+        );
+        let disp = Vector3::new(
+            a.x * cosine + b.x * sine,
+            a.y * cosine + b.y * sine,
+            a.z * cosine + b.z * sine,
+        );
+        p.position[i] = Vector3::new(
+            m.point.x + c.x + disp.x,
+            m.point.y + c.y + disp.y,
+            m.point.z + c.z + disp.z,
+        );
+        p.velocity[i] = Vector3::new(
+            m.omega * (r.y * disp.z - r.z * disp.y),
+            m.omega * (r.z * disp.x - r.x * disp.z),
+            m.omega * (r.x * disp.y - r.y * disp.x),
+        );
+        p.omega[i] = Vector3::new(m.omega * r.x, m.omega * r.y, m.omega * r.z);
         domain.remap_near(&mut p.position[i], &old);
     }
 }

@@ -20,7 +20,7 @@ use super::domain::Periodicity;
 use super::error::{EngineError, Partner};
 use super::laws::LawTable;
 use super::mesh::closest_point_on_triangle;
-use super::walls::{MeshState, PlaneState};
+use super::walls::{MeshEntry, MeshState, PlaneState};
 
 /// Read-only state of one force evaluation.
 pub(crate) struct Frame<'a> {
@@ -99,6 +99,7 @@ fn mc_factor(law: &PairLaw) -> f64 {
 /// Pair contacts of the rows `rows`. `history` is the slice of the list's histories that
 /// starts at the first entry of `rows`.
 #[inline(never)]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn pair_rows<const MC: bool, const H: bool, const T: bool>(
     fr: &Frame,
     rows: Range<usize>,
@@ -317,6 +318,83 @@ pub(crate) fn plane_contacts<const MC: bool, const H: bool, const T: bool>(
     Ok(())
 }
 
+/// The contact of a sphere (centre `xi`, radius `ri`) with one flat region of a mesh: the
+/// closest of the region's candidate triangles over all listed periodic images. Over the
+/// region's interior (including exactly over an inner edge or vertex) the normal is the
+/// region's plane normal and the distance the perpendicular one.
+pub(crate) struct RegionContact {
+    /// Unit normal from the wall to the centre.
+    pub(crate) normal: Vector3<f64>,
+    /// δ = R − distance > 0, m.
+    pub(crate) overlap: f64,
+    /// The triangle of the closest point.
+    pub(crate) triangle: u32,
+}
+
+#[inline(always)]
+pub(crate) fn region_contact(
+    mesh: &MeshState,
+    entry: &MeshEntry,
+    xi: &Vector3<f64>,
+    ri: f64,
+    per: &Periodicity,
+) -> Option<RegionContact> {
+    let nr = mesh.region_normal[entry.region as usize];
+    let origin = mesh.corners[mesh.region_origin[entry.region as usize] as usize][0];
+    let mut best_sq = f64::INFINITY;
+    let mut best = Vector3::zeros();
+    let mut best_h = f64::NAN; // set when the best point is over the region's interior
+    let mut best_tri = 0u32;
+    for cand in &mesh.candidates[entry.first as usize..entry.end as usize] {
+        let s = cand.shift;
+        let q = if s == [0, 0, 0] {
+            *xi
+        } else {
+            xi + Vector3::new(
+                s[0] as f64 * per.length[0],
+                s[1] as f64 * per.length[1],
+                s[2] as f64 * per.length[2],
+            )
+        };
+        let t = cand.triangle as usize;
+        let [a, b, c] = &mesh.corners[t];
+        let (cp, face) = closest_point_on_triangle(&q, a, b, c);
+        let h = nr.dot(&(q - origin));
+        if face || (cp - (q - nr * h)).norm_squared() <= mesh.on_face_tol_sq[t] {
+            if h * h < best_sq {
+                best_sq = h * h;
+                best_h = h;
+                best_tri = cand.triangle;
+            }
+        } else {
+            let d = q - cp;
+            let dsq = d.norm_squared();
+            if dsq < best_sq {
+                best_sq = dsq;
+                best = d;
+                best_h = f64::NAN;
+                best_tri = cand.triangle;
+            }
+        }
+    }
+    if !(best_sq < ri * ri) {
+        return None;
+    }
+    let (normal, overlap) = if best_h.is_nan() {
+        let dist = best_sq.sqrt();
+        (best * (1.0 / dist), ri - dist)
+    } else if best_h > 0.0 {
+        (nr, ri - best_h)
+    } else {
+        (-nr, ri + best_h)
+    };
+    Some(RegionContact {
+        normal,
+        overlap,
+        triangle: best_tri,
+    })
+}
+
 /// Contacts of one mesh wall: one per particle and flat region (module docs of
 /// [`super::mesh`]).
 pub(crate) fn mesh_contacts<const MC: bool, const H: bool, const T: bool>(
@@ -331,81 +409,39 @@ pub(crate) fn mesh_contacts<const MC: bool, const H: bool, const T: bool>(
     let mut scratch: ContactHistory;
     let mut total = Vector3::zeros();
     let mut contacts = 0;
-    for &p in &mesh.active {
-        let i = p as usize;
+    for a in 0..mesh.active.len() {
+        let i = mesh.active[a] as usize;
         let xi = fr.position[i];
         let ri = fr.radius[i];
         for e in mesh.row_start[i] as usize..mesh.row_start[i + 1] as usize {
-            let entry = mesh.entries[e];
-            let nr = mesh.region_normal[entry.region as usize];
-            let origin = mesh.corners[mesh.region_origin[entry.region as usize] as usize][0];
-            let mut best_sq = f64::INFINITY;
-            let mut best = Vector3::zeros();
-            let mut best_h = f64::NAN; // set when the best point is over the region's interior
-            let mut best_tri = 0u32;
-            for cand in &mesh.candidates[entry.first as usize..entry.end as usize] {
-                let s = cand.shift;
-                let q = if s == [0, 0, 0] {
-                    xi
-                } else {
-                    xi + Vector3::new(
-                        s[0] as f64 * per.length[0],
-                        s[1] as f64 * per.length[1],
-                        s[2] as f64 * per.length[2],
-                    )
-                };
-                let t = cand.triangle as usize;
-                let [a, b, c] = &mesh.corners[t];
-                let (cp, face) = closest_point_on_triangle(&q, a, b, c);
-                let h = nr.dot(&(q - origin));
-                if face || (cp - (q - nr * h)).norm_squared() <= mesh.on_face_tol_sq[t] {
-                    // over the region's interior: exactly the plane's distance and normal
-                    if h * h < best_sq {
-                        best_sq = h * h;
-                        best_h = h;
-                        best_tri = cand.triangle;
-                    }
-                } else {
-                    let d = q - cp;
-                    let dsq = d.norm_squared();
-                    if dsq < best_sq {
-                        best_sq = dsq;
-                        best = d;
-                        best_h = f64::NAN;
-                        best_tri = cand.triangle;
-                    }
-                }
-            }
+            let contact = region_contact(mesh, &mesh.entries[e], &xi, ri, &per);
             let hist: &mut ContactHistory = if H {
                 &mut mesh.history[e]
             } else {
                 scratch = ContactHistory::default();
                 &mut scratch
             };
-            if !(best_sq < ri * ri) {
+            let Some(RegionContact {
+                normal,
+                overlap: delta,
+                triangle,
+            }) = contact
+            else {
                 if H {
                     *hist = ContactHistory::default();
                 }
                 continue;
-            }
+            };
             let ti = fr.atom_type[i];
             let law = fr
                 .laws
                 .wall(ti, wtype)
                 .ok_or_else(|| missing_wall_law(ti, wtype))?;
-            let (normal, delta) = if best_h.is_nan() {
-                let dist = best_sq.sqrt();
-                (best * (1.0 / dist), ri - dist)
-            } else if best_h > 0.0 {
-                (nr, ri - best_h)
-            } else {
-                (-nr, ri + best_h)
-            };
             let f =
                 wall_contact::<MC, T>(fr, i, law, normal, delta, &velocity, hist, sums, || {
                     Partner::Mesh {
                         mesh: handle,
-                        triangle: best_tri as usize,
+                        triangle: triangle as usize,
                     }
                 })?;
             total -= f;

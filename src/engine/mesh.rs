@@ -281,13 +281,13 @@ impl TriMesh {
         let mut number = vec![u32::MAX; corners.len()];
         let mut region = vec![0u32; corners.len()];
         let mut count = 0usize;
-        for t in 0..corners.len() {
+        for (t, slot) in region.iter_mut().enumerate() {
             let r = find(&mut parent, t);
             if number[r] == u32::MAX {
                 number[r] = count as u32;
                 count += 1;
             }
-            region[t] = number[r];
+            *slot = number[r];
         }
         Ok((region, count))
     }

@@ -2,7 +2,7 @@
 //!
 //! Build a [`Simulation`] from a [`Domain`], a [`LawTable`] and a time step, add particles
 //! ([`ParticleSpec`]), walls ([`PlaneWall`], [`TriMesh`]) and fixes (`nve/sphere`,
-//! `move linear`, `move/mesh linear`, [`Gravity`]), then [`Simulation::setup`] and
+//! `move linear`, `move rotate`, `move/mesh linear`, [`Gravity`]), then [`Simulation::setup`] and
 //! [`Simulation::step`] (or [`Simulation::run`]), and query forces, wall forces, stress traces,
 //! gains and time-step estimates.
 //!
@@ -13,8 +13,8 @@
 //! history*. Then each [`Simulation::step`]:
 //! 1. step += 1; initial integration by every fix in creation order: `nve/sphere`
 //!    (v += ½dt·f/m, x += dt·v, ω += ½dt·τ/(0.4·m·R²)), `move linear` (prescribed components
-//!    x = x₀ + V·(step − step₀)·dt, v = V; the others like `nve`), `move/mesh linear` (nodes
-//!    += v·dt);
+//!    x = x₀ + V·(step − step₀)·dt, v = V; the others like `nve`), `move rotate` (x, v and ω
+//!    of a rigid rotation about an axis), `move/mesh linear` (nodes += v·dt);
 //! 2. NaN and fixed-boundary checks; neighbour check (rebuild if any particle or mesh moved
 //!    more than skin/2 since the last build);
 //! 3. forces: clear (gravity m·g fused in), particle pairs, then plane walls, then meshes
@@ -34,6 +34,10 @@
 //! * SI units throughout; atom and wall types are 1-based as in LIGGGHTS; groups are bitmasks
 //!   with [`GROUP_ALL`] = 1.
 
+// `!(x > 0.0)` is meant: it is also true for NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+#![warn(missing_docs)]
+
 pub mod domain;
 pub mod error;
 pub mod fixes;
@@ -49,7 +53,7 @@ pub mod walls;
 
 pub use domain::{Domain, Periodicity};
 pub use error::{EngineError, Partner};
-pub use fixes::{Fix, FixHandle, Gravity, MoveLinear, SPHERE_INERTIA};
+pub use fixes::{Fix, FixHandle, Gravity, MoveLinear, MoveRotate, SPHERE_INERTIA};
 pub use laws::LawTable;
 pub use mesh::TriMesh;
 pub use neighbor::NeighborSettings;

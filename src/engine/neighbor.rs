@@ -140,7 +140,11 @@ pub(crate) fn image_table(per: &super::domain::Periodicity) -> [Vector3<f64>; 27
             c /= 3;
         }
         // raw d > L/2 (code 2) needs d − L; raw d < −L/2 (code 0) needs d + L
-        Vector3::new(v.x * per.length[0], v.y * per.length[1], v.z * per.length[2])
+        Vector3::new(
+            v.x * per.length[0],
+            v.y * per.length[1],
+            v.z * per.length[2],
+        )
     })
 }
 

@@ -13,10 +13,10 @@ use crate::law::{ContactConstants, ContactHistory, Exponent, PairLaw, PressureMo
 use super::domain::Domain;
 use super::error::EngineError;
 use super::fixes::{
-    move_linear_final, move_linear_initial, nve_final, nve_initial, Fix, FixHandle, Gravity,
-    MoveLinear,
+    move_linear_final, move_linear_initial, move_rotate_initial, nve_final, nve_initial, Fix,
+    FixHandle, Gravity, MoveLinear, MoveRotate,
 };
-use super::kernel::{mesh_contacts, pair_rows, plane_contacts, Frame, Sums};
+use super::kernel::{mesh_contacts, pair_rows, plane_contacts, region_contact, Frame, Sums};
 use super::laws::{makes_torque, needs_history, LawTable};
 use super::mesh::TriMesh;
 use super::neighbor::{image_table, NeighborList, NeighborSettings, PairList};
@@ -85,8 +85,10 @@ struct ThreadBuffer {
 /// [`Simulation::setup`] (LIGGGHTS does a set-up at every `run`), then [`Simulation::step`].
 /// [`Simulation::run`] does both.
 pub struct Simulation {
-    /// The particles. Change their state freely between steps; call [`Simulation::setup`]
-    /// afterwards if positions changed (the neighbour list is rebuilt there).
+    /// The particles. Velocities and ω may be changed freely between steps; after changing
+    /// positions, radii, masses, types or groups call [`Simulation::setup`] (the neighbour and
+    /// wall lists and the cached per-contact constants are rebuilt there). Insert particles with
+    /// [`Simulation::add_particle`].
     pub particles: Particles,
     domain: Domain,
     laws: LawTable,
@@ -215,6 +217,33 @@ impl Simulation {
         self.push_fix(Fix::MoveLinear(m))
     }
 
+    /// `fix move rotate` on `group`: rotation about the axis through `point` along `axis`
+    /// (any length > 0) with period `period` (s); positions are taken now.
+    pub fn add_move_rotate(
+        &mut self,
+        group: u32,
+        point: Vector3<f64>,
+        axis: Vector3<f64>,
+        period: f64,
+    ) -> Result<FixHandle, EngineError> {
+        let len = (axis.x * axis.x + axis.y * axis.y + axis.z * axis.z).sqrt();
+        if !(len > 0.0 && len.is_finite() && period.is_finite() && period != 0.0) {
+            return Err(EngineError::Config(format!(
+                "move rotate: the axis must be non-zero and the period finite and non-zero (got axis {} {} {}, period {period} s)",
+                axis.x, axis.y, axis.z
+            )));
+        }
+        let m = MoveRotate {
+            group,
+            point,
+            axis: Vector3::new(axis.x / len, axis.y / len, axis.z / len),
+            omega: 2.0 * std::f64::consts::PI / period,
+            origin_step: self.step,
+            original: self.particles.position.clone(),
+        };
+        Ok(self.push_fix(Fix::MoveRotate(m)))
+    }
+
     /// `fix move/mesh … linear vx vy vz`: translate the mesh by v·dt every step.
     pub fn add_move_mesh_linear(
         &mut self,
@@ -253,8 +282,8 @@ impl Simulation {
         self.gravity = gravity;
     }
 
-    /// Change the time step. Refused while a `move linear` fix exists (as LAMMPS does: its
-    /// prescribed positions count elapsed steps).
+    /// Change the time step. Refused while a `move linear` or `move rotate` fix exists (as
+    /// LAMMPS does: their prescribed positions count elapsed steps).
     pub fn set_timestep(&mut self, dt: f64) -> Result<(), EngineError> {
         if !(dt > 0.0 && dt.is_finite()) {
             return Err(EngineError::Config(format!(
@@ -266,10 +295,11 @@ impl Simulation {
                 .fixes
                 .iter()
                 .flatten()
-                .any(|f| matches!(f, Fix::MoveLinear(_)))
+                .any(|f| matches!(f, Fix::MoveLinear(_) | Fix::MoveRotate(_)))
         {
             return Err(EngineError::Config(
-                "resetting the time step is not allowed with a 'move linear' fix".into(),
+                "resetting the time step is not allowed with a 'move linear' or 'move rotate' fix"
+                    .into(),
             ));
         }
         self.dt = dt;
@@ -372,6 +402,9 @@ impl Simulation {
                 Fix::MoveLinear(m) => {
                     move_linear_initial(&mut self.particles, m, self.step, dt, &self.domain)
                 }
+                Fix::MoveRotate(m) => {
+                    move_rotate_initial(&mut self.particles, m, self.step, dt, &self.domain)
+                }
                 Fix::MoveMesh { mesh, velocity } => {
                     let state = &mut self.meshes[mesh.0];
                     state.translate(&(*velocity * dt));
@@ -387,7 +420,7 @@ impl Simulation {
             match fix {
                 Fix::NveSphere { group } => nve_final(&mut self.particles, *group, dt),
                 Fix::MoveLinear(m) => move_linear_final(&mut self.particles, m, dt),
-                Fix::MoveMesh { .. } => {}
+                Fix::MoveRotate(_) | Fix::MoveMesh { .. } => {}
             }
         }
         Ok(())
@@ -447,8 +480,13 @@ impl Simulation {
                 plastic: false,
             },
         };
-        self.neighbor
-            .build(&self.domain, &p.position, &p.radius, keep_history, constants);
+        self.neighbor.build(
+            &self.domain,
+            &p.position,
+            &p.radius,
+            keep_history,
+            constants,
+        );
         for plane in &mut self.planes {
             plane.build(&p.position, &p.radius, &p.group, skin);
         }
@@ -798,6 +836,36 @@ impl Simulation {
                     gain(i),
                 );
                 any = true;
+            }
+        }
+        for mesh in &self.meshes {
+            for &q in &mesh.active {
+                let i = q as usize;
+                for e in mesh.row_start[i] as usize..mesh.row_start[i + 1] as usize {
+                    let Some(contact) =
+                        region_contact(mesh, &mesh.entries[e], &p.position[i], p.radius[i], &per)
+                    else {
+                        continue;
+                    };
+                    let Some(law) = self.laws.wall(p.atom_type[i], mesh.wall_type) else {
+                        continue;
+                    };
+                    let c = law.contact_constants(p.radius[i], 0.0, p.mass[i], 0.0);
+                    let pressure = if law.options.mc_wall == WallMode::Mirror {
+                        2.0 * trace(i) / 3.0
+                    } else {
+                        0.0
+                    };
+                    k[i] += contact_stiffness(
+                        law,
+                        &c,
+                        contact.overlap,
+                        mesh.history[e].max_overlap,
+                        pressure,
+                        gain(i),
+                    );
+                    any = true;
+                }
             }
         }
         if !any {

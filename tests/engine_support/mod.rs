@@ -1,9 +1,7 @@
 //! Helpers shared by the engine tests (`tests/engine_*.rs`).
 #![allow(dead_code)]
 
-use mcdem::engine::{
-    sphere_mass, Domain, LawTable, NeighborSettings, ParticleSpec, Simulation,
-};
+use mcdem::engine::{sphere_mass, Domain, LawTable, NeighborSettings, ParticleSpec, Simulation};
 use mcdem::law::{Material, Options, PairCoefficients, PairKind, PairLaw};
 use nalgebra::Vector3;
 
@@ -29,11 +27,7 @@ pub fn wall_material() -> Material {
 }
 
 /// Type 1 particles, type 2 walls, with the given pair and wall coefficients and options.
-pub fn laws(
-    pair: &PairCoefficients,
-    wall: &PairCoefficients,
-    options: &Options,
-) -> LawTable {
+pub fn laws(pair: &PairCoefficients, wall: &PairCoefficients, options: &Options) -> LawTable {
     let mut t = LawTable::new(2);
     t.set_material(1, particle_material()).unwrap();
     t.set_material(2, wall_material()).unwrap();
