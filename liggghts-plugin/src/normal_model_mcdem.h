@@ -11,7 +11,7 @@
  *   - Per-contact history: one slot, delta_max (MODEL.md Eq. 9), advanced only when
  *     computeflag && shearupdate, cleared in surfacesClose.
  *   - Per-particle stress trace (MODEL.md Eqs. 21-23, explicit lagged): a fix property/atom
- *     named mcdemStressTrace with two columns,
+ *     named mcdemStressTrace with two columns (f_mcdemStressTrace[1], [2] in a deck),
  *         [0] T_i of the previous step, Pa (compression positive), forward-communicated;
  *         [1] accumulator S_i = sum over particle AND wall contacts of l * Fn_el, N m.
  *     The pair pass rotates [1] -> [0] / V_i once per step (beginPass); wall contacts add to
@@ -51,7 +51,6 @@
 #include "error.h"
 #include "fix_property_atom.h"
 #include "fix_property_global.h"
-#include "fix_wall_gran.h"
 #include "force.h"
 #include "modify.h"
 #include "neighbor.h"
@@ -197,15 +196,33 @@ inline FixPropertyAtom *find_or_create_stress_fix(Modify *modify, const char *ca
                                            caller, false);
     if (found) return static_cast<FixPropertyAtom *>(found);
     // columns: [0] T previous step (Pa), [1] accumulator S (N m); restart yes, forward
-    // communication yes, reverse communication yes (used with newton on only)
+    // communication yes, no reverse communication (see NormalModel<MCDEM>::surfacesIntersect)
     const char *args[] = {MCDEM_STRESS_FIX_NAME, "all", "property/atom", MCDEM_STRESS_FIX_NAME,
-                          "vector", "yes", "yes", "yes", "0.", "0."};
+                          "vector", "yes", "yes", "no", "0.", "0."};
     return modify->add_fix_property_atom(10, const_cast<char **>(args), caller);
+}
+
+/** The particle-stress sums S_i of a setup force pass, by atom tag.
+ *
+ * LIGGGHTS (3.8) resets every fix property/atom to its default values in Modify::setup of the
+ * first run, i.e. after the setup force pass has accumulated S_i (pair, then walls). The
+ * models therefore also record the setup contributions here, and the next regular pair pass
+ * puts them back before turning S_i into T_i. Shared by the pair and wall models that use one
+ * stress fix. */
+struct SetupStressBackup {
+    bool pending;
+    std::map<int, double> sum_by_tag;
+    SetupStressBackup() : pending(false) {}
+};
+
+inline SetupStressBackup &setup_backup(const FixPropertyAtom *fix) {
+    static std::map<const FixPropertyAtom *, SetupStressBackup> backups;
+    return backups[fix];
 }
 
 /** Which LIGGGHTS tangential/rolling models a ContactModel combines with mcdem (defined below,
  *  after NormalModel<MCDEM> is complete). */
-inline void detect_submodels(LIGGGHTS::ContactModels::ContactModelBase *cmb, int &tangential,
+inline bool detect_submodels(LIGGGHTS::ContactModels::ContactModelBase *cmb, int &tangential,
                              int &rolling);
 
 }  // namespace mcdem_liggghts
@@ -218,7 +235,6 @@ class NormalModel<MCDEM> : public NormalModelBase {
 public:
     NormalModel(LAMMPS *lmp, IContactHistorySetup *hsetup, class ContactModelBase *cmb)
         : NormalModelBase(lmp, hsetup, cmb),
-          hsetup_(hsetup),
           cmb_(cmb),
           is_wall_(false),
           exponent_(MCDEM_EXPONENT_THREE_HALVES),
@@ -237,7 +253,6 @@ public:
           poissons_ratio_(NULL),
           stress_fix_(NULL),
           stress_active_(false),
-          newton_(false),
           last_pass_step_(-1),
           reported_(false) {
         delta_max_offset_ = hsetup->add_history_value("mcdemDeltaMax", "0");
@@ -264,7 +279,8 @@ public:
     void postSettings(IContactHistorySetup *, ContactModelBase *cmb) {
         cmb_ = cmb;
         is_wall_ = cmb->is_wall();
-        mcdem_liggghts::detect_submodels(cmb, tangential_, rolling_);
+        if (!mcdem_liggghts::detect_submodels(cmb, tangential_, rolling_))
+            error->all(FLERR, "model mcdem: internal error: unregistered combination of sub-models");
         stress_fix_ = mcdem_liggghts::find_or_create_stress_fix(modify, caller());
     }
 
@@ -295,7 +311,6 @@ public:
                                   "stress of a 'pair_style gran model mcdem'");
         } else {
             stress_active_ = true;
-            newton_ = force->newton_pair != 0;
         }
         report();
     }
@@ -367,12 +382,14 @@ public:
             }
         }
 
-        // S_i += l_i Fn_el (MODEL.md Eq. 22). With newton off a pair with a ghost is computed
-        // on both ranks, so each rank adds to its own atoms only; with newton on the ghost
-        // share is sent home in endPass.
+        // S_i += l_i Fn_el (MODEL.md Eq. 22). LIGGGHTS requires newton off for granular pair
+        // styles with contact history, so a pair with a ghost is computed on both ranks: each
+        // rank adds to its own atoms only, and no reverse communication is needed.
         if (sidata.computeflag && stress_active_) {
             trace[i][1] += out.stress_i;
-            if (!wall && (newton_ || j < atom->nlocal)) trace[j][1] += out.stress_j;
+            if (!wall && j < atom->nlocal) trace[j][1] += out.stress_j;
+            if (wall && update->setupflag)
+                mcdem_liggghts::setup_backup(stress_fix_).sum_by_tag[atom->tag[i]] += out.stress_i;
         }
     }
 
@@ -391,6 +408,13 @@ public:
         double **trace = stress_fix_->array_atom;
         const int nlocal = atom->nlocal;
         const int nall = nlocal + atom->nghost;
+        mcdem_liggghts::SetupStressBackup &backup = mcdem_liggghts::setup_backup(stress_fix_);
+        if (update->setupflag) {
+            backup.sum_by_tag.clear();
+            backup.pending = false;
+        } else if (backup.pending) {
+            restore_setup_sums(backup);
+        }
         if (step != last_pass_step_) {
             const double *radius = atom->radius;
             for (int i = 0; i < nlocal; ++i) trace[i][0] = trace[i][1] / mcdem_particle_volume(radius[i]);
@@ -400,20 +424,36 @@ public:
         last_pass_step_ = step;
     }
 
-    /** Pair pass only, newton on: add the ghosts' shares of S to their owners. */
+    /** Pair pass only: after a setup pass, record S for the next regular pass (see
+     *  SetupStressBackup). */
     void endPass(SurfacesIntersectData &sidata, ForceData &, ForceData &) {
-        if (is_wall_ || !sidata.computeflag || !stress_fix_ || !newton_) return;
+        if (is_wall_ || !sidata.computeflag || !stress_fix_) return;
         double **trace = stress_fix_->array_atom;
         const int nlocal = atom->nlocal;
-        const int nall = nlocal + atom->nghost;
-        for (int i = nlocal; i < nall; ++i) trace[i][0] = 0.0;  // reverse comm adds all columns
-        stress_fix_->do_reverse_comm();
-        stress_fix_->do_forward_comm();  // restore T on the ghosts
+        if (update->setupflag) {
+            mcdem_liggghts::SetupStressBackup &backup = mcdem_liggghts::setup_backup(stress_fix_);
+            const int *tag = atom->tag;
+            for (int i = 0; i < nlocal; ++i) backup.sum_by_tag[tag[i]] += trace[i][1];
+            backup.pending = true;
+        }
     }
 
 private:
     NormalModel(const NormalModel &);
     NormalModel &operator=(const NormalModel &);
+
+    /** Puts the S_i recorded at the last setup pass back into the accumulator (LIGGGHTS may
+     *  have reset it since), matching owned atoms by tag. */
+    void restore_setup_sums(mcdem_liggghts::SetupStressBackup &backup) {
+        double **trace = stress_fix_->array_atom;
+        const int *tag = atom->tag;
+        for (int i = 0; i < atom->nlocal; ++i) {
+            std::map<int, double>::const_iterator it = backup.sum_by_tag.find(tag[i]);
+            trace[i][1] = it == backup.sum_by_tag.end() ? 0.0 : it->second;
+        }
+        backup.sum_by_tag.clear();
+        backup.pending = false;
+    }
 
     const char *caller() const { return is_wall_ ? "fix wall/gran model mcdem" : "pair_style gran model mcdem"; }
 
@@ -450,10 +490,12 @@ private:
                 error->all(FLERR, message);
             }
             if (required) {
+                const int nbox = atom->ntypes > n ? atom->ntypes : n;
                 std::snprintf(message, sizeof message,
                               "%s: missing property %s (%s); define it with "
-                              "'fix ID all property/global %s peratomtypepair %d' and %d values",
-                              caller(), name, meaning, name, n, n * n);
+                              "'fix ID all property/global %s peratomtypepair %d' followed by %d "
+                              "values, one per pair of atom types",
+                              caller(), name, meaning, name, nbox, nbox * nbox);
                 error->all(FLERR, message);
             }
             return false;
@@ -464,9 +506,9 @@ private:
         return true;
     }
 
-    /** One validated law per type pair (walls: per particle type and this wall's type), for
-     *  the types 1..max_type LIGGGHTS' property registry uses (the largest type of any atom,
-     *  wall or mesh), like LIGGGHTS' own models. */
+    /** One validated law per type pair (walls: per particle type and wall type; a mesh wall
+     *  takes the type of each mesh), for the types 1..max_type that LIGGGHTS' property
+     *  registry uses (the largest type of any atom, wall or mesh), like LIGGGHTS' own models. */
     void build_laws(int max_type) {
         free_laws();
         ntypes_ = max_type;
@@ -501,29 +543,19 @@ private:
         options.pressure = MCDEM_PRESSURE_TRACE;
         options.mc_wall = mc_wall_;
         options.cdt_force = cdt_force_;
-        options.tangential = tangential_;
-        options.rolling = rolling_;
+        // LIGGGHTS' own tangential and rolling models act on what this model writes back;
+        // the Rust law computes only the normal part here (kn, kt, gamman, gammat do not
+        // depend on these two options).
+        options.tangential = MCDEM_TANGENTIAL_OFF;
+        options.rolling = MCDEM_ROLLING_OFF;
         options.tangential_damping = tangential_damping_ ? 1 : 0;
         options.limit_force = limit_force_ ? 1 : 0;
         options.torsion_torque = torsion_torque_ ? 1 : 0;
         options.clamp_pressure = clamp_pressure_ ? 1 : 0;
 
-        int wall_type = 0;
-        if (is_wall_) {
-            FixWallGran *wall = dynamic_cast<FixWallGran *>(hsetup_);
-            wall_type = wall ? wall->atom_type_wall() : 0;
-            if (wall_type < 1 || wall_type > n) {
-                char message[mcdem_liggghts::MESSAGE_LEN];
-                std::snprintf(message, sizeof message,
-                              "%s: the wall's atom type %d is not in 1..%d", caller(), wall_type, n);
-                error->all(FLERR, message);
-            }
-        }
-
         laws_.assign((n + 1) * (n + 1), (mcdem_law *)NULL);
         for (int a = 1; a <= n; ++a) {
             for (int b = 1; b <= n; ++b) {
-                if (is_wall_ && b != wall_type) continue;
                 const int k = a * (n + 1) + b;
                 mcdem_material material_a, material_b;
                 material_a.youngs_modulus = youngs_modulus_[a];
@@ -578,12 +610,22 @@ private:
         if (logfile) std::fputs(line, logfile);
     }
 
+    /** error->one() for a condition met on this rank only. LIGGGHTS prints the message to a
+     *  buffered screen and aborts; print it to stderr first so that it is not lost. */
+    void fail_here(const char *message) {
+        std::fprintf(stderr, "ERROR on proc %d: %s\n", comm->me, message);
+        std::fflush(stderr);
+        if (screen) std::fflush(screen);
+        if (logfile) std::fflush(logfile);
+        error->one(FLERR, message);
+    }
+
     void missing_law(const SurfacesIntersectData &sidata) {
         char message[mcdem_liggghts::MESSAGE_LEN];
         std::snprintf(message, sizeof message,
                       "%s: no law for types %d and %d (laws were built for types 1..%d at the start of "
                       "the run)", caller(), sidata.itype, sidata.jtype, ntypes_);
-        error->one(FLERR, message);
+        fail_here(message);
     }
 
     void evaluation_failed(const SurfacesIntersectData &sidata, const char *reason) {
@@ -596,10 +638,9 @@ private:
             std::snprintf(message, sizeof message, "%s: contact of atoms %d and %d at step " BIGINT_FORMAT
                           ", overlap %g m: %s", caller(), atom->tag[sidata.i], atom->tag[sidata.j],
                           update->ntimestep, sidata.deltan, reason);
-        error->one(FLERR, message);
+        fail_here(message);
     }
 
-    IContactHistorySetup *hsetup_;
     ContactModelBase *cmb_;
     bool is_wall_;
     int delta_max_offset_;
@@ -616,7 +657,6 @@ private:
 
     FixPropertyAtom *stress_fix_;
     bool stress_active_;   // accumulate S_i (pairs always; walls if the pair style is mcdem)
-    bool newton_;          // pair style with newton on: ghost shares of S are reverse-communicated
     bigint last_pass_step_;
     bool reported_;
 };
@@ -626,7 +666,7 @@ private:
 
 namespace mcdem_liggghts {
 
-inline void detect_submodels(LIGGGHTS::ContactModels::ContactModelBase *cmb, int &tangential, int &rolling) {
+inline bool detect_submodels(LIGGGHTS::ContactModels::ContactModelBase *cmb, int &tangential, int &rolling) {
     using namespace LIGGGHTS::ContactModels;
 #define MCDEM_DETECT(TANGENTIAL, ROLLING)                                                              \
     if (dynamic_cast<ContactModel<GranStyle<MCDEM, TANGENTIAL, COHESION_OFF, ROLLING, SURFACE_DEFAULT> > *>( \
@@ -634,12 +674,11 @@ inline void detect_submodels(LIGGGHTS::ContactModels::ContactModelBase *cmb, int
         tangential = (TANGENTIAL == TANGENTIAL_HISTORY) ? MCDEM_TANGENTIAL_HISTORY                    \
                                                         : MCDEM_TANGENTIAL_NO_HISTORY;                 \
         rolling = (ROLLING == ROLLING_CDT) ? MCDEM_ROLLING_CDT : MCDEM_ROLLING_OFF;                    \
-        return;                                                                                        \
+        return true;                                                                                   \
     }
     MCDEM_FOR_EACH_COMBINATION(MCDEM_DETECT)
 #undef MCDEM_DETECT
-    tangential = MCDEM_TANGENTIAL_HISTORY;
-    rolling = MCDEM_ROLLING_OFF;
+    return false;
 }
 
 }  // namespace mcdem_liggghts
