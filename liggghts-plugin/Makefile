@@ -20,7 +20,7 @@ GEN          := $(BUILD)/gen
 REPO         := ..
 
 # The Rust staticlib (cpp/mcdem.h). Override to link a different implementation of the ABI.
-RUST_STATICLIB  := $(REPO)/target/release/libmcdem.a
+RUST_STATICLIB  := $(or $(CARGO_TARGET_DIR),$(REPO)/target)/release/libmcdem.a
 MCDEM_STATICLIB ?= $(RUST_STATICLIB)
 # System libraries the Rust staticlib needs: `make native-libs` prints what rustc reports.
 RUST_NATIVE_LIBS ?= -lgcc_s -lutil -lrt -lpthread -lm -ldl -lc
