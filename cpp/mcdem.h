@@ -216,6 +216,32 @@ typedef struct mcdem_contact_output {
     int32_t sliding;       /**< 1 if the Coulomb limit was active */
 } mcdem_contact_output;
 
+/** The normal part of one contact alone: what a LIGGGHTS normal model needs (the lean call). */
+typedef struct mcdem_normal_input {
+    double overlap;         /**< delta, m */
+    double radius_i;        /**< m */
+    double radius_j;        /**< m; ignored for walls */
+    double mass_i;          /**< kg */
+    double mass_j;          /**< kg; <= 0 means immovable (m* = m_i); ignored for walls */
+    double normal_velocity; /**< (v_i - v_j) . normal, m/s (negative when approaching) */
+    double trace_i;         /**< tr sigma_i of the previous step, Pa (compression positive) */
+    double trace_j;         /**< tr sigma_j, Pa; ignored for walls */
+    int32_t update_history; /**< 1: store the new delta_max; 0: evaluate without side effects */
+} mcdem_normal_input;
+
+/** Result of the lean normal evaluation (fields as in mcdem_contact_output). */
+typedef struct mcdem_normal_output {
+    double fn;         /**< total normal force, N (repulsive +) */
+    double fn_elastic; /**< F_hys + F0 + F_mc, N */
+    double kn;         /**< LIGGGHTS' kn, N/m (kn*delta is the CDT normal force) */
+    double kt;         /**< tangential stiffness, N/m */
+    double gamman;     /**< N s/m */
+    double gammat;     /**< N s/m */
+    double stress_i;   /**< l_i * fn_elastic, N m */
+    double stress_j;   /**< l_j * fn_elastic, N m (0 for walls) */
+    int32_t branch;    /**< mcdem_branch */
+} mcdem_normal_output;
+
 /** Fill `options` with the defaults of the decisions table. */
 void mcdem_options_default(mcdem_options *options);
 
@@ -233,6 +259,13 @@ void mcdem_law_free(mcdem_law *law);
 mcdem_status mcdem_contact_evaluate(const mcdem_law *law, const mcdem_contact_input *input,
                                     mcdem_history *history, mcdem_contact_output *output,
                                     char *message, size_t message_len);
+
+/** Evaluate the normal part of one contact (no tangential or rolling work, small structs).
+ *  `delta_max` is the contact's history slot: read, and written when input->update_history is 1
+ *  (0 when the contact has separated). Not available with the lateral pressure variant. */
+mcdem_status mcdem_normal_evaluate(const mcdem_law *law, const mcdem_normal_input *input,
+                                   double *delta_max, mcdem_normal_output *output,
+                                   char *message, size_t message_len);
 
 /** Particle volume used for the stress trace, 4/3 pi R^3 (m^3): T_i = S_i / volume. */
 double mcdem_particle_volume(double radius);

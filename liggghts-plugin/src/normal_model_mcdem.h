@@ -4,7 +4,7 @@
  * of cpp/mcdem.h.
  *
  * What this shim owns, and what it leaves to LIGGGHTS:
- *   - It evaluates the normal part of every contact with mcdem_contact_evaluate() and writes
+ *   - It evaluates the normal part of every contact with mcdem_normal_evaluate() and writes
  *     Fn, kn, kt, gamman, gammat back into SurfacesIntersectData. LIGGGHTS' own tangential
  *     (`history` / `no_history`) and rolling (`cdt`) models then read them, exactly as they do
  *     after `model hertz` (kn * deltan is the normal force CDT rolling uses).
@@ -329,41 +329,27 @@ public:
         if (!law) missing_law(sidata);
         double **trace = stress_fix_->array_atom;
 
-        mcdem_contact_input in;
-        for (int k = 0; k < 3; ++k) {
-            in.normal[k] = sidata.en[k];
-            in.velocity_i[k] = sidata.v_i[k];
-            in.velocity_j[k] = sidata.v_j[k];
-            in.omega_i[k] = sidata.omega_i[k];
-            in.omega_j[k] = wall ? 0.0 : sidata.omega_j[k];
-        }
+        // The lean normal-only call: LIGGGHTS' own tangential and rolling models do the rest
+        // from what is written back into sidata. LIGGGHTS has already resolved m* (frozen
+        // groups, rigid bodies, walls) into meff: hand it over as the mass of i against an
+        // immovable partner, so that m* = meff. sidata.vn is LIGGGHTS' (v_i - v_j).e_n.
+        mcdem_normal_input in;
         in.overlap = sidata.deltan;
         in.radius_i = sidata.radi;
         in.radius_j = wall ? 0.0 : sidata.radj;
-        // LIGGGHTS has already resolved m* (frozen groups, rigid bodies, walls) into meff:
-        // hand it over as the mass of i against an immovable partner, so that m* = meff
         in.mass_i = sidata.meff;
         in.mass_j = 0.0;
+        in.normal_velocity = sidata.vn;
         in.trace_i = trace[i][0];
         in.trace_j = wall ? 0.0 : trace[j][0];
-        in.stress_i = NULL;
-        in.stress_j = NULL;
-        in.dt = update->dt;
         in.update_history = advance ? 1 : 0;
 
-        double *const history = &sidata.contact_history[delta_max_offset_];
-        mcdem_history state;
-        state.delta_max = history[0];
-        state.tangential_displacement[0] = 0.0;  // LIGGGHTS' tangential model keeps its own
-        state.tangential_displacement[1] = 0.0;
-        state.tangential_displacement[2] = 0.0;
-
-        mcdem_contact_output out;
+        double *const delta_max = &sidata.contact_history[delta_max_offset_];
+        mcdem_normal_output out;
         char message[mcdem_liggghts::MESSAGE_LEN];
         const mcdem_status status =
-            mcdem_contact_evaluate(law, &in, &state, &out, message, sizeof message);
+            mcdem_normal_evaluate(law, &in, delta_max, &out, message, sizeof message);
         if (status != MCDEM_OK) evaluation_failed(sidata, message);
-        if (advance) history[0] = state.delta_max;
 
         sidata.Fn = out.fn;
         sidata.kn = out.kn;

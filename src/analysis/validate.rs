@@ -169,11 +169,7 @@ fn parse_ns(screen: &str) -> Option<f64> {
         .find(|l| l.starts_with("mcdem run:") && l.contains("ns per particle-step"))
     {
         let before = line.split(" ns per particle-step").next()?;
-        return before
-            .rsplit([' ', '('])
-            .next()?
-            .parse()
-            .ok();
+        return before.rsplit([' ', '(']).next()?.parse().ok();
     }
     // LIGGGHTS: "Loop time of T on P procs for N steps with M atoms", summed over runs.
     let mut total = 0.0;

@@ -412,3 +412,95 @@ const _: () = {
     ["Offset of field: mcdem_contact_output::sliding"]
         [::std::mem::offset_of!(mcdem_contact_output, sliding) - 212usize];
 };
+#[doc = " The normal part of one contact alone: what a LIGGGHTS normal model needs (the lean call)."]
+#[repr(C)]
+#[derive(Debug, Copy, Clone)]
+pub struct mcdem_normal_input {
+    #[doc = "< delta, m"]
+    pub overlap: f64,
+    #[doc = "< m"]
+    pub radius_i: f64,
+    #[doc = "< m; ignored for walls"]
+    pub radius_j: f64,
+    #[doc = "< kg"]
+    pub mass_i: f64,
+    #[doc = "< kg; <= 0 means immovable (m* = m_i); ignored for walls"]
+    pub mass_j: f64,
+    #[doc = "< (v_i - v_j) . normal, m/s (negative when approaching)"]
+    pub normal_velocity: f64,
+    #[doc = "< tr sigma_i of the previous step, Pa (compression positive)"]
+    pub trace_i: f64,
+    #[doc = "< tr sigma_j, Pa; ignored for walls"]
+    pub trace_j: f64,
+    #[doc = "< 1: store the new delta_max; 0: evaluate without side effects"]
+    pub update_history: i32,
+}
+#[allow(clippy::unnecessary_operation, clippy::identity_op)]
+const _: () = {
+    ["Size of mcdem_normal_input"][::std::mem::size_of::<mcdem_normal_input>() - 72usize];
+    ["Alignment of mcdem_normal_input"][::std::mem::align_of::<mcdem_normal_input>() - 8usize];
+    ["Offset of field: mcdem_normal_input::overlap"]
+        [::std::mem::offset_of!(mcdem_normal_input, overlap) - 0usize];
+    ["Offset of field: mcdem_normal_input::radius_i"]
+        [::std::mem::offset_of!(mcdem_normal_input, radius_i) - 8usize];
+    ["Offset of field: mcdem_normal_input::radius_j"]
+        [::std::mem::offset_of!(mcdem_normal_input, radius_j) - 16usize];
+    ["Offset of field: mcdem_normal_input::mass_i"]
+        [::std::mem::offset_of!(mcdem_normal_input, mass_i) - 24usize];
+    ["Offset of field: mcdem_normal_input::mass_j"]
+        [::std::mem::offset_of!(mcdem_normal_input, mass_j) - 32usize];
+    ["Offset of field: mcdem_normal_input::normal_velocity"]
+        [::std::mem::offset_of!(mcdem_normal_input, normal_velocity) - 40usize];
+    ["Offset of field: mcdem_normal_input::trace_i"]
+        [::std::mem::offset_of!(mcdem_normal_input, trace_i) - 48usize];
+    ["Offset of field: mcdem_normal_input::trace_j"]
+        [::std::mem::offset_of!(mcdem_normal_input, trace_j) - 56usize];
+    ["Offset of field: mcdem_normal_input::update_history"]
+        [::std::mem::offset_of!(mcdem_normal_input, update_history) - 64usize];
+};
+#[doc = " Result of the lean normal evaluation (fields as in mcdem_contact_output)."]
+#[repr(C)]
+#[derive(Debug, Copy, Clone)]
+pub struct mcdem_normal_output {
+    #[doc = "< total normal force, N (repulsive +)"]
+    pub fn_: f64,
+    #[doc = "< F_hys + F0 + F_mc, N"]
+    pub fn_elastic: f64,
+    #[doc = "< LIGGGHTS' kn, N/m (kn*delta is the CDT normal force)"]
+    pub kn: f64,
+    #[doc = "< tangential stiffness, N/m"]
+    pub kt: f64,
+    #[doc = "< N s/m"]
+    pub gamman: f64,
+    #[doc = "< N s/m"]
+    pub gammat: f64,
+    #[doc = "< l_i * fn_elastic, N m"]
+    pub stress_i: f64,
+    #[doc = "< l_j * fn_elastic, N m (0 for walls)"]
+    pub stress_j: f64,
+    #[doc = "< mcdem_branch"]
+    pub branch: i32,
+}
+#[allow(clippy::unnecessary_operation, clippy::identity_op)]
+const _: () = {
+    ["Size of mcdem_normal_output"][::std::mem::size_of::<mcdem_normal_output>() - 72usize];
+    ["Alignment of mcdem_normal_output"][::std::mem::align_of::<mcdem_normal_output>() - 8usize];
+    ["Offset of field: mcdem_normal_output::fn_"]
+        [::std::mem::offset_of!(mcdem_normal_output, fn_) - 0usize];
+    ["Offset of field: mcdem_normal_output::fn_elastic"]
+        [::std::mem::offset_of!(mcdem_normal_output, fn_elastic) - 8usize];
+    ["Offset of field: mcdem_normal_output::kn"]
+        [::std::mem::offset_of!(mcdem_normal_output, kn) - 16usize];
+    ["Offset of field: mcdem_normal_output::kt"]
+        [::std::mem::offset_of!(mcdem_normal_output, kt) - 24usize];
+    ["Offset of field: mcdem_normal_output::gamman"]
+        [::std::mem::offset_of!(mcdem_normal_output, gamman) - 32usize];
+    ["Offset of field: mcdem_normal_output::gammat"]
+        [::std::mem::offset_of!(mcdem_normal_output, gammat) - 40usize];
+    ["Offset of field: mcdem_normal_output::stress_i"]
+        [::std::mem::offset_of!(mcdem_normal_output, stress_i) - 48usize];
+    ["Offset of field: mcdem_normal_output::stress_j"]
+        [::std::mem::offset_of!(mcdem_normal_output, stress_j) - 56usize];
+    ["Offset of field: mcdem_normal_output::branch"]
+        [::std::mem::offset_of!(mcdem_normal_output, branch) - 64usize];
+};

@@ -19,8 +19,8 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use nalgebra::Vector3;
 
 use crate::law::{
-    CdtForce, ContactHistory, ContactInput, Exponent, K2Mode, Material, Options, PairCoefficients,
-    PairKind, PairLaw, PressureMode, ResetMode, Rolling, Tangential, WallMode,
+    CdtForce, ContactHistory, ContactInput, Exponent, K2Mode, Material, NormalInput, Options,
+    PairCoefficients, PairKind, PairLaw, PressureMode, ResetMode, Rolling, Tangential, WallMode,
 };
 use bindings as b;
 
@@ -314,6 +314,62 @@ pub unsafe extern "C" fn mcdem_contact_evaluate(
             stress_j: r.stress_j,
             branch: r.branch as i32,
             sliding: r.sliding as i32,
+        };
+        Ok(())
+    })
+}
+
+/// Evaluate the normal part of one contact; see `cpp/mcdem.h`.
+///
+/// # Safety
+/// Pointers must be NULL or valid; `message` must have room for `message_len` bytes.
+#[no_mangle]
+pub unsafe extern "C" fn mcdem_normal_evaluate(
+    law: *const b::mcdem_law,
+    input: *const b::mcdem_normal_input,
+    delta_max: *mut f64,
+    output: *mut b::mcdem_normal_output,
+    message: *mut c_char,
+    message_len: usize,
+) -> Status {
+    guarded(message, message_len, || {
+        let null = || {
+            (
+                b::mcdem_status::MCDEM_ERR_NULL_POINTER,
+                "mcdem_normal_evaluate: NULL argument".to_string(),
+            )
+        };
+        let law = (law as *const PairLaw).as_ref().ok_or_else(null)?;
+        let inp = input.as_ref().ok_or_else(null)?;
+        let slot = delta_max.as_mut().ok_or_else(null)?;
+        let out = output.as_mut().ok_or_else(null)?;
+        let c = law.contact_constants(inp.radius_i, inp.radius_j, inp.mass_i, inp.mass_j);
+        let normal = NormalInput {
+            overlap: inp.overlap,
+            radius_i: inp.radius_i,
+            radius_j: inp.radius_j,
+            normal_velocity: inp.normal_velocity,
+            trace_i: inp.trace_i,
+            trace_j: inp.trace_j,
+            stress: None,
+            normal: Vector3::zeros(),
+        };
+        let r = law
+            .evaluate_normal(&c, &normal, *slot)
+            .map_err(|e| (b::mcdem_status::MCDEM_ERR_NUMERICAL, e.message))?;
+        if inp.update_history != 0 {
+            *slot = r.max_overlap;
+        }
+        *out = b::mcdem_normal_output {
+            fn_: r.normal_force,
+            fn_elastic: r.elastic_normal_force,
+            kn: r.kn,
+            kt: r.kt,
+            gamman: r.gamman,
+            gammat: r.gammat,
+            stress_i: r.stress_i,
+            stress_j: r.stress_j,
+            branch: r.branch as i32,
         };
         Ok(())
     })

@@ -190,95 +190,37 @@ impl PairLaw {
         input: &ContactInput,
         history: &mut ContactHistory,
     ) -> Result<ContactOutput, LawError> {
-        let c = *c;
         let wall = self.kind == PairKind::Wall;
-        let delta = input.overlap;
-        if delta.is_nan() {
-            return Err(nan_overlap());
-        }
-        if delta <= 0.0 {
+        let n = &input.normal;
+        let rel_v = input.velocity_i - input.velocity_j;
+        let normal_input = NormalInput {
+            overlap: input.overlap,
+            radius_i: input.radius_i,
+            radius_j: input.radius_j,
+            normal_velocity: rel_v.dot(n),
+            trace_i: input.trace_i,
+            trace_j: input.trace_j,
+            stress: input.stress,
+            normal: *n,
+        };
+        let normal = self.evaluate_normal(c, &normal_input, history.max_overlap)?;
+        if normal.branch == Branch::None {
             if input.update_history {
                 history.reset();
             }
             return Ok(ContactOutput::no_contact(c.loading_stiffness));
         }
-        let limit = overlap_limit(self.kind, input.radius_i, input.radius_j);
-        if delta >= limit {
-            return Err(beyond_range(delta, limit, wall));
-        }
         let opts = &self.options;
         let coef = &self.coefficients;
-        let n = &input.normal;
-
-        // Hysteretic force and history (Eqs. 9–16).
-        let sqrt_rd = (c.effective_radius * delta).sqrt();
-        let mut hys = hysteretic_force(
-            opts.exponent,
-            opts.reset,
-            &c,
-            coef.pull_off_force,
-            delta,
-            history.max_overlap,
-        );
-        // The elastic limit written exactly as LIGGGHTS `hertz` does (kn = 4/3·E*·√(R*δ),
-        // F = kn·δ), so that k2 = k1 reproduces the built-in model to the last bit.
-        let hertz_kn = (4.0 / 3.0 * self.effective_youngs_modulus) * sqrt_rd;
-        if !c.plastic && opts.exponent == Exponent::ThreeHalves {
-            hys.force = hertz_kn * delta + coef.pull_off_force;
-        }
-
-        // Multi-contact term (Eq. 18): P from the previous step's particle stresses.
-        let beta = coef.multicontact_prefactor;
-        let mc = if beta == 0.0 || (wall && opts.mc_wall == WallMode::Off) {
-            0.0
-        } else {
-            let (ti, tj) = if wall {
-                (input.trace_i, input.trace_i)
-            } else {
-                (input.trace_i, input.trace_j)
-            };
-            let stress = if wall {
-                input.stress.map(|(a, _)| (a, a))
-            } else {
-                input.stress
-            };
-            let pressure =
-                pair_pressure(opts.pressure, ti, tj, stress, n).ok_or_else(lateral_needs_stress)?;
-            let pressure = if opts.clamp_pressure {
-                pressure.max(0.0)
-            } else {
-                pressure
-            };
-            multicontact_force(
-                beta,
-                self.poisson_eq,
-                contact_area(c.effective_radius, delta),
-                pressure,
-            )
-        };
-        let elastic = hys.force + mc;
-
-        // Damping (Eqs. 25–27).
-        let rel_v = input.velocity_i - input.velocity_j;
-        let vn = rel_v.dot(n);
-        let (sn, kt) = match opts.exponent {
-            Exponent::ThreeHalves => (
-                2.0 * self.effective_youngs_modulus * sqrt_rd,
-                8.0 * self.effective_shear_modulus * sqrt_rd,
-            ),
-            Exponent::Linear => (c.loading_stiffness, c.loading_stiffness),
-        };
-        let gamman = damping_coefficient(opts.exponent, self.damping_factor, sn, c.effective_mass);
-        let gammat = if opts.tangential_damping {
-            damping_coefficient(opts.exponent, self.damping_factor, kt, c.effective_mass)
-        } else {
-            0.0
-        };
-        let damping_force = -gamman * vn;
-        let mut normal_force = elastic + damping_force;
-        if opts.limit_force && normal_force < 0.0 {
-            normal_force = 0.0;
-        }
+        let delta = input.overlap;
+        let NormalOutput {
+            normal_force,
+            elastic_normal_force: elastic,
+            kt,
+            gammat,
+            kn,
+            ..
+        } = normal;
 
         // Tangential (Eqs. 28–33).
         let arm_i = input.radius_i - 0.5 * delta;
@@ -326,22 +268,8 @@ impl PairLaw {
             }
         };
 
-        // Rolling (Eqs. 34–35).
-        let cdt_force = match opts.cdt_force {
-            CdtForce::ElasticActual => elastic.max(0.0),
-            CdtForce::LiggghtsVirgin => c.loading_stiffness * pow_n(opts.exponent, delta),
-        };
-        // LIGGGHTS' kn (kn·δ is the force its CDT model uses); exact Hertz kn in the elastic limit.
-        let kn = if opts.cdt_force == CdtForce::ElasticActual
-            && !c.plastic
-            && opts.exponent == Exponent::ThreeHalves
-            && mc == 0.0
-            && coef.pull_off_force == 0.0
-        {
-            hertz_kn
-        } else {
-            cdt_force / delta
-        };
+        // Rolling (Eqs. 34–35), with LIGGGHTS' normal force kn·δ.
+        let cdt_force = kn * delta;
         let (mut torque_i, mut torque_j) = (torque_t_i, torque_t_j);
         if opts.rolling == Rolling::Cdt {
             let w = if wall {
@@ -364,10 +292,155 @@ impl PairLaw {
         }
 
         if input.update_history {
-            history.max_overlap = hys.max_overlap;
+            history.max_overlap = normal.max_overlap;
         }
 
         let out = ContactOutput {
+            normal_force,
+            elastic_normal_force: elastic,
+            hysteretic_force: normal.hysteretic_force,
+            multicontact_force: normal.multicontact_force,
+            damping_force: normal.damping_force,
+            kn,
+            kt,
+            gamman: normal.gamman,
+            gammat,
+            sn: normal.sn,
+            unloading_coefficient: normal.unloading_coefficient,
+            max_overlap: normal.max_overlap,
+            force_i: n * normal_force + tangential_force,
+            tangential_force,
+            torque_i,
+            torque_j,
+            stress_i: normal.stress_i,
+            stress_j: normal.stress_j,
+            branch: normal.branch,
+            sliding,
+        };
+        // One test for all outputs: a NaN or an infinity anywhere makes the sum non-finite.
+        let probe = out.normal_force + out.force_i.sum() + out.torque_i.sum() + out.torque_j.sum();
+        if !probe.is_finite() {
+            return Err(non_finite(
+                delta,
+                normal.hysteretic_force,
+                normal.multicontact_force,
+                normal.damping_force,
+            ));
+        }
+        Ok(out)
+    }
+}
+
+impl PairLaw {
+    /// The normal part of a contact alone (MODEL.md §10 steps 2–3 and damping): what a LIGGGHTS
+    /// normal model computes and writes back (F_n, kn, kt, γ_n, γ_t) plus the stress-trace
+    /// contributions. Pure: the caller stores `max_overlap` when it advances the history, and
+    /// resets its history when `branch` is [`Branch::None`] (no contact).
+    #[inline(always)]
+    pub fn evaluate_normal(
+        &self,
+        c: &ContactConstants,
+        input: &NormalInput,
+        stored_max_overlap: f64,
+    ) -> Result<NormalOutput, LawError> {
+        let wall = self.kind == PairKind::Wall;
+        let delta = input.overlap;
+        if delta.is_nan() {
+            return Err(nan_overlap());
+        }
+        if delta <= 0.0 {
+            return Ok(NormalOutput::no_contact(c.loading_stiffness));
+        }
+        let limit = overlap_limit(self.kind, input.radius_i, input.radius_j);
+        if delta >= limit {
+            return Err(beyond_range(delta, limit, wall));
+        }
+        let opts = &self.options;
+        let coef = &self.coefficients;
+
+        // Hysteretic force and history (Eqs. 9–16).
+        let sqrt_rd = (c.effective_radius * delta).sqrt();
+        let mut hys = hysteretic_force(
+            opts.exponent,
+            opts.reset,
+            c,
+            coef.pull_off_force,
+            delta,
+            stored_max_overlap,
+        );
+        // The elastic limit written exactly as LIGGGHTS `hertz` does (kn = 4/3·E*·√(R*δ),
+        // F = kn·δ), so that k2 = k1 reproduces the built-in model to the last bit.
+        let hertz_kn = (4.0 / 3.0 * self.effective_youngs_modulus) * sqrt_rd;
+        if !c.plastic && opts.exponent == Exponent::ThreeHalves {
+            hys.force = hertz_kn * delta + coef.pull_off_force;
+        }
+
+        // Multi-contact term (Eq. 18): P from the previous step's particle stresses.
+        let beta = coef.multicontact_prefactor;
+        let mc = if beta == 0.0 || (wall && opts.mc_wall == WallMode::Off) {
+            0.0
+        } else {
+            let (ti, tj) = if wall {
+                (input.trace_i, input.trace_i)
+            } else {
+                (input.trace_i, input.trace_j)
+            };
+            let stress = if wall {
+                input.stress.map(|(a, _)| (a, a))
+            } else {
+                input.stress
+            };
+            let pressure = pair_pressure(opts.pressure, ti, tj, stress, &input.normal)
+                .ok_or_else(lateral_needs_stress)?;
+            let pressure = if opts.clamp_pressure {
+                pressure.max(0.0)
+            } else {
+                pressure
+            };
+            multicontact_force(
+                beta,
+                self.poisson_eq,
+                contact_area(c.effective_radius, delta),
+                pressure,
+            )
+        };
+        let elastic = hys.force + mc;
+
+        // Damping (Eqs. 25–27).
+        let (sn, kt) = match opts.exponent {
+            Exponent::ThreeHalves => (
+                2.0 * self.effective_youngs_modulus * sqrt_rd,
+                8.0 * self.effective_shear_modulus * sqrt_rd,
+            ),
+            Exponent::Linear => (c.loading_stiffness, c.loading_stiffness),
+        };
+        let gamman = damping_coefficient(opts.exponent, self.damping_factor, sn, c.effective_mass);
+        let gammat = if opts.tangential_damping {
+            damping_coefficient(opts.exponent, self.damping_factor, kt, c.effective_mass)
+        } else {
+            0.0
+        };
+        let damping_force = -gamman * input.normal_velocity;
+        let mut normal_force = elastic + damping_force;
+        if opts.limit_force && normal_force < 0.0 {
+            normal_force = 0.0;
+        }
+
+        // LIGGGHTS' kn: kn·δ is the normal force its CDT rolling model uses (MODEL.md §8);
+        // exactly Hertz' kn in the elastic limit.
+        let kn = match opts.cdt_force {
+            CdtForce::ElasticActual
+                if !c.plastic
+                    && opts.exponent == Exponent::ThreeHalves
+                    && mc == 0.0
+                    && coef.pull_off_force == 0.0 =>
+            {
+                hertz_kn
+            }
+            CdtForce::ElasticActual => elastic.max(0.0) / delta,
+            CdtForce::LiggghtsVirgin => c.loading_stiffness * pow_n(opts.exponent, delta) / delta,
+        };
+        let out = NormalOutput {
             normal_force,
             elastic_normal_force: elastic,
             hysteretic_force: hys.force,
@@ -380,10 +453,6 @@ impl PairLaw {
             sn,
             unloading_coefficient: hys.unloading_coefficient,
             max_overlap: hys.max_overlap,
-            force_i: n * normal_force + tangential_force,
-            tangential_force,
-            torque_i,
-            torque_j,
             stress_i: trace_contribution(branch_length(input.radius_i, delta, wall), elastic),
             stress_j: if wall {
                 0.0
@@ -391,14 +460,74 @@ impl PairLaw {
                 trace_contribution(branch_length(input.radius_j, delta, false), elastic)
             },
             branch: hys.branch,
-            sliding,
         };
-        // One test for all outputs: a NaN or an infinity anywhere makes the sum non-finite.
-        let probe = out.normal_force + out.force_i.sum() + out.torque_i.sum() + out.torque_j.sum();
-        if !probe.is_finite() {
+        if !(normal_force + kn).is_finite() {
             return Err(non_finite(delta, hys.force, mc, damping_force));
         }
         Ok(out)
+    }
+}
+
+/// The normal part of a contact's kinematics and state (see [`PairLaw::evaluate_normal`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NormalInput<'a> {
+    /// Overlap δ, m.
+    pub overlap: f64,
+    pub radius_i: f64,
+    /// Ignored for walls.
+    pub radius_j: f64,
+    /// (v_i − v_j)·e_n, m/s (negative when approaching).
+    pub normal_velocity: f64,
+    /// tr σ_i of the previous step, Pa.
+    pub trace_i: f64,
+    /// Ignored for walls.
+    pub trace_j: f64,
+    /// Stress tensors for the lateral pressure variant.
+    pub stress: Option<(&'a Stress, &'a Stress)>,
+    /// Unit normal (used only by the lateral pressure variant).
+    pub normal: Vector3<f64>,
+}
+
+/// What the normal part of a contact gives (fields as in [`ContactOutput`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NormalOutput {
+    pub normal_force: f64,
+    pub elastic_normal_force: f64,
+    pub hysteretic_force: f64,
+    pub multicontact_force: f64,
+    pub damping_force: f64,
+    pub kn: f64,
+    pub kt: f64,
+    pub gamman: f64,
+    pub gammat: f64,
+    pub sn: f64,
+    pub unloading_coefficient: f64,
+    /// δ_max after this evaluation (0 without contact), m.
+    pub max_overlap: f64,
+    pub stress_i: f64,
+    pub stress_j: f64,
+    pub branch: Branch,
+}
+
+impl NormalOutput {
+    fn no_contact(loading_stiffness: f64) -> NormalOutput {
+        NormalOutput {
+            normal_force: 0.0,
+            elastic_normal_force: 0.0,
+            hysteretic_force: 0.0,
+            multicontact_force: 0.0,
+            damping_force: 0.0,
+            kn: 0.0,
+            kt: 0.0,
+            gamman: 0.0,
+            gammat: 0.0,
+            sn: 0.0,
+            unloading_coefficient: loading_stiffness,
+            max_overlap: 0.0,
+            stress_i: 0.0,
+            stress_j: 0.0,
+            branch: Branch::None,
+        }
     }
 }
 

@@ -19,7 +19,9 @@ pub mod stability;
 pub mod stress;
 pub mod tangential;
 
-pub use contact::{ContactHistory, ContactInput, ContactOutput, LawError, HISTORY_LEN};
+pub use contact::{
+    ContactHistory, ContactInput, ContactOutput, LawError, NormalInput, NormalOutput, HISTORY_LEN,
+};
 pub use normal::Branch;
 pub use pair::{ContactConstants, PairKind, PairLaw};
 pub use params::{
