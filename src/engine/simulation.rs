@@ -472,6 +472,8 @@ impl Simulation {
             Some(law) => law.contact_constants(p.radius[i], p.radius[j], p.mass[i], p.mass[j]),
             None => ContactConstants {
                 effective_radius: f64::NAN,
+                sqrt_effective_radius: f64::NAN,
+                saturation_power: f64::NAN,
                 effective_mass: f64::NAN,
                 loading_stiffness: f64::NAN,
                 unloading_stiffness_max: f64::NAN,

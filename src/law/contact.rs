@@ -7,7 +7,7 @@ use nalgebra::Vector3;
 
 use super::damping::damping_coefficient;
 use super::multicontact::{contact_area, multicontact_force, pair_pressure, Stress};
-use super::normal::{hysteretic_force, pow_n, Branch};
+use super::normal::{hysteretic_force_with_power, pow_n, Branch};
 use super::pair::{ContactConstants, PairKind, PairLaw};
 use super::params::{CdtForce, Exponent, Rolling, Tangential, WallMode};
 use super::rolling::cdt_torque;
@@ -358,14 +358,25 @@ impl PairLaw {
         let opts = &self.options;
         let coef = &self.coefficients;
 
-        // Hysteretic force and history (Eqs. 9–16).
-        let sqrt_rd = (c.effective_radius * delta).sqrt();
-        let mut hys = hysteretic_force(
+        // Hysteretic force and history (Eqs. 9–16). For the paper's law one √δ gives both δ^3/2
+        // and √(R*δ) = √R*·√δ; the elastic limit keeps LIGGGHTS' own arithmetic (below).
+        let fast = c.plastic && opts.exponent == Exponent::ThreeHalves;
+        let (sqrt_rd, dn) = if fast {
+            let sd = delta.sqrt();
+            (c.sqrt_effective_radius * sd, delta * sd)
+        } else {
+            (
+                (c.effective_radius * delta).sqrt(),
+                pow_n(opts.exponent, delta),
+            )
+        };
+        let mut hys = hysteretic_force_with_power(
             opts.exponent,
             opts.reset,
             c,
             coef.pull_off_force,
             delta,
+            dn,
             stored_max_overlap,
         );
         // The elastic limit written exactly as LIGGGHTS `hertz` does (kn = 4/3·E*·√(R*δ),
@@ -414,11 +425,23 @@ impl PairLaw {
             ),
             Exponent::Linear => (c.loading_stiffness, c.loading_stiffness),
         };
-        let gamman = damping_coefficient(opts.exponent, self.damping_factor, sn, c.effective_mass);
-        let gammat = if opts.tangential_damping {
-            damping_coefficient(opts.exponent, self.damping_factor, kt, c.effective_mass)
+        let (gamman, gammat) = if fast {
+            // One square root for both: γ = prefactor·√(m*·√(R*δ)).
+            let q = (c.effective_mass * sqrt_rd).sqrt();
+            let gt = if opts.tangential_damping {
+                self.damping_tangential_prefactor * q
+            } else {
+                0.0
+            };
+            (self.damping_normal_prefactor * q, gt)
         } else {
-            0.0
+            let gn = damping_coefficient(opts.exponent, self.damping_factor, sn, c.effective_mass);
+            let gt = if opts.tangential_damping {
+                damping_coefficient(opts.exponent, self.damping_factor, kt, c.effective_mass)
+            } else {
+                0.0
+            };
+            (gn, gt)
         };
         let damping_force = -gamman * input.normal_velocity;
         let mut normal_force = elastic + damping_force;

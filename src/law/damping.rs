@@ -3,7 +3,7 @@
 use super::params::Exponent;
 
 /// √(5/6), the Hertz damping prefactor of LIGGGHTS `hertz`.
-const SQRT_FIVE_SIXTHS: f64 = 0.912_870_929_175_276_9;
+pub(crate) const SQRT_FIVE_SIXTHS: f64 = 0.912_870_929_175_276_9;
 
 /// β_e = ln e / √(ln²e + π²) (Eq. 25); 0 for e = 1, negative below.
 #[inline]

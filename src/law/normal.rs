@@ -143,8 +143,31 @@ pub fn hysteretic_force(
     overlap: f64,
     stored_max_overlap: f64,
 ) -> HystereticForce {
-    let k1 = c.loading_stiffness;
     let dn = pow_n(exponent, overlap);
+    hysteretic_force_with_power(
+        exponent,
+        reset,
+        c,
+        pull_off_force,
+        overlap,
+        dn,
+        stored_max_overlap,
+    )
+}
+
+/// [`hysteretic_force`] with δⁿ computed by the caller (`overlap_power`).
+#[inline(always)]
+pub fn hysteretic_force_with_power(
+    exponent: Exponent,
+    reset: ResetMode,
+    c: &ContactConstants,
+    pull_off_force: f64,
+    overlap: f64,
+    overlap_power: f64,
+    stored_max_overlap: f64,
+) -> HystereticForce {
+    let k1 = c.loading_stiffness;
+    let dn = overlap_power;
     if !c.plastic {
         return HystereticForce {
             force: k1 * dn + pull_off_force,
@@ -159,7 +182,7 @@ pub fn hysteretic_force(
     if max_overlap >= c.saturation_overlap {
         // Saturated regime (Eq. 11): δ0 frozen, elastic with k2 on loading and unloading.
         k2s = c.unloading_stiffness_max;
-        let dsn = pow_n(exponent, c.saturation_overlap);
+        let dsn = c.saturation_power;
         let trial = k2s * (dn - dsn) + k1 * dsn;
         if trial >= -kc * dn {
             (force, branch, new_max) = (trial, Branch::Saturated, max_overlap);
@@ -171,7 +194,12 @@ pub fn hysteretic_force(
     } else {
         // Plastic-flow regime (Eq. 10), branch selection of Eq. 13.
         k2s = unloading_coefficient(c, max_overlap);
-        let dmn = pow_n(exponent, max_overlap);
+        // On virgin loading δ_max = δ: reuse δⁿ.
+        let dmn = if max_overlap == overlap {
+            dn
+        } else {
+            pow_n(exponent, max_overlap)
+        };
         let trial = k2s * (dn - dmn) + k1 * dmn; // Eq. 12
         if trial >= k1 * dn {
             (force, branch, new_max) = (k1 * dn, Branch::Loading, max_overlap);

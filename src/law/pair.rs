@@ -1,7 +1,8 @@
 //! Pair constants (MODEL.md §3): effective moduli per type pair, and the per-contact constants
 //! that depend on the radii and masses (R*, m*, k1, k2, kc, δ*_max).
 
-use super::damping::log_damping_factor;
+use super::damping::{log_damping_factor, SQRT_FIVE_SIXTHS};
+use super::normal::pow_n;
 use super::params::{Exponent, K2Mode, Material, Options, PairCoefficients, ParamError};
 
 /// Whether a pair law describes two particles or a particle against a wall.
@@ -26,6 +27,10 @@ pub struct PairLaw {
     pub poisson_eq: f64,
     /// Log-damping factor β_e = ln e/√(ln²e + π²) (Eq. 25), ≤ 0.
     pub damping_factor: f64,
+    /// γ_n = this × (m*·√(R*δ))^½ for the exponent 3/2: −2√(5/6)·β_e·√(2E*) (Eq. 26 rearranged).
+    pub damping_normal_prefactor: f64,
+    /// γ_t = this × (m*·√(R*δ))^½: −2√(5/6)·β_e·√(8G*).
+    pub damping_tangential_prefactor: f64,
 }
 
 impl PairLaw {
@@ -50,6 +55,8 @@ impl PairLaw {
         } else {
             0.0
         };
+        let damping_factor = log_damping_factor(coefficients.coefficient_restitution);
+        let hertz_damping = -2.0 * SQRT_FIVE_SIXTHS * damping_factor;
         Ok(PairLaw {
             kind,
             options: *options,
@@ -57,7 +64,9 @@ impl PairLaw {
             effective_youngs_modulus,
             effective_shear_modulus,
             poisson_eq,
-            damping_factor: log_damping_factor(coefficients.coefficient_restitution),
+            damping_factor,
+            damping_normal_prefactor: hertz_damping * (2.0 * effective_youngs_modulus).sqrt(),
+            damping_tangential_prefactor: hertz_damping * (8.0 * effective_shear_modulus).sqrt(),
         })
     }
 
@@ -83,9 +92,10 @@ impl PairLaw {
             ),
         };
         let c = &self.coefficients;
+        let sqrt_effective_radius = effective_radius.sqrt();
         let loading = match self.options.exponent {
             Exponent::ThreeHalves => {
-                4.0 / 3.0 * self.effective_youngs_modulus * effective_radius.sqrt()
+                4.0 / 3.0 * self.effective_youngs_modulus * sqrt_effective_radius
             }
             Exponent::Linear => c.loading_stiffness,
         };
@@ -100,6 +110,8 @@ impl PairLaw {
         };
         ContactConstants {
             effective_radius,
+            sqrt_effective_radius,
+            saturation_power: pow_n(self.options.exponent, saturation_overlap),
             effective_mass,
             loading_stiffness: loading,
             unloading_stiffness_max: unloading_max,
@@ -115,6 +127,10 @@ impl PairLaw {
 pub struct ContactConstants {
     /// R*, m (Eq. 1; R_i for walls).
     pub effective_radius: f64,
+    /// √R*, m^½.
+    pub sqrt_effective_radius: f64,
+    /// (δ*_max)ⁿ, m^n; infinite when the law cannot saturate.
+    pub saturation_power: f64,
     /// m*, kg (Eq. 4).
     pub effective_mass: f64,
     /// k1, N·m^-n (Eq. 6).
