@@ -243,6 +243,7 @@ pub fn run(args: &ContactArgs) -> Result<(), String> {
         f_min = f_min.min(out.normal_force);
         points.push((delta, out.normal_force));
     }
+    let row_count = points.len();
     if let Some(plot_path) = &args.plot {
         let fig = Figure {
             title: format!(
@@ -260,8 +261,8 @@ pub fn run(args: &ContactArgs) -> Result<(), String> {
     }
     file.commit().map_err(io)?;
     println!(
-        "  {} steps written to {}; peak force {:.6e} N, most attractive force {:.6e} N",
-        steps + 1,
+        "  {} rows written to {}; peak force {:.6e} N, most attractive force {:.6e} N",
+        row_count,
         args.out.display(),
         f_max,
         f_min
