@@ -352,6 +352,13 @@ pub enum FixStyle {
     NveSphere,
     /// `move linear vx vy vz`, `None` for NULL (that component is integrated from the forces).
     MoveLinear { velocity: [Option<f64>; 3] },
+    /// `move rotate Px Py Pz Rx Ry Rz period`: rigid rotation about the axis R through P (m),
+    /// period in s; position, velocity and angular velocity are prescribed.
+    MoveRotate {
+        point: [f64; 3],
+        axis: [f64; 3],
+        period: f64,
+    },
     /// `wall/gran ...`
     WallGran(WallGran),
     /// `mesh/surface ...` or `mesh/surface/stress ...`
@@ -375,7 +382,7 @@ impl FixStyle {
             FixStyle::PropertyGlobal(_) => "property/global",
             FixStyle::Gravity { .. } => "gravity",
             FixStyle::NveSphere => "nve/sphere",
-            FixStyle::MoveLinear { .. } => "move",
+            FixStyle::MoveLinear { .. } | FixStyle::MoveRotate { .. } => "move",
             FixStyle::WallGran(_) => "wall/gran",
             FixStyle::MeshSurface(m) if m.stress => "mesh/surface/stress",
             FixStyle::MeshSurface(_) => "mesh/surface",

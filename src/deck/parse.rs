@@ -809,6 +809,68 @@ fn pair_coeff(a: &mut Args) -> Result<Command, String> {
 // ------------------------------------------------------------------------------------------
 // Fixes
 
+/// `fix ID group move linear vx vy vz | rotate Px Py Pz Rx Ry Rz period [units box]`.
+fn fix_move(a: &mut Args) -> Result<FixStyle, String> {
+    let style = match a.word("the move style (linear or rotate)")? {
+        "linear" => {
+            let mut velocity = [None; 3];
+            for (d, n) in ["vx", "vy", "vz"].iter().enumerate() {
+                velocity[d] = match a.peek() {
+                    Some("NULL") => {
+                        a.i += 1;
+                        None
+                    }
+                    _ => Some(a.f64(&format!("{n} (m/s or NULL)"))?),
+                };
+            }
+            FixStyle::MoveLinear { velocity }
+        }
+        "rotate" => {
+            let point = a.vec3("the rotation point")?;
+            let axis = a.vec3("the rotation axis")?;
+            if axis == [0.0; 3] {
+                return Err("the rotation axis must not be 0 0 0".into());
+            }
+            let period = a.positive("the rotation period (s)")?;
+            FixStyle::MoveRotate {
+                point,
+                axis,
+                period,
+            }
+        }
+        w => {
+            return Err(format!(
+                "move style '{w}' is not supported (supported: linear, rotate)"
+            ))
+        }
+    };
+    move_units(a)?;
+    Ok(style)
+}
+
+/// The optional `units box` of `fix move` (lengths in m; `units lattice` needs a lattice).
+fn move_units(a: &mut Args) -> Result<(), String> {
+    match a.peek() {
+        None => Ok(()),
+        Some("units") => {
+            a.i += 1;
+            match a.word("the units (box)")? {
+                "box" => {}
+                w => {
+                    return Err(format!(
+                        "units '{w}' is not supported: write 'units box' (lengths in m)"
+                    ))
+                }
+            }
+            match a.peek() {
+                Some(w) => Err(format!("move keyword '{w}' is not supported")),
+                None => Ok(()),
+            }
+        }
+        Some(w) => Err(format!("move keyword '{w}' is not supported")),
+    }
+}
+
 fn fix(a: &mut Args) -> Result<Command, String> {
     let id = a.id("the fix ID")?;
     let group = a.id("the group ID")?;
@@ -840,30 +902,7 @@ fn fix(a: &mut Args) -> Result<Command, String> {
             }
             FixStyle::NveSphere
         }
-        "move" => {
-            match a.word("the move style (linear)")? {
-                "linear" => {}
-                w => {
-                    return Err(format!(
-                        "move style '{w}' is not supported (supported: linear)"
-                    ))
-                }
-            }
-            let mut velocity = [None; 3];
-            for (d, n) in ["vx", "vy", "vz"].iter().enumerate() {
-                velocity[d] = match a.peek() {
-                    Some("NULL") => {
-                        a.i += 1;
-                        None
-                    }
-                    _ => Some(a.f64(&format!("{n} (m/s or NULL)"))?),
-                };
-            }
-            if let Some(w) = a.peek() {
-                return Err(format!("move keyword '{w}' is not supported"));
-            }
-            FixStyle::MoveLinear { velocity }
-        }
+        "move" => fix_move(a)?,
         "wall/gran" => wall_gran(a)?,
         "mesh/surface" => mesh_surface(a, false)?,
         "mesh/surface/stress" => mesh_surface(a, true)?,
@@ -1998,6 +2037,17 @@ mod tests {
             }
         );
         assert!(e("fix m p1 move wiggle 1 0 0 1").contains("move style 'wiggle'"));
+        assert_eq!(
+            fix("fix s p2 move rotate 1.98e-4 0 0 0 1 0 0.31 units box"),
+            FixStyle::MoveRotate {
+                point: [1.98e-4, 0.0, 0.0],
+                axis: [0.0, 1.0, 0.0],
+                period: 0.31
+            }
+        );
+        assert!(e("fix s p2 move rotate 0 0 0 0 0 0 1").contains("axis must not be 0 0 0"));
+        assert!(e("fix s p2 move rotate 0 0 0 0 0 1 -1").contains("period (s) must be > 0"));
+        assert!(e("fix m p1 move linear 1 0 0 units lattice").contains("units 'lattice'"));
         assert!(e("fix m p1 move linear 1 0").contains("missing vz"));
         assert!(e("fix m all nvt 1")
             .starts_with("fix nvt: unknown fix style 'nvt' (supported: ave/time"));

@@ -38,7 +38,7 @@ impl Script {
             file: name.to_string(),
             line: 0,
             command: String::new(),
-            message: format!("cannot read the script: {e}"),
+            message: format!("cannot read the script {name}: {e}"),
         })?;
         Ok(Script::from_text(name, &text))
     }

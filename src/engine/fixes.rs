@@ -235,3 +235,63 @@ pub(crate) fn move_linear_final(p: &mut Particles, m: &MoveLinear, dt: f64) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::particles::{ParticleSpec, GROUP_ALL};
+
+    /// A quarter turn about the z axis through (1, 1, 0): x, v and ω of the rigid rotation;
+    /// a particle on the axis only spins.
+    #[test]
+    fn move_rotate_is_a_rigid_rotation() {
+        let domain = Domain::new(
+            Vector3::new(-5.0, -5.0, -5.0),
+            Vector3::new(5.0, 5.0, 5.0),
+            [false; 3],
+        )
+        .unwrap();
+        let mut p = Particles::default();
+        p.push(&ParticleSpec::new(
+            1,
+            1,
+            0.1,
+            1.0,
+            Vector3::new(2.0, 1.0, 0.5),
+        ))
+        .unwrap();
+        p.push(&ParticleSpec::new(
+            2,
+            1,
+            0.1,
+            1.0,
+            Vector3::new(1.0, 1.0, 3.0),
+        ))
+        .unwrap();
+        let omega = std::f64::consts::FRAC_PI_2; // period 4 s
+        let mut m = MoveRotate {
+            group: GROUP_ALL,
+            point: Vector3::new(1.0, 1.0, 0.0),
+            axis: Vector3::new(0.0, 0.0, 1.0),
+            omega,
+            origin_step: 10,
+            original: p.position.clone(),
+        };
+        move_rotate_initial(&mut p, &mut m, 11, 1.0, &domain);
+        let close = |a: Vector3<f64>, b: Vector3<f64>| (a - b).norm() < 1e-12;
+        assert!(
+            close(p.position[0], Vector3::new(1.0, 2.0, 0.5)),
+            "{}",
+            p.position[0]
+        );
+        assert!(
+            close(p.velocity[0], Vector3::new(-omega, 0.0, 0.0)),
+            "{}",
+            p.velocity[0]
+        );
+        assert!(close(p.omega[0], Vector3::new(0.0, 0.0, omega)));
+        assert!(close(p.position[1], Vector3::new(1.0, 1.0, 3.0)));
+        assert!(close(p.velocity[1], Vector3::zeros()));
+        assert!(close(p.omega[1], Vector3::new(0.0, 0.0, omega)));
+    }
+}

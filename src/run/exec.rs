@@ -17,6 +17,7 @@ use crate::engine::{
 };
 use crate::law::PairKind;
 
+use super::compaction::CompactionLog;
 use super::laws::{self, Properties};
 use super::output::{self, c_format, CValue, PartialFile};
 use super::progress::Reporter;
@@ -107,6 +108,13 @@ pub(crate) enum FixKind {
     MoveLinear {
         mask: u32,
         velocity: [Option<f64>; 3],
+        handle: Option<FixHandle>,
+    },
+    MoveRotate {
+        mask: u32,
+        point: Vector3<f64>,
+        axis: Vector3<f64>,
+        period: f64,
         handle: Option<FixHandle>,
     },
     Plane {
@@ -214,6 +222,8 @@ pub(crate) struct State {
     particle_steps: f64,
     run_time: Duration,
     builds_before: u64,
+    /// Where the time step was set (`timestep`), for the time-step check's message.
+    dt_origin: Option<Origin>,
 }
 
 /// Runs a deck: feeds the interpreter's statements to the commands.
@@ -223,6 +233,8 @@ pub struct Executor<'w> {
     screen: &'w mut dyn Write,
     progress: Option<Reporter>,
     started: Instant,
+    /// `--compaction-csv`: the compaction table, opened at the first run.
+    compaction: Option<CompactionLog>,
 }
 
 fn err(s: &Statement, message: impl Into<String>) -> DeckError {
@@ -269,10 +281,12 @@ impl<'w> Executor<'w> {
                 particle_steps: 0.0,
                 run_time: Duration::ZERO,
                 builds_before: 0,
+                dt_origin: None,
             },
             screen,
             progress: None,
             started: Instant::now(),
+            compaction: None,
         }
     }
 
@@ -282,6 +296,7 @@ impl<'w> Executor<'w> {
         match result {
             Ok(()) => {
                 let end = self.commit_all();
+                let end = end.and(self.close_compaction(true));
                 let summary = self.summary();
                 end?;
                 let line = format!("mcdem run: {summary}");
@@ -290,6 +305,7 @@ impl<'w> Executor<'w> {
             }
             Err(e) => {
                 self.discard_all();
+                let _ = self.close_compaction(false);
                 Err(e)
             }
         }
@@ -445,6 +461,7 @@ impl<'w> Executor<'w> {
             }
             Command::Timestep(dt) => {
                 self.st.dt = *dt;
+                self.st.dt_origin = Some(Origin::of(s));
                 if let Some(sim) = &mut self.st.sim {
                     sim.set_timestep(*dt).map_err(|e| err(s, e.to_string()))?;
                 }
@@ -857,6 +874,17 @@ impl<'w> Executor<'w> {
                 velocity: *velocity,
                 handle: None,
             },
+            FixStyle::MoveRotate {
+                point,
+                axis,
+                period,
+            } => FixKind::MoveRotate {
+                mask,
+                point: Vector3::from(*point),
+                axis: Vector3::from(*axis),
+                period: *period,
+                handle: None,
+            },
             FixStyle::WallGran(w) => {
                 laws::options(&w.model).map_err(|m| err(s, m))?;
                 match &w.geometry {
@@ -1106,6 +1134,9 @@ impl<'w> Executor<'w> {
                 | FixKind::MoveLinear {
                     handle: Some(h), ..
                 }
+                | FixKind::MoveRotate {
+                    handle: Some(h), ..
+                }
                 | FixKind::MoveMesh {
                     handle: Some(h), ..
                 } => {
@@ -1138,9 +1169,12 @@ impl<'w> Executor<'w> {
     fn run_command(&mut self, s: &Statement, r: &Run) -> Result<(), DeckError> {
         let clock = Instant::now();
         if self.st.sim.is_none() {
-            self.st.build().map_err(|m| err(s, m))?;
+            self.st.build().map_err(|m| self.st.property_error(s, m))?;
+            self.open_compaction().map_err(|m| err(s, m))?;
         } else {
-            self.st.check_laws_unchanged().map_err(|m| err(s, m))?;
+            self.st
+                .check_laws_unchanged()
+                .map_err(|m| self.st.property_error(s, m))?;
         }
         let step0 = self.st.step();
         let n = if r.upto {
@@ -1183,6 +1217,7 @@ impl<'w> Executor<'w> {
             let sim = self.st.sim.as_mut().expect("built above");
             sim.setup().map_err(|e| err(s, e.to_string()))?;
         }
+        self.st.check_timestep(s)?;
         self.say(&format!(
             "Setting up run of {n} steps ({}:{})",
             s.file, s.line
@@ -1190,6 +1225,7 @@ impl<'w> Executor<'w> {
         self.end_of_step(s, true)?;
         self.thermo_header();
         self.thermo_line(s)?;
+        self.record_compaction(s)?;
         let label = format!("{}:{}", s.file, s.line);
         self.progress = Some(Reporter::new(self.st.opts.progress, label, n));
         let result = self.steps(s, r, n);
@@ -1230,6 +1266,7 @@ impl<'w> Executor<'w> {
             let step = self.st.step();
             if k == n || (every > 0 && step % every == 0) {
                 self.thermo_line(s)?;
+                self.record_compaction(s)?;
             }
             if let Some((m, cmds)) = &r.every {
                 if k % m == 0 && k < n {
@@ -1319,6 +1356,45 @@ impl<'w> Executor<'w> {
                 if !self.st.outputs.contains(&path) {
                     self.st.outputs.push(path);
                 }
+            }
+        }
+        Ok(())
+    }
+
+    /// Open the `--compaction-csv` table on the plates of the deck's mesh walls.
+    fn open_compaction(&mut self) -> Result<(), String> {
+        let Some(path) = self.st.opts.compaction_csv.clone() else {
+            return Ok(());
+        };
+        let mut handles = Vec::new();
+        for f in &self.st.fixes {
+            if let FixKind::MeshWall { meshes, .. } = &f.kind {
+                handles.extend(meshes.iter().filter_map(|m| self.st.mesh(m)?.handle));
+            }
+        }
+        let sim = self.st.sim.as_mut().expect("built");
+        self.compaction = Some(CompactionLog::create(&path, sim, &handles)?);
+        Ok(())
+    }
+
+    /// A row of the compaction table at a thermo output.
+    fn record_compaction(&mut self, s: &Statement) -> Result<(), DeckError> {
+        if let (Some(log), Some(sim)) = (&mut self.compaction, &self.st.sim) {
+            log.record(sim)
+                .map_err(|m| err(s, format!("--compaction-csv: {m}")))?;
+        }
+        Ok(())
+    }
+
+    fn close_compaction(&mut self, commit: bool) -> Result<(), DeckError> {
+        if let Some(log) = self.compaction.take() {
+            if let Some(path) = log.close(commit).map_err(|m| DeckError {
+                file: String::new(),
+                line: 0,
+                command: "--compaction-csv".into(),
+                message: m,
+            })? {
+                self.st.outputs.push(path);
             }
         }
         Ok(())
@@ -1822,6 +1898,63 @@ impl State {
         Ok(())
     }
 
+    /// A law-building error at the `fix property/global` line that set the property it names
+    /// (the values are checked at the first run, as LIGGGHTS does; the line to correct is the
+    /// one that gave them), else at the `run` line.
+    fn property_error(&self, s: &Statement, message: String) -> DeckError {
+        let word = |c: Option<char>| c.is_some_and(|c| c.is_ascii_alphanumeric() || c == '_');
+        let names = |name: &str| {
+            message.match_indices(name).any(|(k, _)| {
+                !word(message[..k].chars().next_back())
+                    && !word(message[k + name.len()..].chars().next())
+            })
+        };
+        let culprit = self.fixes.iter().rev().find(|f| match &f.kind {
+            FixKind::Property(name) => names(name),
+            _ => false,
+        });
+        match culprit {
+            Some(f) => DeckError {
+                file: f.origin.file.to_string(),
+                line: f.origin.line,
+                command: format!("fix {}", f.style),
+                message: format!("{message} (checked at the run, {}:{})", s.file, s.line),
+            },
+            None => err(s, message),
+        }
+    }
+
+    /// Refuse a time step that explicit integration cannot run (MODEL.md §12): above the
+    /// Rayleigh time step of the smallest particle, or at least 2/ω_max of the current contacts.
+    /// The error names the `timestep` line (else the `run` line).
+    fn check_timestep(&self, s: &Statement) -> Result<(), DeckError> {
+        let sim = self.sim.as_ref().expect("built before the check");
+        let r = sim.timestep_report();
+        let problem = match (r.rayleigh, r.contact) {
+            (Some(t), _) if r.dt > t => format!(
+                "the time step {:.3e} s is larger than the Rayleigh time step {t:.3e} s of the smallest particle ({:.0} % of it): explicit DEM needs a fraction of it (typically 10-30 %); lower the time step",
+                r.dt,
+                100.0 * r.dt / t
+            ),
+            (_, Some(t)) if r.dt >= t => format!(
+                "the time step {:.3e} s is not below 2/omega_max = {t:.3e} s of the current contacts (C = {:.2}): the integration is unstable; lower the time step to C = 0.1-0.2 (MODEL.md §12)",
+                r.dt,
+                r.dt / t
+            ),
+            _ => return Ok(()),
+        };
+        let message = format!("{problem} (checked at the run, {}:{})", s.file, s.line);
+        Err(match &self.dt_origin {
+            Some(o) => DeckError {
+                file: o.file.to_string(),
+                line: o.line,
+                command: "timestep".into(),
+                message,
+            },
+            None => err(s, problem),
+        })
+    }
+
     fn mesh_index(&self, id: &str) -> Option<usize> {
         self.fixes
             .iter()
@@ -1873,6 +2006,18 @@ impl State {
                 velocity,
                 handle,
             } => *handle = Some(sim.add_move_linear(*mask, *velocity)),
+            FixKind::MoveRotate {
+                mask,
+                point,
+                axis,
+                period,
+                handle,
+            } => {
+                *handle = Some(
+                    sim.add_move_rotate(*mask, *point, *axis, *period)
+                        .map_err(|e| e.to_string())?,
+                )
+            }
             FixKind::Plane { wall, handle, .. } => {
                 *handle = Some(sim.add_plane(*wall).map_err(|e| e.to_string())?)
             }

@@ -16,6 +16,7 @@ fn opts() -> RunOptions {
         progress: Progress::Off,
         threads: 1,
         quiet: false,
+        compaction_csv: None,
     }
 }
 

@@ -1,0 +1,226 @@
+//! `mcdem run` on broken decks: an unsupported command, a bad value, a missing file and a too
+//! large time step each stop the run with one line on stderr that names the deck line to
+//! correct, a non-zero exit status, and no output file (finished or partial) left behind.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// Two spheres in contact, a `fix print` file and a first `run`; `{extra}` is replaced by the
+/// commands under test (after the first run, so that an output file is open when they fail).
+const DECK: &str = "\
+units si
+atom_style granular
+atom_modify map array
+boundary f f f
+newton off
+communicate single vel yes
+region box block -5e-4 5e-4 -5e-4 5e-4 -5e-4 5e-4 units box
+create_box 1 box
+neighbor 2e-5 bin
+fix m1 all property/global youngsModulus peratomtype 5e6
+fix m2 all property/global poissonsRatio peratomtype {nu}
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
+pair_style gran model hertz tangential history
+pair_coeff * *
+timestep {dt}
+create_atoms 1 single -1e-4 0 0 units box
+create_atoms 1 single 1e-4 0 0 units box
+set atom * diameter 2.1e-4 density 2500
+fix integr all nve/sphere
+variable f1x equal fx[1]
+fix out all print 10 \"${f1x}\" file out.txt screen no
+thermo_style custom step atoms ke
+thermo 50
+run 100
+{extra}
+run 100
+";
+
+fn deck(nu: &str, dt: &str, extra: &str) -> String {
+    DECK.replace("{nu}", nu)
+        .replace("{dt}", dt)
+        .replace("{extra}", extra)
+}
+
+/// `deck.in:N`, N the 1-based number of the first line of `text` that starts with `start`.
+fn line_of(text: &str, start: &str) -> String {
+    let n = 1 + text
+        .lines()
+        .position(|l| l.starts_with(start))
+        .unwrap_or_else(|| panic!("no line starting with '{start}'"));
+    format!("deck.in:{n}")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("mcdem-run-errors-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// Runs `text` as deck.in in a scratch folder (with the `inputs` written next to it) and checks
+/// the failure: non-zero exit, one stderr line naming `at` (FILE:LINE) and containing `needle`,
+/// and no file in the folder but the inputs. Returns the message.
+fn fails(name: &str, text: &str, inputs: &[(&str, &str)], at: &str, needle: &str) -> String {
+    let dir = scratch(name);
+    std::fs::write(dir.join("deck.in"), text).unwrap();
+    for (file, content) in inputs {
+        std::fs::write(dir.join(file), content).unwrap();
+    }
+    let before = files(&dir);
+    let out = Command::new(env!("CARGO_BIN_EXE_mcdem"))
+        .args(["run", "deck.in", "--progress", "off"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(!out.status.success(), "{name}: the run succeeded\n{stderr}");
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "{name}: not one line on stderr:\n{stderr}");
+    let message = lines[0];
+    assert!(
+        message.contains(&format!("{at}:")),
+        "{name}: the message does not name {at}: {message}"
+    );
+    assert!(
+        message.contains(needle),
+        "{name}: '{needle}' is not in: {message}"
+    );
+    assert_eq!(
+        files(&dir),
+        before,
+        "{name}: output left behind after: {message}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    message.to_string()
+}
+
+#[test]
+fn the_good_deck_runs_and_writes_its_output() {
+    let dir = scratch("good");
+    std::fs::write(dir.join("deck.in"), deck("0.3", "1e-8", "")).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_mcdem"))
+        .args(["run", "deck.in", "--progress", "off"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(files(&dir), ["deck.in", "out.txt"]);
+    let rows = std::fs::read_to_string(dir.join("out.txt")).unwrap();
+    assert_eq!(rows.lines().count(), 1 + 20, "{rows}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn unsupported_command() {
+    let text = deck("0.3", "1e-8", "lattice fcc 2e-4");
+    let m = fails(
+        "unsupported",
+        &text,
+        &[],
+        &line_of(&text, "lattice"),
+        "lattice: unknown command",
+    );
+    assert!(m.contains("mcdem runs this LIGGGHTS subset"), "{m}");
+    // A known command with an unsupported style names its line too.
+    let text = deck("0.3", "1e-8", "fix spin all move wiggle 1e-5 0 0 1e-3");
+    fails(
+        "unsupported-style",
+        &text,
+        &[],
+        &line_of(&text, "fix spin"),
+        "move style 'wiggle' is not supported",
+    );
+}
+
+#[test]
+fn bad_value() {
+    // Out of range: checked when the laws are built at the first run, reported at the line
+    // that gave the value.
+    let text = deck("0.7", "1e-8", "");
+    fails(
+        "bad-range",
+        &text,
+        &[],
+        &line_of(&text, "fix m2"),
+        "poissonsRatio = 0.7 is out of range",
+    );
+    // Not a valid value at all: reported when the line is read.
+    let text = deck("0.3", "1e-8", "set atom 2 diameter -2e-4");
+    fails(
+        "bad-number",
+        &text,
+        &[],
+        &line_of(&text, "set atom 2"),
+        "diameter (m) must be > 0",
+    );
+}
+
+#[test]
+fn missing_file() {
+    let text = deck(
+        "0.3",
+        "1e-8",
+        "fix plate all mesh/surface file plate.stl type 1",
+    );
+    fails(
+        "missing-mesh",
+        &text,
+        &[],
+        &line_of(&text, "fix plate"),
+        "plate.stl",
+    );
+    let text = deck("0.3", "1e-8", "include more.in");
+    fails(
+        "missing-include",
+        &text,
+        &[],
+        &line_of(&text, "include"),
+        "more.in",
+    );
+    // A line of an included file is named by that file.
+    let text = deck("0.3", "1e-8", "include more.in");
+    fails(
+        "missing-nested",
+        &text,
+        &[("more.in", "thermo 10\nread_data packing.data\n")],
+        "more.in:2",
+        "packing.data",
+    );
+}
+
+#[test]
+fn too_large_time_step() {
+    // 1e-4 s is several times the Rayleigh time step of these spheres (1.3e-5 s).
+    let text = deck("0.3", "1e-4", "");
+    fails(
+        "large-dt",
+        &text,
+        &[],
+        &line_of(&text, "timestep"),
+        "larger than the Rayleigh time step",
+    );
+    // A time step changed between runs is checked at the next run.
+    let text = deck("0.3", "1e-8", "timestep 5e-5");
+    fails(
+        "large-dt-later",
+        &text,
+        &[],
+        &line_of(&text, "timestep 5e-5"),
+        "larger than the Rayleigh time step",
+    );
+}
