@@ -20,7 +20,12 @@ fn regression_cases() {
     let engines = Engines {
         mcdem: PathBuf::from(env!("CARGO_BIN_EXE_mcdem")),
         liggghts: launcher.exists().then_some(launcher),
-        mpirun: vec!["mpirun".into(), "--allow-run-as-root".into(), "-np".into()],
+        // Ranks yield the core while they wait for messages: on a busy machine busy-polling
+        // ranks are much slower (a 2-rank compaction test: 14 s against 9 s).
+        mpirun: "mpirun --allow-run-as-root --mca mpi_yield_when_idle 1 -np"
+            .split(' ')
+            .map(String::from)
+            .collect(),
         require_liggghts: std::env::var("MCDEM_REQUIRE_LIGGGHTS").as_deref() == Ok("1"),
     };
     let bless = std::env::var_os("MCDEM_BLESS").is_some();

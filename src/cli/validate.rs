@@ -35,7 +35,12 @@ pub fn run(args: &ValidateArgs) -> Result<(), String> {
                 .canonicalize()
                 .unwrap_or(args.liggghts.clone())
         }),
-        mpirun: vec!["mpirun".into(), "--allow-run-as-root".into(), "-np".into()],
+        // Ranks yield the core while they wait for messages: on a busy machine busy-polling
+        // ranks are much slower (a 2-rank compaction test: 14 s against 9 s).
+        mpirun: "mpirun --allow-run-as-root --mca mpi_yield_when_idle 1 -np"
+            .split(' ')
+            .map(String::from)
+            .collect(),
         require_liggghts: true,
     };
     std::fs::create_dir_all(&args.out)

@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# Times `mcdem run` against LIGGGHTS + the mcdem plugin on the same dense compaction deck and
+# prints ns per particle-step of each and their ratio (mcdem on 1 and on 2 threads, LIGGGHTS
+# serial; one core each for the serial runs, the engines run one after the other).
+#
+# The deck is tests/compaction/compaction.in (MCC-P, beta = 1.3, tangential history, rolling
+# friction cdt, two STL plates in one fix wall/gran, the top one pressing) on a dense packing
+# made here with `mcdem pack`: an MCC-P 0.8 mm box grown to solid fraction 0.70 (1463 spheres,
+# about 6.5 contacts per sphere). The loading is run in 2 segments: the first warms up, the
+# second (STEPS/2 steps) is timed from each engine's "Loop time" line.
+#
+#   bench/engines.sh                         # STEPS=4000, best of REPEAT=2 per engine
+#   STEPS=8000 REPEAT=3 BETA=0 bench/engines.sh
+#   MCDEM=/path/to/mcdem LIGGGHTS=/path/to/liggghts-mcdem bench/engines.sh
+#
+# The machine may be shared: the load average is printed before and after.
+set -euo pipefail
+
+here=$(cd "$(dirname "$0")" && pwd)
+repo=$(dirname "$here")
+deckdir=$repo/tests/compaction
+steps=${STEPS:-4000}
+repeat=${REPEAT:-2}
+beta=${BETA:-1.3}
+fraction=${FRACTION:-0.70}
+work=${BENCH_OUT:-${TMPDIR:-/tmp}/mcdem-bench-engines}
+if [ -n "${MCDEM:-}" ]; then
+    mcdem=$MCDEM
+else
+    cargo build --release --quiet --manifest-path "$repo/Cargo.toml"
+    mcdem=${CARGO_TARGET_DIR:-$repo/target}/release/mcdem
+fi
+liggghts=${LIGGGHTS:-$repo/liggghts-plugin/build/liggghts-mcdem}
+[ -x "$liggghts" ] || { echo "no LIGGGHTS launcher at $liggghts (make -C liggghts-plugin)" >&2; exit 1; }
+
+mkdir -p "$work"
+"$mcdem" pack --material "$repo/inputs/materials/mcc-p.toml" --edge 0.8e-3 --lower 4.4386e-5 \
+    --upper 0.25e-3 --fraction "$fraction" --seed 1 --out-dir "$work" --name dense > "$work/pack.txt"
+atoms=$(sed -n 's/^particles = //p' "$work/dense.summary.txt")
+coordination=$(sed -n 's/^mean_coordination = //p' "$work/dense.summary.txt")
+
+# A small strain over the timed steps keeps the packing dense and moving.
+vars=(-var deckdir "$deckdir" -var packing "$work/dense" -var beta "$beta" -var strain 0.01
+      -var nload "$steps" -var nunload 0 -var segments 2 -var every 1000)
+
+# bench LABEL COMMAND...: runs COMMAND REPEAT times in $work/LABEL and prints the fastest
+# "Loop time" of the second run (the timed segment), in seconds
+bench() {
+    local label=$1
+    shift
+    local dir=$work/$label best= t k
+    mkdir -p "$dir"
+    for k in $(seq "$repeat"); do
+        (cd "$dir" && "$@" > screen.txt 2>&1) || { echo "$label failed: see $dir/screen.txt" >&2; return 1; }
+        t=$(grep '^Loop time' "$dir/screen.txt" | sed -n 2p | awk '{print $4}')
+        [ -n "$t" ] || { echo "$label: no timed run in $dir/screen.txt" >&2; return 1; }
+        if [ -z "$best" ] || awk -v a="$t" -v b="$best" 'BEGIN { exit !(a < b) }'; then best=$t; fi
+    done
+    echo "$best"
+}
+
+timed=$((steps / 2))
+echo "dense compaction: $atoms MCC-P spheres (solid fraction $fraction, mean coordination $coordination), beta $beta, $timed timed steps, best of $repeat"
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+t_lig=$(bench liggghts "$liggghts" -in "$deckdir/compaction.in" -log log.liggghts "${vars[@]}")
+t_m1=$(bench mcdem-1 "$mcdem" run "$deckdir/compaction.in" --progress off --threads 1 "${vars[@]}")
+t_m2=$(bench mcdem-2 "$mcdem" run "$deckdir/compaction.in" --progress off --threads 2 "${vars[@]}")
+awk -v tl="$t_lig" -v t1="$t_m1" -v t2="$t_m2" -v n="$atoms" -v s="$timed" 'BEGIN {
+    ps = n * s
+    printf "%-36s %10s %18s %14s\n", "engine", "loop (s)", "ns/particle-step", "LIGGGHTS / it"
+    printf "%-36s %10.3f %18.1f %14.2f\n", "LIGGGHTS + plugin, 1 rank", tl, tl / ps * 1e9, 1
+    printf "%-36s %10.3f %18.1f %14.2f\n", "mcdem run, 1 thread", t1, t1 / ps * 1e9, tl / t1
+    printf "%-36s %10.3f %18.1f %14.2f\n", "mcdem run, 2 threads (wall time)", t2, t2 / ps * 1e9, tl / t2
+}'
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
