@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 use mcdem::cli::compare::{self, CompareArgs};
 use mcdem::cli::contact::{self, ContactArgs};
 use mcdem::cli::pack::{self, PackArgs};
+use mcdem::cli::plot::{self, PlotArgs};
 use mcdem::cli::run::{self, RunArgs};
 use mcdem::cli::validate::{self, ValidateArgs};
 
@@ -26,6 +27,8 @@ enum Command {
     Pack(PackArgs),
     /// Run a LIGGGHTS input deck in mcdem's own engine
     Run(RunArgs),
+    /// Overlay curves from table files (stress–strain loops) in a PNG or SVG plot
+    Plot(PlotArgs),
     /// Run cases in both engines, compare their curves and timings, write a report
     Validate(ValidateArgs),
 }
@@ -37,6 +40,7 @@ fn main() {
         Command::Compare(args) => compare::run(args),
         Command::Pack(args) => pack::run(args),
         Command::Run(args) => run::run(args),
+        Command::Plot(args) => plot::run(args),
         Command::Validate(args) => validate::run(args),
     };
     if let Err(message) = result {

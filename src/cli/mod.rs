@@ -3,5 +3,6 @@
 pub mod compare;
 pub mod contact;
 pub mod pack;
+pub mod plot;
 pub mod run;
 pub mod validate;

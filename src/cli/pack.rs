@@ -57,6 +57,11 @@ pub struct PackArgs {
     /// plates of the compaction decks are type 2)
     #[arg(long, default_value_t = 2)]
     pub atom_types: u32,
+    /// Extend the data file's box this far (m) below the bottom plate and above the top plate
+    /// (the plates stay at z = 0 and z = edge), so that a fine squeezed through a plate stays
+    /// in the box, where a deck can catch it with walls at the box faces
+    #[arg(long, default_value_t = 0.0)]
+    pub z_margin: f64,
     /// Output folder
     #[arg(long)]
     pub out_dir: PathBuf,
@@ -115,7 +120,14 @@ pub fn run(args: &PackArgs) -> Result<(), String> {
     let packing = build_packing(&spec)?;
     std::fs::create_dir_all(&args.out_dir)
         .map_err(|e| format!("cannot create {}: {e}", args.out_dir.display()))?;
+    if !(args.z_margin.is_finite() && args.z_margin >= 0.0) {
+        return Err(format!(
+            "--z-margin = {} must be a length >= 0 in m",
+            args.z_margin
+        ));
+    }
     let file = |suffix: &str| args.out_dir.join(format!("{}{suffix}", args.name));
+    let margin = nalgebra::Vector3::new(0.0, 0.0, args.z_margin);
     let title = format!(
         "{} packing, edge {:e} m, solid fraction {:.4}, seed {}",
         material.name, args.edge, packing.summary.solid_fraction, args.seed
@@ -123,8 +135,8 @@ pub fn run(args: &PackArgs) -> Result<(), String> {
     write_data_file(
         &file(".data"),
         &title,
-        packing.lo,
-        packing.hi,
+        packing.lo - margin,
+        packing.hi + margin,
         args.atom_types.max(1),
         &packing.particles,
     )?;
@@ -133,8 +145,8 @@ pub fn run(args: &PackArgs) -> Result<(), String> {
     write_plate_stl(&file("-top.stl"), "top", x, y, packing.hi.z, false)?;
     let s = &packing.summary;
     let summary = format!(
-        "material = {}\nseed = {}\npsd = {}\nlower_truncation_m = {:e}\nupper_truncation_m = {:e}\nedge_m = {:e}\nparticles = {}\nexpected_particles = {:.1}\nsolid_fraction = {:.6}\nmean_coordination = {:.4}\nlargest_overlap_ratio = {:.4e}\nkinetic_energy_J = {:.4e}\nsmallest_diameter_m = {:.4e}\nlargest_diameter_m = {:.4e}\ngrowth_steps = {}\ngrowth_timestep_s = {:.4e}\n",
-        material.name, args.seed, args.psd, truncated.lower, truncated.upper, args.edge, s.count,
+        "material = {}\nseed = {}\npsd = {}\nlower_truncation_m = {:e}\nupper_truncation_m = {:e}\nedge_m = {:e}\nz_margin_m = {:e}\nparticles = {}\nexpected_particles = {:.1}\nsolid_fraction = {:.6}\nmean_coordination = {:.4}\nlargest_overlap_ratio = {:.4e}\nkinetic_energy_J = {:.4e}\nsmallest_diameter_m = {:.4e}\nlargest_diameter_m = {:.4e}\ngrowth_steps = {}\ngrowth_timestep_s = {:.4e}\n",
+        material.name, args.seed, args.psd, truncated.lower, truncated.upper, args.edge, args.z_margin, s.count,
         expected, s.solid_fraction, s.mean_coordination, s.largest_overlap_ratio, s.kinetic_energy,
         s.smallest_diameter, s.largest_diameter, s.steps, s.timestep
     );

@@ -17,6 +17,12 @@ pub struct RunArgs {
     /// No screen output (thermo, print, summary)
     #[arg(long)]
     pub quiet: bool,
+    /// Also write the compaction table (plate distance, strains, plate and box stresses,
+    /// densities, coordination, overlaps, gains, energies, inertial number, time-step margin)
+    /// to this CSV file at every thermo output; the deck's fix wall/gran must hold the two
+    /// plates (mcdem::run::compaction)
+    #[arg(long, value_name = "FILE")]
+    pub compaction_csv: Option<PathBuf>,
     /// Progress display: a bar on a terminal, plain lines otherwise (auto), or as chosen
     #[arg(long, default_value = "auto", value_parser = ["auto", "bar", "plain", "off"])]
     pub progress: String,
@@ -64,6 +70,7 @@ pub fn run(args: &RunArgs) -> Result<(), String> {
         },
         threads: args.threads.max(1),
         quiet: args.quiet,
+        compaction_csv: args.compaction_csv.clone(),
     };
     run_deck(&args.deck, &vars, &opts).map_err(|e| e.to_string())?;
     Ok(())

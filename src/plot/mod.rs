@@ -59,17 +59,94 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// How [`save_styled`] draws a figure; the default is what [`save`] draws.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Style {
+    /// Tick labels as plain decimals where they are readable (else scientific).
+    pub plain_ticks: bool,
+    /// Logarithmic y axis (points with y ≤ 0 are left out).
+    pub log_y: bool,
+    /// Palette index of each series (default: the series index).
+    pub colors: Option<Vec<usize>>,
+    /// Indices of the series drawn dashed.
+    pub dashed: Vec<usize>,
+    /// Image size in pixels.
+    pub size: (u32, u32),
+}
+
+impl Default for Style {
+    fn default() -> Self {
+        Style {
+            plain_ticks: false,
+            log_y: false,
+            colors: None,
+            dashed: Vec::new(),
+            size: (960, 640),
+        }
+    }
+}
+
+/// A tick label with four significant digits, plain when 1e-3 ≤ |v| < 1e5.
+fn plain_tick(v: f64) -> String {
+    let a = v.abs();
+    if a < 1e-12 {
+        "0".into()
+    } else if (1e-3..1e5).contains(&a) {
+        let digits = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
+        let t = format!("{v:.digits$}");
+        if t.contains('.') {
+            t.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            t
+        }
+    } else {
+        format!("{v:.2e}")
+    }
+}
+
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
     fig: &Figure,
+    style: &Style,
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(err)?;
-    let xs = range(fig.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
-    let ys = range(fig.series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
+    // A logarithmic y axis is drawn as log10(y) with 10^v tick labels.
+    let series: Vec<Vec<(f64, f64)>> = fig
+        .series
+        .iter()
+        .map(|s| {
+            if style.log_y {
+                s.points
+                    .iter()
+                    .filter(|p| p.1 > 0.0)
+                    .map(|p| (p.0, p.1.log10()))
+                    .collect()
+            } else {
+                s.points.clone()
+            }
+        })
+        .collect();
+    let xs = range(series.iter().flat_map(|s| s.iter().map(|p| p.0)));
+    let ys = range(series.iter().flat_map(|s| s.iter().map(|p| p.1)));
+    let x_tick = |v: &f64| {
+        if style.plain_ticks {
+            plain_tick(*v)
+        } else {
+            format!("{v:.3e}")
+        }
+    };
+    let y_tick = |v: &f64| {
+        let v = if style.log_y { 10f64.powf(*v) } else { *v };
+        if style.plain_ticks {
+            plain_tick(v)
+        } else {
+            format!("{v:.3e}")
+        }
+    };
     let mut chart = ChartBuilder::on(&root)
         .caption(&fig.title, ("sans-serif", 22))
         .margin(16)
@@ -83,22 +160,32 @@ where
         .y_desc(&fig.y_label)
         .label_style(("sans-serif", 14))
         .axis_desc_style(("sans-serif", 16))
-        .x_label_formatter(&|v| format!("{v:.3e}"))
-        .y_label_formatter(&|v| format!("{v:.3e}"))
+        .x_label_formatter(&x_tick)
+        .y_label_formatter(&y_tick)
         .draw()
         .map_err(err)?;
     for (k, s) in fig.series.iter().enumerate() {
-        let color = PALETTE[k % PALETTE.len()];
-        chart
-            .draw_series(LineSeries::new(
-                s.points.iter().copied(),
-                color.stroke_width(2),
-            ))
-            .map_err(err)?
-            .label(s.label.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
+        let c = style
+            .colors
+            .as_ref()
+            .and_then(|c| c.get(k).copied())
+            .unwrap_or(k);
+        let color = PALETTE[c % PALETTE.len()];
+        let points = series[k].iter().copied();
+        let drawn = if style.dashed.contains(&k) {
+            chart
+                .draw_series(DashedLineSeries::new(points, 8, 5, color.stroke_width(2)))
+                .map_err(err)?
+        } else {
+            chart
+                .draw_series(LineSeries::new(points, color.stroke_width(2)))
+                .map_err(err)?
+        };
+        let dashed = style.dashed.contains(&k);
+        drawn.label(s.label.clone()).legend(move |(x, y)| {
+            let width = if dashed { 8 } else { 20 };
+            PathElement::new(vec![(x, y), (x + width, y)], color.stroke_width(2))
+        });
     }
     if fig.series.len() > 1 || fig.series.iter().any(|s| !s.label.is_empty()) {
         chart
@@ -115,15 +202,24 @@ where
 
 /// Write `fig` to `path` (`.png` or `.svg`), whole or not at all.
 pub fn save(fig: &Figure, path: &Path) -> Result<(), String> {
+    save_styled(fig, path, &Style::default())
+}
+
+/// [`save`] with a [`Style`].
+pub fn save_styled(fig: &Figure, path: &Path, style: &Style) -> Result<(), String> {
     register_font();
     let ext = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase())
         .unwrap_or_default();
-    let size = (960, 640);
+    let size = style.size;
     write_via_temporary(path, |tmp| match ext.as_str() {
-        "png" => draw(BitMapBackend::new(tmp, size).into_drawing_area(), fig),
-        "svg" => draw(SVGBackend::new(tmp, size).into_drawing_area(), fig),
+        "png" => draw(
+            BitMapBackend::new(tmp, size).into_drawing_area(),
+            fig,
+            style,
+        ),
+        "svg" => draw(SVGBackend::new(tmp, size).into_drawing_area(), fig, style),
         other => Err(format!(
             "unsupported plot format '.{other}' (supported: .png, .svg)"
         )),

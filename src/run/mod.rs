@@ -20,6 +20,7 @@
 //! (for example `boundary m` runs as `f`, `neigh_modify delay/every/check` are fixed at
 //! `0 1 yes`, `run pre no` still does a set-up).
 
+pub mod compaction;
 mod context;
 mod exec;
 pub mod laws;
@@ -56,6 +57,8 @@ pub struct RunOptions {
     pub threads: usize,
     /// No screen output (thermo, print, notes, summary) on stdout.
     pub quiet: bool,
+    /// Write the compaction table ([`compaction`]) to this CSV file at every thermo output.
+    pub compaction_csv: Option<std::path::PathBuf>,
 }
 
 impl Default for RunOptions {
@@ -64,6 +67,7 @@ impl Default for RunOptions {
             progress: Progress::Auto,
             threads: 1,
             quiet: false,
+            compaction_csv: None,
         }
     }
 }

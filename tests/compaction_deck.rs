@@ -1,0 +1,148 @@
+//! The compaction deck (inputs/decks/compaction.in) end to end on the smallest packing, a
+//! short stroke: `mcdem run --compaction-csv` writes a consistent table (header, H0, the three
+//! strains, densities, the plate stresses agreeing with the deck's own fix print), and the run
+//! ends unloaded (sigma_top <= 0). When the LIGGGHTS launcher is built, the same deck runs
+//! there unchanged and its axial curve must match mcdem's (R² of paper Eq. 15 ≥ 0.999).
+//!
+//! The launcher is `$MCDEM_LIGGGHTS`, else liggghts-plugin/build/liggghts-mcdem; that part is
+//! skipped when it is missing, unless MCDEM_REQUIRE_LIGGGHTS=1.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use mcdem::analysis::compare::compare_curves;
+use mcdem::analysis::curve::Table;
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn workdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("mcdem-compaction-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// MCC-A, 0.6 mm, 10 % strain in 6000 steps (a fast, non-quasi-static stroke: this checks the
+/// bookkeeping, not the physics).
+const VARS: [(&str, &str); 6] = [
+    ("material", "mcc-a"),
+    ("edge", "0.6"),
+    ("strain", "0.1"),
+    ("nload", "6000"),
+    ("every", "200"),
+    ("chunk", "200"),
+];
+
+fn deck_args(cmd: &mut Command, out: &Path) {
+    cmd.arg("-var").arg("root").arg(repo());
+    for (k, v) in VARS {
+        cmd.args(["-var", k, v]);
+    }
+    cmd.arg("-var").arg("out").arg(out);
+}
+
+fn launcher() -> Option<PathBuf> {
+    let path = std::env::var_os("MCDEM_LIGGGHTS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| repo().join("liggghts-plugin/build/liggghts-mcdem"));
+    if path.is_file() {
+        return Some(path);
+    }
+    if std::env::var("MCDEM_REQUIRE_LIGGGHTS").as_deref() == Ok("1") {
+        panic!("{} is missing and MCDEM_REQUIRE_LIGGGHTS=1", path.display());
+    }
+    eprintln!("skipped the LIGGGHTS part: {} not built", path.display());
+    None
+}
+
+fn col(t: &Table, name: &str) -> Vec<f64> {
+    let k = t.column(name, "table").unwrap();
+    t.rows.iter().map(|r| r[k]).collect()
+}
+
+#[test]
+fn compaction_deck_in_both_engines() {
+    let dir = workdir("deck");
+    let deck = repo().join("inputs/decks/compaction.in");
+    let csv = dir.join("run.csv");
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_mcdem"));
+    cmd.current_dir(&dir)
+        .arg("run")
+        .arg(&deck)
+        .args(["--progress", "off", "--compaction-csv"])
+        .arg(&csv);
+    deck_args(&mut cmd, &dir.join("mcdem"));
+    let out = cmd.output().expect("run mcdem");
+    assert!(
+        out.status.success(),
+        "mcdem run failed:\n{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+
+    let t = Table::load(&csv).unwrap();
+    assert_eq!(t.columns, mcdem::run::compaction::COLUMNS);
+    let (h0, h) = (col(&t, "H0_m"), col(&t, "H_m"));
+    let (eps, eng, tru) = (
+        col(&t, "strain"),
+        col(&t, "eng_strain"),
+        col(&t, "true_strain"),
+    );
+    let dnom = col(&t, "D_nom");
+    assert!((h0[0] - 0.6e-3).abs() < 1e-12 && (h[0] - 0.6e-3).abs() < 1e-12);
+    assert!(
+        (dnom[0] - 0.59).abs() < 1e-6,
+        "D_nom at the start {}",
+        dnom[0]
+    );
+    for k in 0..t.rows.len() {
+        assert!((eps[k] - (h0[k] - h[k]) / h[k]).abs() < 1e-9);
+        assert!((eng[k] - (1.0 - h[k] / h0[k])).abs() < 1e-9);
+        assert!((tru[k] - (h0[k] / h[k]).ln()).abs() < 1e-9);
+        // D_nom = D0 (1 + eps) while no particle is behind a plate.
+        assert!((dnom[k] - 0.59 * (1.0 + eps[k])).abs() < 1e-6);
+    }
+    let peak = eps.iter().cloned().fold(0.0, f64::max);
+    assert!((peak - 0.1).abs() < 1e-6, "peak strain {peak}");
+    let top = col(&t, "sigma_top_Pa");
+    assert!(*top.last().unwrap() <= 0.0, "the run ends unloaded");
+    assert!(top.iter().cloned().fold(0.0, f64::max) > 1e5);
+    for name in ["D_corr", "coordination", "gain_max", "dt_over_2_omega"] {
+        assert!(
+            col(&t, name).iter().all(|v| v.is_finite() && *v >= 0.0),
+            "{name}"
+        );
+    }
+
+    // The deck's own fix print (both engines write it): the same axial curve.
+    let print = Table::load(&dir.join("mcdem.print.txt")).unwrap();
+    let ours = t.curve("strain", "sigma_top_Pa", "csv").unwrap();
+    let printed = print.curve("strain", "sigma_top_Pa", "print").unwrap();
+    let (loading, _) = compare_curves(&ours, &printed, 100).unwrap();
+    assert!(loading.r_squared > 1.0 - 1e-9, "{loading:?}");
+
+    let Some(launcher) = launcher() else { return };
+    let mut cmd = Command::new(&launcher);
+    cmd.current_dir(&dir)
+        .arg("-in")
+        .arg(&deck)
+        .args(["-log", "log.liggghts"]);
+    deck_args(&mut cmd, &dir.join("liggghts"));
+    let out = cmd.output().expect("run liggghts-mcdem");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success() && !stdout.contains("ERROR"),
+        "liggghts-mcdem failed:\n{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let lig = Table::load(&dir.join("liggghts.print.txt")).unwrap();
+    let theirs = lig.curve("strain", "sigma_top_Pa", "liggghts").unwrap();
+    let (loading, _) = compare_curves(&printed, &theirs, 100).unwrap();
+    assert!(
+        loading.r_squared > 0.999,
+        "mcdem against LIGGGHTS: {loading:?}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
