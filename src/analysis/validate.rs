@@ -17,7 +17,8 @@
 //! # r2 = 0.99                                   # curve: loading (and unloading) R² at least
 //! reference = "../reference/two_particle_normal.txt"   # stored mcdem output (optional)
 //! ```
-//! `deckdir` is always passed as a variable: the deck's folder, for `include` and data files.
+//! `deckdir` is always passed as a variable: the deck's folder, for `include` and data files;
+//! `${casedir}` in a variable's value becomes the case file's folder.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -83,6 +84,14 @@ impl Case {
         let mut case: Case =
             toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
         let base = path.parent().unwrap_or(Path::new("."));
+        // `${casedir}` in a variable's value is the case file's folder (absolute), so that a
+        // deck can find files independently of the run folder.
+        let casedir = base
+            .canonicalize()
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        for v in case.vars.values_mut() {
+            *v = v.replace("${casedir}", &casedir.display().to_string());
+        }
         case.deck = base.join(&case.deck);
         case.reference = case.reference.map(|r| base.join(r));
         case.same_as = case.same_as.iter().map(|d| base.join(d)).collect();
