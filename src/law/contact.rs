@@ -215,7 +215,6 @@ impl PairLaw {
         let delta = input.overlap;
         let NormalOutput {
             normal_force,
-            elastic_normal_force: elastic,
             kt,
             gammat,
             kn,
@@ -295,28 +294,14 @@ impl PairLaw {
             history.max_overlap = normal.max_overlap;
         }
 
-        let out = ContactOutput {
-            normal_force,
-            elastic_normal_force: elastic,
-            hysteretic_force: normal.hysteretic_force,
-            multicontact_force: normal.multicontact_force,
-            damping_force: normal.damping_force,
-            kn,
-            kt,
-            gamman: normal.gamman,
-            gammat,
-            sn: normal.sn,
-            unloading_coefficient: normal.unloading_coefficient,
-            max_overlap: normal.max_overlap,
-            force_i: n * normal_force + tangential_force,
+        let out = ContactOutput::assemble(
+            &normal,
+            n * normal_force + tangential_force,
             tangential_force,
             torque_i,
             torque_j,
-            stress_i: normal.stress_i,
-            stress_j: normal.stress_j,
-            branch: normal.branch,
             sliding,
-        };
+        );
         // One test for all outputs: a NaN or an infinity anywhere makes the sum non-finite.
         let probe = out.normal_force + out.force_i.sum() + out.torque_i.sum() + out.torque_j.sum();
         if !probe.is_finite() {
@@ -597,27 +582,48 @@ fn non_finite(delta: f64, hysteretic: f64, multicontact: f64, damping: f64) -> L
 
 impl ContactOutput {
     fn no_contact(loading_stiffness: f64) -> ContactOutput {
+        let zero = Vector3::zeros();
+        ContactOutput::assemble(
+            &NormalOutput::no_contact(loading_stiffness),
+            zero,
+            zero,
+            zero,
+            zero,
+            false,
+        )
+    }
+
+    /// The full output from the normal part and the tangential and rolling results.
+    #[inline(always)]
+    fn assemble(
+        normal: &NormalOutput,
+        force_i: Vector3<f64>,
+        tangential_force: Vector3<f64>,
+        torque_i: Vector3<f64>,
+        torque_j: Vector3<f64>,
+        sliding: bool,
+    ) -> ContactOutput {
         ContactOutput {
-            normal_force: 0.0,
-            elastic_normal_force: 0.0,
-            hysteretic_force: 0.0,
-            multicontact_force: 0.0,
-            damping_force: 0.0,
-            kn: 0.0,
-            kt: 0.0,
-            gamman: 0.0,
-            gammat: 0.0,
-            sn: 0.0,
-            unloading_coefficient: loading_stiffness,
-            max_overlap: 0.0,
-            force_i: Vector3::zeros(),
-            tangential_force: Vector3::zeros(),
-            torque_i: Vector3::zeros(),
-            torque_j: Vector3::zeros(),
-            stress_i: 0.0,
-            stress_j: 0.0,
-            branch: Branch::None,
-            sliding: false,
+            normal_force: normal.normal_force,
+            elastic_normal_force: normal.elastic_normal_force,
+            hysteretic_force: normal.hysteretic_force,
+            multicontact_force: normal.multicontact_force,
+            damping_force: normal.damping_force,
+            kn: normal.kn,
+            kt: normal.kt,
+            gamman: normal.gamman,
+            gammat: normal.gammat,
+            sn: normal.sn,
+            unloading_coefficient: normal.unloading_coefficient,
+            max_overlap: normal.max_overlap,
+            force_i,
+            tangential_force,
+            torque_i,
+            torque_j,
+            stress_i: normal.stress_i,
+            stress_j: normal.stress_j,
+            branch: normal.branch,
+            sliding,
         }
     }
 }
