@@ -80,29 +80,43 @@ pub enum Fix {
     },
 }
 
+/// Half kick of particle `i`'s velocity: v += ½dt·f/m (`dtf` = ½dt).
+#[inline(always)]
+fn kick_velocity(p: &mut Particles, i: usize, dtf: f64) {
+    let dtfm = dtf / p.mass[i];
+    let v = &mut p.velocity[i];
+    let f = &p.force[i];
+    v.x += dtfm * f.x;
+    v.y += dtfm * f.y;
+    v.z += dtfm * f.z;
+}
+
+/// Half kick of particle `i`'s angular velocity: ω += ½dt·τ/(0.4·m·R²)
+/// (`dtfrotate` = ½dt/0.4).
+#[inline(always)]
+fn kick_omega(p: &mut Particles, i: usize, dtfrotate: f64) {
+    let r = p.radius[i];
+    let dtirotate = dtfrotate / (r * r * p.mass[i]);
+    let w = &mut p.omega[i];
+    let t = &p.torque[i];
+    w.x += dtirotate * t.x;
+    w.y += dtirotate * t.y;
+    w.z += dtirotate * t.z;
+}
+
 /// First half of `nve/sphere`: v += ½dt·f/m, x += dt·v, ω += ½dt·τ/(0.4·m·R²).
 pub(crate) fn nve_initial(p: &mut Particles, group: u32, dt: f64) {
     let dtf = 0.5 * dt;
     let dtfrotate = dtf / SPHERE_INERTIA;
     for i in 0..p.len() {
         if p.group[i] & group != 0 {
-            let dtfm = dtf / p.mass[i];
-            let v = &mut p.velocity[i];
-            let f = &p.force[i];
-            v.x += dtfm * f.x;
-            v.y += dtfm * f.y;
-            v.z += dtfm * f.z;
+            kick_velocity(p, i, dtf);
+            let v = p.velocity[i];
             let x = &mut p.position[i];
             x.x += dt * v.x;
             x.y += dt * v.y;
             x.z += dt * v.z;
-            let r = p.radius[i];
-            let dtirotate = dtfrotate / (r * r * p.mass[i]);
-            let w = &mut p.omega[i];
-            let t = &p.torque[i];
-            w.x += dtirotate * t.x;
-            w.y += dtirotate * t.y;
-            w.z += dtirotate * t.z;
+            kick_omega(p, i, dtfrotate);
         }
     }
 }
@@ -113,19 +127,8 @@ pub(crate) fn nve_final(p: &mut Particles, group: u32, dt: f64) {
     let dtfrotate = dtf / SPHERE_INERTIA;
     for i in 0..p.len() {
         if p.group[i] & group != 0 {
-            let dtfm = dtf / p.mass[i];
-            let v = &mut p.velocity[i];
-            let f = &p.force[i];
-            v.x += dtfm * f.x;
-            v.y += dtfm * f.y;
-            v.z += dtfm * f.z;
-            let r = p.radius[i];
-            let dtirotate = dtfrotate / (r * r * p.mass[i]);
-            let w = &mut p.omega[i];
-            let t = &p.torque[i];
-            w.x += dtirotate * t.x;
-            w.y += dtirotate * t.y;
-            w.z += dtirotate * t.z;
+            kick_velocity(p, i, dtf);
+            kick_omega(p, i, dtfrotate);
         }
     }
 }
