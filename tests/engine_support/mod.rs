@@ -5,25 +5,20 @@ use mcdem::engine::{sphere_mass, Domain, LawTable, NeighborSettings, ParticleSpe
 use mcdem::law::{Material, Options, PairCoefficients, PairKind, PairLaw};
 use nalgebra::Vector3;
 
-/// MODEL.md §17 common set-up: particles E = 2.58e8 Pa, ν = 0.3, ρ = 1541.1 kg/m³, R = 100 µm;
-/// walls E = 7.62e10 Pa, ν = 0.31.
-pub const E: f64 = 2.58e8;
-pub const NU: f64 = 0.3;
-pub const RHO: f64 = 1541.1;
-pub const R: f64 = 1e-4;
+#[path = "../common/mod.rs"]
+mod common;
+
+/// MODEL.md §17 common set-up (tests/common): particles E = 2.58e8 Pa, ν = 0.3,
+/// ρ = 1541.1 kg/m³, R = 100 µm; walls E = 7.62e10 Pa, ν = 0.31.
+#[allow(unused_imports)]
+pub use common::{E, NU, R, RHO};
 
 pub fn particle_material() -> Material {
-    Material {
-        youngs_modulus: E,
-        poissons_ratio: NU,
-    }
+    common::particle()
 }
 
 pub fn wall_material() -> Material {
-    Material {
-        youngs_modulus: 7.62e10,
-        poissons_ratio: 0.31,
-    }
+    common::wall()
 }
 
 /// Type 1 particles, type 2 walls, with the given pair and wall coefficients and options.
