@@ -1,16 +1,29 @@
 //! Cost of one full contact evaluation (normal + multi-contact + damping + tangential history +
 //! CDT rolling) through the public law API. Run: `cargo bench --bench contact`.
 //! Goal (issue 2): under 30 ns per evaluation on the project's 2-core machine.
+//!
+//! Three figures:
+//! * `contacts`: a set of 64 different contacts (overlaps, directions, velocities, loading,
+//!   un/reloading, sticking and sliding), each evaluated once per iteration with its own history
+//!   and constants cached, as an engine's force loop does; the figure is per contact.
+//! * `one contact repeated`: the same contact again and again (its tangential history carries
+//!   from one evaluation to the next, so this measures a chain of dependent evaluations).
+//! * `constants per call`: as `one contact repeated`, computing R*, m*, k1, δ*_max each time (what
+//!   the LIGGGHTS plugin does).
 
 use std::hint::black_box;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use mcdem::law::{
-    ContactHistory, ContactInput, Material, Options, PairCoefficients, PairKind, PairLaw, Rolling,
+    ContactConstants, ContactHistory, ContactInput, Material, Options, PairCoefficients, PairKind,
+    PairLaw, Rolling,
 };
 use nalgebra::Vector3;
 
-fn setup() -> (PairLaw, ContactInput<'static>) {
+const RADIUS: f64 = 1e-4;
+const DENSITY: f64 = 1541.1;
+
+fn law() -> PairLaw {
     let m = Material {
         youngs_modulus: 2.58e8,
         poissons_ratio: 0.3,
@@ -30,16 +43,23 @@ fn setup() -> (PairLaw, ContactInput<'static>) {
         rolling: Rolling::Cdt,
         ..Options::default()
     };
-    let law = PairLaw::new(&m, &m, &c, &o, PairKind::Particle).unwrap();
-    let r = 1e-4;
-    let mass = 1541.1 * 4.0 / 3.0 * std::f64::consts::PI * r * r * r;
+    PairLaw::new(&m, &m, &c, &o, PairKind::Particle).unwrap()
+}
+
+fn mass(r: f64) -> f64 {
+    DENSITY * 4.0 / 3.0 * std::f64::consts::PI * r * r * r
+}
+
+/// The single contact of the `one contact repeated` figures, on its un/reloading branch.
+fn one_contact() -> (ContactInput<'static>, ContactHistory) {
+    let r = RADIUS;
     let input = ContactInput {
         normal: Vector3::new(0.6, 0.0, 0.8),
         overlap: 4.6e-6,
         radius_i: r,
         radius_j: 0.8 * r,
-        mass_i: mass,
-        mass_j: 0.512 * mass,
+        mass_i: mass(r),
+        mass_j: mass(0.8 * r),
         velocity_i: Vector3::new(0.0, 0.01, -0.02),
         velocity_j: Vector3::new(0.001, 0.0, 0.0),
         omega_i: Vector3::new(0.0, 0.0, 3.0),
@@ -50,36 +70,106 @@ fn setup() -> (PairLaw, ContactInput<'static>) {
         update_history: true,
         ..Default::default()
     };
-    (law, input)
-}
-
-fn bench(c: &mut Criterion) {
-    let (law, input) = setup();
-    let constants =
-        law.contact_constants(input.radius_i, input.radius_j, input.mass_i, input.mass_j);
-    // On the un/reloading branch: the history holds a larger δ_max; each call advances ξ.
-    let start = ContactHistory {
+    let history = ContactHistory {
         max_overlap: 5e-6,
         tangential_displacement: [0.0; 3],
     };
-    let mut history = start;
-    c.bench_function("contact evaluate (cached constants)", |b| {
+    (input, history)
+}
+
+/// 64 different contacts: k cycles through loading (δ_max < δ), un/reloading (δ_max > δ),
+/// sticking (small ξ) and sliding (large ξ), with directions and velocities varying smoothly.
+fn contact_set(law: &PairLaw) -> Vec<(ContactInput<'static>, ContactConstants, ContactHistory)> {
+    (0..64)
+        .map(|k| {
+            let t = k as f64 / 64.0;
+            let phase = 2.0 * std::f64::consts::PI * t;
+            let normal = Vector3::new(phase.cos() * 0.8, phase.sin() * 0.8, 0.6);
+            let tangent = Vector3::new(-phase.sin(), phase.cos(), 0.0);
+            let (ri, rj) = (RADIUS * (0.8 + 0.4 * t), RADIUS * (1.2 - 0.3 * t));
+            let overlap = 1e-6 + 5e-6 * ((k * 37) % 64) as f64 / 64.0;
+            let max_overlap = if k % 2 == 0 {
+                0.5 * overlap
+            } else {
+                1.3 * overlap
+            };
+            let xi = if k % 4 < 2 { 1e-9 } else { 2e-6 };
+            let input = ContactInput {
+                normal,
+                overlap,
+                radius_i: ri,
+                radius_j: rj,
+                mass_i: mass(ri),
+                mass_j: mass(rj),
+                velocity_i: tangent * 0.01 - normal * (0.02 * (t - 0.5)),
+                velocity_j: Vector3::new(0.001, 0.0, 0.0),
+                omega_i: Vector3::new(0.0, 0.0, 3.0 * t),
+                omega_j: Vector3::new(1.0 - t, 0.0, 0.0),
+                trace_i: 2e7 * (1.0 + t),
+                trace_j: 3e7,
+                dt: 1e-8,
+                update_history: true,
+                ..Default::default()
+            };
+            let constants = law.contact_constants(ri, rj, input.mass_i, input.mass_j);
+            let history = ContactHistory {
+                max_overlap,
+                tangential_displacement: (tangent * xi).into(),
+            };
+            (input, constants, history)
+        })
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let law = law();
+
+    let set = contact_set(&law);
+    let start: Vec<ContactHistory> = set.iter().map(|s| s.2).collect();
+    let mut histories = start.clone();
+    let mut group = c.benchmark_group("contact evaluate");
+    group.throughput(Throughput::Elements(set.len() as u64));
+    group.bench_function("contacts (cached constants, per contact)", |b| {
         b.iter(|| {
-            let out = law
-                .evaluate_with_constants(&constants, black_box(&input), &mut history)
-                .unwrap();
-            black_box(out.force_i);
-            history.max_overlap = start.max_overlap;
+            for ((input, constants, _), history) in set.iter().zip(histories.iter_mut()) {
+                let out = law
+                    .evaluate_with_constants(constants, black_box(input), history)
+                    .unwrap();
+                black_box(out.force_i);
+                black_box(out.torque_i);
+            }
+            histories.copy_from_slice(&start);
         })
     });
+    group.finish();
+
+    let (input, start) = one_contact();
+    let constants =
+        law.contact_constants(input.radius_i, input.radius_j, input.mass_i, input.mass_j);
     let mut history = start;
-    c.bench_function("contact evaluate (constants per call)", |b| {
-        b.iter(|| {
-            let out = law.evaluate(black_box(&input), &mut history).unwrap();
-            black_box(out.force_i);
-            history.max_overlap = start.max_overlap;
-        })
-    });
+    c.bench_function(
+        "contact evaluate: one contact repeated (cached constants)",
+        |b| {
+            b.iter(|| {
+                let out = law
+                    .evaluate_with_constants(&constants, black_box(&input), &mut history)
+                    .unwrap();
+                black_box(out.force_i);
+                history.max_overlap = start.max_overlap;
+            })
+        },
+    );
+    let mut history = start;
+    c.bench_function(
+        "contact evaluate: one contact repeated (constants per call)",
+        |b| {
+            b.iter(|| {
+                let out = law.evaluate(black_box(&input), &mut history).unwrap();
+                black_box(out.force_i);
+                history.max_overlap = start.max_overlap;
+            })
+        },
+    );
 }
 
 criterion_group!(benches, bench);

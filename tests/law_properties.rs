@@ -284,3 +284,56 @@ fn plastic_overlap_matches_the_zero_force_point() {
     let f = law.evaluate(&input(d0, R, R), &mut h.clone()).unwrap();
     assert!(f.normal_force.abs() <= 1e-12 * k2s * pow_n(Exponent::ThreeHalves, 8e-6));
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// The instances compiled for the default options (with and without CDT, particle and wall)
+    /// give bit for bit what the general instance gives, on every branch: loading, un/reloading,
+    /// adhesive reset, saturation, sticking and sliding, with and without history update.
+    #[test]
+    fn specialised_instances_equal_the_general_one(
+        wall in any::<bool>(), cdt in any::<bool>(), update in any::<bool>(),
+        overlap_fraction in 0.0f64..0.6, max_fraction in 0.0f64..2.5,
+        xi in prop::array::uniform3(-4e-6f64..4e-6),
+        v in prop::array::uniform3(-0.1f64..0.1), w in prop::array::uniform3(-50.0f64..50.0),
+        theta in 0.0f64..3.1, phi in 0.0f64..6.2, ri in 2e-5f64..2e-4, rj in 2e-5f64..2e-4,
+        traces in prop::array::uniform2(-1e7f64..1e8), beta in prop::sample::select(vec![0.0, 1.3]),
+        k2 in prop::sample::select(vec![1.0, 5.0, 120.0]),
+    ) {
+        let options = if cdt { Options::DEFAULT_CDT } else { Options::DEFAULT };
+        let kind = if wall { PairKind::Wall } else { PairKind::Particle };
+        let other = if wall { common::wall() } else { particle() };
+        let law = PairLaw::new(&particle(), &other, &coefficients(k2, 0.5, 0.9, beta), &options,
+                               kind).unwrap();
+        let c = law.contact_constants(ri, rj, mass(ri), mass(rj));
+        let overlap = overlap_fraction * ri.min(rj);
+        let normal = Vector3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
+        let input = ContactInput {
+            normal,
+            overlap,
+            radius_i: ri,
+            radius_j: rj,
+            mass_i: mass(ri),
+            mass_j: mass(rj),
+            velocity_i: Vector3::from(v),
+            velocity_j: Vector3::new(0.01, 0.0, -0.02),
+            omega_i: Vector3::from(w),
+            omega_j: Vector3::new(3.0, -1.0, 0.5),
+            trace_i: traces[0],
+            trace_j: traces[1],
+            dt: 1e-7,
+            update_history: update,
+            ..Default::default()
+        };
+        let start = ContactHistory {
+            max_overlap: max_fraction * overlap,
+            tangential_displacement: xi,
+        };
+        let (mut h_fixed, mut h_general) = (start, start);
+        let fixed = law.evaluate_with_constants(&c, &input, &mut h_fixed);
+        let general = law.evaluate_with_constants_general(&c, &input, &mut h_general);
+        prop_assert_eq!(fixed, general);
+        prop_assert_eq!(h_fixed, h_general);
+    }
+}

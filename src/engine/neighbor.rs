@@ -307,6 +307,7 @@ mod tests {
             unloading_stiffness_max: 0.0,
             adhesion_stiffness: 0.0,
             saturation_overlap: 0.0,
+            unloading_slope: 0.0,
             saturation_power: 0.0,
             sqrt_effective_radius: 0.0,
             plastic: false,

@@ -479,6 +479,7 @@ impl Simulation {
                 unloading_stiffness_max: f64::NAN,
                 adhesion_stiffness: f64::NAN,
                 saturation_overlap: f64::NAN,
+                unloading_slope: f64::NAN,
                 plastic: false,
             },
         };

@@ -9,7 +9,7 @@ use super::damping::damping_coefficient;
 use super::multicontact::{contact_area, multicontact_force, pair_pressure, Stress};
 use super::normal::{hysteretic_force_with_power, pow_n, Branch};
 use super::pair::{ContactConstants, PairKind, PairLaw};
-use super::params::{CdtForce, Exponent, Rolling, Tangential, WallMode};
+use super::params::{CdtForce, Exponent, Options, PressureMode, Rolling, Tangential, WallMode};
 use super::rolling::cdt_torque;
 use super::stress::{branch_length, trace_contribution};
 use super::tangential::{history_force, tangential_torques, tangential_velocity, viscous_force};
@@ -164,7 +164,14 @@ impl std::error::Error for LawError {}
 pub fn overlap_limit(kind: PairKind, radius_i: f64, radius_j: f64) -> f64 {
     match kind {
         PairKind::Wall => radius_i,
-        PairKind::Particle => 2.0 * radius_i.min(radius_j),
+        // (a plain comparison: radii are validated finite, no NaN handling needed)
+        PairKind::Particle => {
+            2.0 * if radius_i < radius_j {
+                radius_i
+            } else {
+                radius_j
+            }
+        }
     }
 }
 
@@ -190,7 +197,56 @@ impl PairLaw {
         input: &ContactInput,
         history: &mut ContactHistory,
     ) -> Result<ContactOutput, LawError> {
-        let wall = self.kind == PairKind::Wall;
+        match self.spec() {
+            SpecId::Default(PairKind::Particle) => {
+                self.evaluate_spec::<Fixed<false, false>>(c, input, history)
+            }
+            SpecId::Default(PairKind::Wall) => {
+                self.evaluate_spec::<Fixed<true, false>>(c, input, history)
+            }
+            SpecId::DefaultCdt(PairKind::Particle) => {
+                self.evaluate_spec::<Fixed<false, true>>(c, input, history)
+            }
+            SpecId::DefaultCdt(PairKind::Wall) => {
+                self.evaluate_spec::<Fixed<true, true>>(c, input, history)
+            }
+            SpecId::General => self.evaluate_spec::<General>(c, input, history),
+        }
+    }
+
+    /// [`PairLaw::evaluate_with_constants`] through the general instance, whatever the options
+    /// (for tests that compare the specialised instances with it).
+    #[doc(hidden)]
+    pub fn evaluate_with_constants_general(
+        &self,
+        c: &ContactConstants,
+        input: &ContactInput,
+        history: &mut ContactHistory,
+    ) -> Result<ContactOutput, LawError> {
+        self.evaluate_spec::<General>(c, input, history)
+    }
+
+    /// Which compiled instance of the law serves this law's options (see [`Spec`]).
+    #[inline(always)]
+    fn spec(&self) -> SpecId {
+        if self.options == Options::DEFAULT {
+            SpecId::Default(self.kind)
+        } else if self.options == Options::DEFAULT_CDT {
+            SpecId::DefaultCdt(self.kind)
+        } else {
+            SpecId::General
+        }
+    }
+
+    /// [`PairLaw::evaluate_with_constants`] for the options and kind that `S` fixes.
+    #[inline(always)]
+    fn evaluate_spec<S: Spec>(
+        &self,
+        c: &ContactConstants,
+        input: &ContactInput,
+        history: &mut ContactHistory,
+    ) -> Result<ContactOutput, LawError> {
+        let wall = S::kind(self) == PairKind::Wall;
         let n = &input.normal;
         let rel_v = input.velocity_i - input.velocity_j;
         let normal_input = NormalInput {
@@ -203,21 +259,20 @@ impl PairLaw {
             stress: input.stress,
             normal: *n,
         };
-        let normal = self.evaluate_normal(c, &normal_input, history.max_overlap)?;
+        let normal = self.evaluate_normal_spec::<S>(c, &normal_input, history.max_overlap)?;
         if normal.branch == Branch::None {
             if input.update_history {
                 history.reset();
             }
             return Ok(ContactOutput::no_contact(c.loading_stiffness));
         }
-        let opts = &self.options;
+        let opts = &S::options(self);
         let coef = &self.coefficients;
         let delta = input.overlap;
         let NormalOutput {
             normal_force,
             kt,
             gammat,
-            kn,
             ..
         } = normal;
 
@@ -268,7 +323,7 @@ impl PairLaw {
         };
 
         // Rolling (Eqs. 34–35), with LIGGGHTS' normal force kn·δ.
-        let cdt_force = kn * delta;
+        let cdt_force = normal.cdt_force;
         let (mut torque_i, mut torque_j) = (torque_t_i, torque_t_j);
         if opts.rolling == Rolling::Cdt {
             let w = if wall {
@@ -303,7 +358,11 @@ impl PairLaw {
             sliding,
         );
         // One test for all outputs: a NaN or an infinity anywhere makes the sum non-finite.
-        let probe = out.normal_force + out.force_i.sum() + out.torque_i.sum() + out.torque_j.sum();
+        // (summed as a tree, so that the test waits for few dependent additions)
+        let (f, ti, tj) = (&out.force_i, &out.torque_i, &out.torque_j);
+        let probe = ((out.normal_force + f.x) + (f.y + f.z))
+            + ((ti.x + ti.y) + (ti.z + tj.x))
+            + (tj.y + tj.z);
         if !probe.is_finite() {
             return Err(non_finite(
                 delta,
@@ -328,7 +387,27 @@ impl PairLaw {
         input: &NormalInput,
         stored_max_overlap: f64,
     ) -> Result<NormalOutput, LawError> {
-        let wall = self.kind == PairKind::Wall;
+        match self.spec() {
+            SpecId::Default(PairKind::Particle) | SpecId::DefaultCdt(PairKind::Particle) => {
+                self.evaluate_normal_spec::<Fixed<false, false>>(c, input, stored_max_overlap)
+            }
+            SpecId::Default(PairKind::Wall) | SpecId::DefaultCdt(PairKind::Wall) => {
+                self.evaluate_normal_spec::<Fixed<true, false>>(c, input, stored_max_overlap)
+            }
+            SpecId::General => self.evaluate_normal_spec::<General>(c, input, stored_max_overlap),
+        }
+    }
+
+    /// [`PairLaw::evaluate_normal`] for the options and kind that `S` fixes.
+    #[inline(always)]
+    fn evaluate_normal_spec<S: Spec>(
+        &self,
+        c: &ContactConstants,
+        input: &NormalInput,
+        stored_max_overlap: f64,
+    ) -> Result<NormalOutput, LawError> {
+        let kind = S::kind(self);
+        let wall = kind == PairKind::Wall;
         let delta = input.overlap;
         if delta.is_nan() {
             return Err(nan_overlap());
@@ -336,11 +415,12 @@ impl PairLaw {
         if delta <= 0.0 {
             return Ok(NormalOutput::no_contact(c.loading_stiffness));
         }
-        let limit = overlap_limit(self.kind, input.radius_i, input.radius_j);
+        let limit = overlap_limit(kind, input.radius_i, input.radius_j);
         if delta >= limit {
             return Err(beyond_range(delta, limit, wall));
         }
-        let opts = &self.options;
+        // The normal part does not read `rolling`: one instance serves both default variants.
+        let opts = &S::options(self);
         let coef = &self.coefficients;
 
         // Hysteretic force and history (Eqs. 9–16). For the paper's law one √δ gives both δ^3/2
@@ -357,6 +437,7 @@ impl PairLaw {
         };
         let mut hys = hysteretic_force_with_power(
             opts.exponent,
+            opts.k2_mode,
             opts.reset,
             c,
             coef.pull_off_force,
@@ -381,24 +462,35 @@ impl PairLaw {
             } else {
                 (input.trace_i, input.trace_j)
             };
-            let stress = if wall {
-                input.stress.map(|(a, _)| (a, a))
+            if opts.pressure == PressureMode::Trace {
+                // β·ν·A·(T_i + T_j)/3 with the constants folded: β·ν·π/3 × R*·δ × (T_i + T_j).
+                let traces = ti + tj;
+                let traces = if opts.clamp_pressure {
+                    traces.max(0.0)
+                } else {
+                    traces
+                };
+                self.multicontact_trace_prefactor * (c.effective_radius * delta) * traces
             } else {
-                input.stress
-            };
-            let pressure = pair_pressure(opts.pressure, ti, tj, stress, &input.normal)
-                .ok_or_else(lateral_needs_stress)?;
-            let pressure = if opts.clamp_pressure {
-                pressure.max(0.0)
-            } else {
-                pressure
-            };
-            multicontact_force(
-                beta,
-                self.poisson_eq,
-                contact_area(c.effective_radius, delta),
-                pressure,
-            )
+                let stress = if wall {
+                    input.stress.map(|(a, _)| (a, a))
+                } else {
+                    input.stress
+                };
+                let pressure = pair_pressure(opts.pressure, ti, tj, stress, &input.normal)
+                    .ok_or_else(lateral_needs_stress)?;
+                let pressure = if opts.clamp_pressure {
+                    pressure.max(0.0)
+                } else {
+                    pressure
+                };
+                multicontact_force(
+                    beta,
+                    self.poisson_eq,
+                    contact_area(c.effective_radius, delta),
+                    pressure,
+                )
+            }
         };
         let elastic = hys.force + mc;
 
@@ -436,17 +528,25 @@ impl PairLaw {
 
         // LIGGGHTS' kn: kn·δ is the normal force its CDT rolling model uses (MODEL.md §8);
         // exactly Hertz' kn in the elastic limit.
-        let kn = match opts.cdt_force {
+        // The CDT force itself is kept too, so that a caller that needs only the force does not
+        // pay for the division (an unused kn is optimised away when this is inlined).
+        let (kn, cdt_force) = match opts.cdt_force {
             CdtForce::ElasticActual
                 if !c.plastic
                     && opts.exponent == Exponent::ThreeHalves
                     && mc == 0.0
                     && coef.pull_off_force == 0.0 =>
             {
-                hertz_kn
+                (hertz_kn, hertz_kn * delta)
             }
-            CdtForce::ElasticActual => elastic.max(0.0) / delta,
-            CdtForce::LiggghtsVirgin => c.loading_stiffness * pow_n(opts.exponent, delta) / delta,
+            CdtForce::ElasticActual => {
+                let f = if elastic > 0.0 { elastic } else { 0.0 };
+                (f / delta, f)
+            }
+            CdtForce::LiggghtsVirgin => {
+                let f = c.loading_stiffness * pow_n(opts.exponent, delta);
+                (f / delta, f)
+            }
         };
         let out = NormalOutput {
             normal_force,
@@ -455,6 +555,7 @@ impl PairLaw {
             multicontact_force: mc,
             damping_force,
             kn,
+            cdt_force,
             kt,
             gamman,
             gammat,
@@ -469,11 +570,65 @@ impl PairLaw {
             },
             branch: hys.branch,
         };
-        if !(normal_force + kn).is_finite() {
+        if !(normal_force + cdt_force).is_finite() {
             return Err(non_finite(delta, hys.force, mc, damping_force));
         }
         Ok(out)
     }
+}
+
+/// Compile-time specialisation of the law. An evaluation reads its options and kind through
+/// `S`: [`General`] reads them from the law at run time; [`Fixed`] makes them constants (the
+/// default options, with or without CDT rolling, for particles or walls), so that the compiler
+/// drops every branch and computation that those options do not use. One source, several
+/// compiled instances; `tests/law_properties.rs` checks that they agree.
+trait Spec {
+    fn options(law: &PairLaw) -> Options;
+    fn kind(law: &PairLaw) -> PairKind;
+}
+
+/// Options and kind as stored in the law.
+struct General;
+
+impl Spec for General {
+    #[inline(always)]
+    fn options(law: &PairLaw) -> Options {
+        law.options
+    }
+    #[inline(always)]
+    fn kind(law: &PairLaw) -> PairKind {
+        law.kind
+    }
+}
+
+/// [`Options::DEFAULT`] (`CDT`: [`Options::DEFAULT_CDT`]) against a particle (`WALL`: a wall).
+struct Fixed<const WALL: bool, const CDT: bool>;
+
+impl<const WALL: bool, const CDT: bool> Spec for Fixed<WALL, CDT> {
+    #[inline(always)]
+    fn options(_: &PairLaw) -> Options {
+        if CDT {
+            Options::DEFAULT_CDT
+        } else {
+            Options::DEFAULT
+        }
+    }
+    #[inline(always)]
+    fn kind(_: &PairLaw) -> PairKind {
+        if WALL {
+            PairKind::Wall
+        } else {
+            PairKind::Particle
+        }
+    }
+}
+
+/// The instance [`PairLaw::spec`] picks.
+#[derive(Clone, Copy)]
+enum SpecId {
+    Default(PairKind),
+    DefaultCdt(PairKind),
+    General,
 }
 
 /// The normal part of a contact's kinematics and state (see [`PairLaw::evaluate_normal`]).
@@ -505,6 +660,8 @@ pub struct NormalOutput {
     pub multicontact_force: f64,
     pub damping_force: f64,
     pub kn: f64,
+    /// The normal force of the CDT rolling model, kn·δ (up to rounding), N.
+    pub cdt_force: f64,
     pub kt: f64,
     pub gamman: f64,
     pub gammat: f64,
@@ -526,6 +683,7 @@ impl NormalOutput {
             multicontact_force: 0.0,
             damping_force: 0.0,
             kn: 0.0,
+            cdt_force: 0.0,
             kt: 0.0,
             gamman: 0.0,
             gammat: 0.0,

@@ -1,7 +1,7 @@
 //! The adhesive elastic–plastic hysteretic normal law (paper Eqs. 6–12, rebuilt in MODEL.md §4).
 
 use super::pair::ContactConstants;
-use super::params::{Exponent, ResetMode};
+use super::params::{Exponent, K2Mode, ResetMode};
 
 /// Branch of the hysteretic law on which an evaluation landed (same codes as `mcdem_branch`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -33,6 +33,17 @@ pub struct HystereticForce {
     pub branch: Branch,
 }
 
+/// max(stored, current) for δ_max; the current overlap is never NaN here (checked by the caller)
+/// and a NaN stored value gives the current overlap, as `f64::max` would, in one comparison.
+#[inline(always)]
+fn larger(stored: f64, current: f64) -> f64 {
+    if stored > current {
+        stored
+    } else {
+        current
+    }
+}
+
 /// δ^n.
 #[inline(always)]
 pub fn pow_n(exponent: Exponent, x: f64) -> f64 {
@@ -59,9 +70,7 @@ pub fn unloading_coefficient(c: &ContactConstants, max_overlap: f64) -> f64 {
         if max_overlap >= c.saturation_overlap {
             c.unloading_stiffness_max
         } else {
-            c.loading_stiffness
-                + (c.unloading_stiffness_max - c.loading_stiffness) * max_overlap
-                    / c.saturation_overlap
+            c.loading_stiffness + c.unloading_slope * max_overlap
         }
     } else {
         c.unloading_stiffness_max
@@ -144,8 +153,14 @@ pub fn hysteretic_force(
     stored_max_overlap: f64,
 ) -> HystereticForce {
     let dn = pow_n(exponent, overlap);
+    let k2_mode = if c.saturation_overlap.is_finite() || !c.plastic {
+        K2Mode::Growing
+    } else {
+        K2Mode::Constant
+    };
     hysteretic_force_with_power(
         exponent,
+        k2_mode,
         reset,
         c,
         pull_off_force,
@@ -155,10 +170,13 @@ pub fn hysteretic_force(
     )
 }
 
-/// [`hysteretic_force`] with δⁿ computed by the caller (`overlap_power`).
+/// [`hysteretic_force`] with δⁿ computed by the caller (`overlap_power`) and the law's k2 mode
+/// (which must be the one `c` was computed with).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub fn hysteretic_force_with_power(
     exponent: Exponent,
+    k2_mode: K2Mode,
     reset: ResetMode,
     c: &ContactConstants,
     pull_off_force: f64,
@@ -171,13 +189,13 @@ pub fn hysteretic_force_with_power(
     if !c.plastic {
         return HystereticForce {
             force: k1 * dn + pull_off_force,
-            max_overlap: stored_max_overlap.max(overlap),
+            max_overlap: larger(stored_max_overlap, overlap),
             unloading_coefficient: k1,
             branch: Branch::Elastic,
         };
     }
     let kc = c.adhesion_stiffness;
-    let max_overlap = stored_max_overlap.max(overlap); // Eq. 9
+    let max_overlap = larger(stored_max_overlap, overlap); // Eq. 9
     let (k2s, force, branch, new_max);
     if max_overlap >= c.saturation_overlap {
         // Saturated regime (Eq. 11): δ0 frozen, elastic with k2 on loading and unloading.
@@ -192,8 +210,12 @@ pub fn hysteretic_force_with_power(
             new_max = reset_max_overlap(exponent, reset, c, overlap, max_overlap, k2s);
         }
     } else {
-        // Plastic-flow regime (Eq. 10), branch selection of Eq. 13.
-        k2s = unloading_coefficient(c, max_overlap);
+        // Plastic-flow regime (Eq. 10), branch selection of Eq. 13. Here δ_max < δ*_max, and
+        // δ*_max is finite exactly when k2* grows (`growing`): k2* = k1 + slope·δ_max, else k2.
+        k2s = match k2_mode {
+            K2Mode::Growing => c.loading_stiffness + c.unloading_slope * max_overlap,
+            K2Mode::Constant => c.unloading_stiffness_max,
+        };
         // On virgin loading δ_max = δ: reuse δⁿ.
         let dmn = if max_overlap == overlap {
             dn

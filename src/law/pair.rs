@@ -31,6 +31,8 @@ pub struct PairLaw {
     pub damping_normal_prefactor: f64,
     /// γ_t = this × (m*·√(R*δ))^½: −2√(5/6)·β_e·√(8G*).
     pub damping_tangential_prefactor: f64,
+    /// β·ν_eq·π/3: F_mc = this × R*·δ·(T_i + T_j) in the trace variant (Eqs. 18–20 folded).
+    pub multicontact_trace_prefactor: f64,
 }
 
 impl PairLaw {
@@ -67,6 +69,9 @@ impl PairLaw {
             damping_factor,
             damping_normal_prefactor: hertz_damping * (2.0 * effective_youngs_modulus).sqrt(),
             damping_tangential_prefactor: hertz_damping * (8.0 * effective_shear_modulus).sqrt(),
+            multicontact_trace_prefactor: coefficients.multicontact_prefactor
+                * poisson_eq
+                * (std::f64::consts::PI / 3.0),
         })
     }
 
@@ -108,6 +113,12 @@ impl PairLaw {
         } else {
             f64::INFINITY
         };
+        // Eq. 10's slope (k2 − k1)/δ*_max, so that the law multiplies instead of dividing.
+        let unloading_slope = if saturation_overlap.is_finite() {
+            (unloading_max - loading) / saturation_overlap
+        } else {
+            0.0
+        };
         ContactConstants {
             effective_radius,
             sqrt_effective_radius,
@@ -117,6 +128,7 @@ impl PairLaw {
             unloading_stiffness_max: unloading_max,
             adhesion_stiffness: c.adhesion_stiffness * loading,
             saturation_overlap,
+            unloading_slope,
             plastic,
         }
     }
@@ -141,6 +153,9 @@ pub struct ContactConstants {
     pub adhesion_stiffness: f64,
     /// δ*_max, m (Eq. 8); infinite when the law cannot saturate.
     pub saturation_overlap: f64,
+    /// (k2 − k1)/δ*_max, N·m^-(n+1): k2* = k1 + this·δ_max below saturation (Eq. 10); 0 when
+    /// the law cannot saturate.
+    pub unloading_slope: f64,
     /// k2 > k1: the law is hysteretic (otherwise purely elastic, no history).
     pub plastic: bool,
 }

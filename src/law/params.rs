@@ -104,21 +104,32 @@ pub struct Options {
 
 impl Default for Options {
     fn default() -> Self {
-        Options {
-            exponent: Exponent::ThreeHalves,
-            k2_mode: K2Mode::Growing,
-            reset: ResetMode::Liggghts,
-            pressure: PressureMode::Trace,
-            mc_wall: WallMode::Off,
-            cdt_force: CdtForce::ElasticActual,
-            tangential: Tangential::History,
-            rolling: Rolling::Off,
-            tangential_damping: true,
-            limit_force: false,
-            torsion_torque: false,
-            clamp_pressure: false,
-        }
+        Options::DEFAULT
     }
+}
+
+impl Options {
+    /// The decisions table of MODEL.md (tangential history, no rolling resistance).
+    pub const DEFAULT: Options = Options {
+        exponent: Exponent::ThreeHalves,
+        k2_mode: K2Mode::Growing,
+        reset: ResetMode::Liggghts,
+        pressure: PressureMode::Trace,
+        mc_wall: WallMode::Off,
+        cdt_force: CdtForce::ElasticActual,
+        tangential: Tangential::History,
+        rolling: Rolling::Off,
+        tangential_damping: true,
+        limit_force: false,
+        torsion_torque: false,
+        clamp_pressure: false,
+    };
+
+    /// [`Options::DEFAULT`] with CDT rolling friction.
+    pub const DEFAULT_CDT: Options = Options {
+        rolling: Rolling::Cdt,
+        ..Options::DEFAULT
+    };
 }
 
 impl Options {

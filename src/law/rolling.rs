@@ -15,7 +15,9 @@ pub fn cdt_torque(
 ) -> Vector3<f64> {
     let w = relative_omega.norm();
     if w > 0.0 {
-        let mut m = relative_omega * (coefficient * normal_force * effective_radius / w);
+        // 1/|ω| first (it does not wait for the normal force), then multiply.
+        let direction_scale = coefficient * effective_radius / w;
+        let mut m = relative_omega * (direction_scale * normal_force);
         if !torsion_torque {
             let along = m.dot(normal);
             m -= normal * along;

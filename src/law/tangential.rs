@@ -50,12 +50,17 @@ pub fn history_force(
     let xi_mag = xi.norm();
     let elastic = -stiffness * xi;
     let shear = stiffness * xi_mag;
+    // 1/|F_t,el| does not depend on the normal force: computed here, the division runs while the
+    // normal force is still being evaluated and is off the critical path.
+    let inverse_shear = 1.0 / shear;
     let limit = friction * normal_force.abs();
     if shear > limit {
         if xi_mag != 0.0 {
-            let force = elastic * (limit / shear);
+            // Scale the spring back to the Coulomb limit; ξ = −F_t/k_t is ξ·ratio (no division).
+            let ratio = limit * inverse_shear;
+            let force = elastic * ratio;
             if update {
-                xi = -force / stiffness;
+                xi *= ratio;
             }
             TangentialForce {
                 force,
