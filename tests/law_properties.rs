@@ -6,8 +6,8 @@ mod common;
 use common::*;
 use mcdem::law::normal::pow_n;
 use mcdem::law::{
-    Branch, ContactHistory, ContactInput, Exponent, Material, Options, PairCoefficients, PairKind,
-    PairLaw, ResetMode,
+    Branch, ContactHistory, ContactInput, Exponent, Material, NormalInput, Options,
+    PairCoefficients, PairKind, PairLaw, ResetMode, Rolling, Tangential,
 };
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -335,5 +335,23 @@ proptest! {
         let general = law.evaluate_with_constants_general(&c, &input, &mut h_general);
         prop_assert_eq!(fixed, general);
         prop_assert_eq!(h_fixed, h_general);
+
+        // The normal part alone, with tangential and rolling off as the LIGGGHTS plugin sets them.
+        let plugin_options = Options { tangential: Tangential::Off, rolling: Rolling::Off, ..options };
+        let law = PairLaw::new(&particle(), &other, &coefficients(k2, 0.5, 0.9, beta),
+                               &plugin_options, kind).unwrap();
+        let normal_input = NormalInput {
+            overlap,
+            radius_i: ri,
+            radius_j: rj,
+            normal_velocity: input.velocity_i.dot(&normal),
+            trace_i: traces[0],
+            trace_j: traces[1],
+            stress: None,
+            normal,
+        };
+        let fixed = law.evaluate_normal(&c, &normal_input, start.max_overlap);
+        let general = law.evaluate_normal_general(&c, &normal_input, start.max_overlap);
+        prop_assert_eq!(fixed, general);
     }
 }

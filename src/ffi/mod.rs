@@ -332,47 +332,71 @@ pub unsafe extern "C" fn mcdem_normal_evaluate(
     message: *mut c_char,
     message_len: usize,
 ) -> Status {
-    guarded(message, message_len, || {
-        let null = || {
-            (
-                b::mcdem_status::MCDEM_ERR_NULL_POINTER,
-                "mcdem_normal_evaluate: NULL argument".to_string(),
-            )
-        };
-        let law = (law as *const PairLaw).as_ref().ok_or_else(null)?;
-        let inp = input.as_ref().ok_or_else(null)?;
-        let slot = delta_max.as_mut().ok_or_else(null)?;
-        let out = output.as_mut().ok_or_else(null)?;
-        let c = law.contact_constants(inp.radius_i, inp.radius_j, inp.mass_i, inp.mass_j);
-        let normal = NormalInput {
-            overlap: inp.overlap,
-            radius_i: inp.radius_i,
-            radius_j: inp.radius_j,
-            normal_velocity: inp.normal_velocity,
-            trace_i: inp.trace_i,
-            trace_j: inp.trace_j,
-            stress: None,
-            normal: Vector3::zeros(),
-        };
-        let r = law
-            .evaluate_normal(&c, &normal, *slot)
-            .map_err(|e| (b::mcdem_status::MCDEM_ERR_NUMERICAL, e.message))?;
-        if inp.update_history != 0 {
-            *slot = r.max_overlap;
+    // Called once per contact and step by the plugin: no closure, no `Result` of strings on the
+    // path that succeeds (errors and panics are reported from cold functions).
+    if law.is_null() || input.is_null() || delta_max.is_null() || output.is_null() {
+        return fail(
+            message,
+            message_len,
+            b::mcdem_status::MCDEM_ERR_NULL_POINTER,
+            "mcdem_normal_evaluate: NULL argument",
+        );
+    }
+    let law = &*(law as *const PairLaw);
+    let inp = &*input;
+    let stored = *delta_max;
+    let normal = NormalInput {
+        overlap: inp.overlap,
+        radius_i: inp.radius_i,
+        radius_j: inp.radius_j,
+        normal_velocity: inp.normal_velocity,
+        trace_i: inp.trace_i,
+        trace_j: inp.trace_j,
+        stress: None,
+        normal: Vector3::zeros(),
+    };
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        law.evaluate_normal_sized(&normal, inp.mass_i, inp.mass_j, stored)
+    }));
+    match result {
+        Ok(Ok(r)) => {
+            if inp.update_history != 0 {
+                *delta_max = r.max_overlap;
+            }
+            *output = b::mcdem_normal_output {
+                fn_: r.normal_force,
+                fn_elastic: r.elastic_normal_force,
+                kn: r.kn,
+                kt: r.kt,
+                gamman: r.gamman,
+                gammat: r.gammat,
+                stress_i: r.stress_i,
+                stress_j: r.stress_j,
+                branch: r.branch as i32,
+            };
+            b::mcdem_status::MCDEM_OK
         }
-        *out = b::mcdem_normal_output {
-            fn_: r.normal_force,
-            fn_elastic: r.elastic_normal_force,
-            kn: r.kn,
-            kt: r.kt,
-            gamman: r.gamman,
-            gammat: r.gammat,
-            stress_i: r.stress_i,
-            stress_j: r.stress_j,
-            branch: r.branch as i32,
-        };
-        Ok(())
-    })
+        Ok(Err(e)) => fail(
+            message,
+            message_len,
+            b::mcdem_status::MCDEM_ERR_NUMERICAL,
+            &e.message,
+        ),
+        Err(_) => fail(
+            message,
+            message_len,
+            b::mcdem_status::MCDEM_ERR_INTERNAL,
+            "mcdem: internal error (panic in the contact law)",
+        ),
+    }
+}
+
+/// Report an error of a hot entry point: message into the caller's buffer, status returned.
+#[cold]
+#[inline(never)]
+fn fail(message: *mut c_char, message_len: usize, status: Status, text: &str) -> Status {
+    write_message(message, message_len, text);
+    status
 }
 
 /// 4/3 π R³.

@@ -226,13 +226,35 @@ impl PairLaw {
         self.evaluate_spec::<General>(c, input, history)
     }
 
+    /// [`PairLaw::evaluate_normal`] through the general instance (for tests, as above).
+    #[doc(hidden)]
+    pub fn evaluate_normal_general(
+        &self,
+        c: &ContactConstants,
+        input: &NormalInput,
+        stored_max_overlap: f64,
+    ) -> Result<NormalOutput, LawError> {
+        self.evaluate_normal_spec::<General>(c, input, stored_max_overlap)
+    }
+
     /// Which compiled instance of the law serves this law's options (see [`Spec`]).
     #[inline(always)]
     fn spec(&self) -> SpecId {
-        if self.options == Options::DEFAULT {
+        if self.options.same_as(&Options::DEFAULT) {
             SpecId::Default(self.kind)
-        } else if self.options == Options::DEFAULT_CDT {
+        } else if self.options.same_as(&Options::DEFAULT_CDT) {
             SpecId::DefaultCdt(self.kind)
+        } else {
+            SpecId::General
+        }
+    }
+
+    /// The instance for the normal part alone, which does not read `tangential` and `rolling`
+    /// (the LIGGGHTS plugin turns both off in the law: LIGGGHTS computes them).
+    #[inline(always)]
+    fn normal_spec(&self) -> SpecId {
+        if self.options.same_normal_part(&Options::DEFAULT) {
+            SpecId::Default(self.kind)
         } else {
             SpecId::General
         }
@@ -387,7 +409,7 @@ impl PairLaw {
         input: &NormalInput,
         stored_max_overlap: f64,
     ) -> Result<NormalOutput, LawError> {
-        match self.spec() {
+        match self.normal_spec() {
             SpecId::Default(PairKind::Particle) | SpecId::DefaultCdt(PairKind::Particle) => {
                 self.evaluate_normal_spec::<Fixed<false, false>>(c, input, stored_max_overlap)
             }
@@ -395,6 +417,34 @@ impl PairLaw {
                 self.evaluate_normal_spec::<Fixed<true, false>>(c, input, stored_max_overlap)
             }
             SpecId::General => self.evaluate_normal_spec::<General>(c, input, stored_max_overlap),
+        }
+    }
+
+    /// [`PairLaw::evaluate_normal`] with the per-contact constants computed here from the masses
+    /// (`mass_j <= 0`: immovable partner; ignored for walls), inside the compiled instance, for
+    /// callers that cannot cache them (the LIGGGHTS plugin).
+    #[inline(always)]
+    pub fn evaluate_normal_sized(
+        &self,
+        input: &NormalInput,
+        mass_i: f64,
+        mass_j: f64,
+        stored_max_overlap: f64,
+    ) -> Result<NormalOutput, LawError> {
+        let (ri, rj) = (input.radius_i, input.radius_j);
+        match self.normal_spec() {
+            SpecId::Default(PairKind::Particle) | SpecId::DefaultCdt(PairKind::Particle) => {
+                let c = self.contact_constants(ri, rj, mass_i, mass_j);
+                self.evaluate_normal_spec::<Fixed<false, false>>(&c, input, stored_max_overlap)
+            }
+            SpecId::Default(PairKind::Wall) | SpecId::DefaultCdt(PairKind::Wall) => {
+                let c = self.contact_constants(ri, rj, mass_i, mass_j);
+                self.evaluate_normal_spec::<Fixed<true, false>>(&c, input, stored_max_overlap)
+            }
+            SpecId::General => {
+                let c = self.contact_constants(ri, rj, mass_i, mass_j);
+                self.evaluate_normal_spec::<General>(&c, input, stored_max_overlap)
+            }
         }
     }
 
@@ -419,7 +469,7 @@ impl PairLaw {
         if delta >= limit {
             return Err(beyond_range(delta, limit, wall));
         }
-        // The normal part does not read `rolling`: one instance serves both default variants.
+        // The normal part reads neither `tangential` nor `rolling` (see `normal_spec`).
         let opts = &S::options(self);
         let coef = &self.coefficients;
 

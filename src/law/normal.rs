@@ -101,10 +101,13 @@ pub fn pull_off_point(exponent: Exponent, c: &ContactConstants, max_overlap: f64
 const SELF_CONSISTENT_RESET_ITERATIONS: usize = 60;
 
 /// New δ_max after the contact reached the adhesive branch at overlap `overlap` (Eq. 16).
+/// (Rare: kept out of line, with the constants by value so that the caller's stay in registers.)
+#[cold]
+#[inline(never)]
 fn reset_max_overlap(
     exponent: Exponent,
     reset: ResetMode,
-    c: &ContactConstants,
+    c: ContactConstants,
     overlap: f64,
     old_max: f64,
     k2s: f64,
@@ -120,7 +123,7 @@ fn reset_max_overlap(
             let dn = pow_n(exponent, overlap);
             let g = |x: f64| {
                 let xn = pow_n(exponent, x);
-                unloading_coefficient(c, x) * (dn - xn) + k1 * xn + kc * dn
+                unloading_coefficient(&c, x) * (dn - xn) + k1 * xn + kc * dn
             };
             let (mut lo, mut hi) = (overlap, old_max.min(c.saturation_overlap));
             if g(hi) > 0.0 {
@@ -207,7 +210,7 @@ pub fn hysteretic_force_with_power(
         } else {
             force = -kc * dn;
             branch = Branch::Adhesive;
-            new_max = reset_max_overlap(exponent, reset, c, overlap, max_overlap, k2s);
+            new_max = reset_max_overlap(exponent, reset, *c, overlap, max_overlap, k2s);
         }
     } else {
         // Plastic-flow regime (Eq. 10), branch selection of Eq. 13. Here δ_max < δ*_max, and
@@ -230,7 +233,7 @@ pub fn hysteretic_force_with_power(
         } else {
             force = -kc * dn;
             branch = Branch::Adhesive;
-            new_max = reset_max_overlap(exponent, reset, c, overlap, max_overlap, k2s);
+            new_max = reset_max_overlap(exponent, reset, *c, overlap, max_overlap, k2s);
         }
     }
     HystereticForce {

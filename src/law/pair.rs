@@ -33,6 +33,19 @@ pub struct PairLaw {
     pub damping_tangential_prefactor: f64,
     /// β·ν_eq·π/3: F_mc = this × R*·δ·(T_i + T_j) in the trace variant (Eqs. 18–20 folded).
     pub multicontact_trace_prefactor: f64,
+    /// The size-independent parts of the per-contact constants (see [`PairLaw::contact_constants`]).
+    scaling: ContactScaling,
+}
+
+/// δ*_max = `saturation`·R* (Eq. 8 with k2/(k2−k1) = (k2/k1)/((k2/k1)−1)), (δ*_max)ⁿ =
+/// `saturation_power`·R*ⁿ and (k2−k1)/δ*_max = `slope`·k1/R*; infinite / zero when the law cannot
+/// saturate (elastic, or constant k2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct ContactScaling {
+    plastic: bool,
+    saturation: f64,
+    saturation_power: f64,
+    slope: f64,
 }
 
 impl PairLaw {
@@ -57,6 +70,24 @@ impl PairLaw {
         } else {
             0.0
         };
+        let ratio = coefficients.unloading_stiffness;
+        let plastic = ratio > 1.0;
+        let scaling = if plastic && options.k2_mode == K2Mode::Growing {
+            let saturation = ratio / (ratio - 1.0) * coefficients.plasticity_depth * 2.0;
+            ContactScaling {
+                plastic,
+                saturation,
+                saturation_power: pow_n(options.exponent, saturation),
+                slope: (ratio - 1.0) / saturation,
+            }
+        } else {
+            ContactScaling {
+                plastic,
+                saturation: f64::INFINITY,
+                saturation_power: f64::INFINITY,
+                slope: 0.0,
+            }
+        };
         let damping_factor = log_damping_factor(coefficients.coefficient_restitution);
         let hertz_damping = -2.0 * SQRT_FIVE_SIXTHS * damping_factor;
         Ok(PairLaw {
@@ -72,12 +103,13 @@ impl PairLaw {
             multicontact_trace_prefactor: coefficients.multicontact_prefactor
                 * poisson_eq
                 * (std::f64::consts::PI / 3.0),
+            scaling,
         })
     }
 
     /// Per-contact constants for particle radii `radius_i`, `radius_j` (m) and masses (kg).
     /// For walls `radius_j` and `mass_j` are ignored; `mass_j <= 0` means an immovable partner.
-    #[inline]
+    #[inline(always)]
     pub fn contact_constants(
         &self,
         radius_i: f64,
@@ -97,39 +129,39 @@ impl PairLaw {
             ),
         };
         let c = &self.coefficients;
+        let k = &self.scaling;
         let sqrt_effective_radius = effective_radius.sqrt();
-        let loading = match self.options.exponent {
-            Exponent::ThreeHalves => {
-                4.0 / 3.0 * self.effective_youngs_modulus * sqrt_effective_radius
-            }
-            Exponent::Linear => c.loading_stiffness,
+        // R*ⁿ and k1 = 4/3·E*·√R* (n = 3/2) or the given k1 (n = 1).
+        let (radius_power, loading) = match self.options.exponent {
+            Exponent::ThreeHalves => (
+                effective_radius * sqrt_effective_radius,
+                4.0 / 3.0 * self.effective_youngs_modulus * sqrt_effective_radius,
+            ),
+            Exponent::Linear => (effective_radius, c.loading_stiffness),
         };
         let unloading_max = c.unloading_stiffness * loading;
-        let plastic = unloading_max > loading;
-        // Eq. 8: δ*_max = k2/(k2−k1)·φ_f·2R*; undefined (no saturation) for an elastic law or in
-        // constant-k2 mode.
-        let saturation_overlap = if plastic && self.options.k2_mode == K2Mode::Growing {
-            unloading_max / (unloading_max - loading) * c.plasticity_depth * 2.0 * effective_radius
+        // Eq. 8: δ*_max = k2/(k2−k1)·φ_f·2R*; infinite (no saturation) for an elastic law or in
+        // constant-k2 mode. Eq. 10's slope (k2 − k1)/δ*_max, so that the law multiplies.
+        let (saturation_overlap, saturation_power, unloading_slope) = if k.saturation.is_finite() {
+            (
+                k.saturation * effective_radius,
+                k.saturation_power * radius_power,
+                k.slope * loading / effective_radius,
+            )
         } else {
-            f64::INFINITY
-        };
-        // Eq. 10's slope (k2 − k1)/δ*_max, so that the law multiplies instead of dividing.
-        let unloading_slope = if saturation_overlap.is_finite() {
-            (unloading_max - loading) / saturation_overlap
-        } else {
-            0.0
+            (f64::INFINITY, f64::INFINITY, 0.0)
         };
         ContactConstants {
             effective_radius,
             sqrt_effective_radius,
-            saturation_power: pow_n(self.options.exponent, saturation_overlap),
+            saturation_power,
             effective_mass,
             loading_stiffness: loading,
             unloading_stiffness_max: unloading_max,
             adhesion_stiffness: c.adhesion_stiffness * loading,
             saturation_overlap,
             unloading_slope,
-            plastic,
+            plastic: k.plastic,
         }
     }
 }

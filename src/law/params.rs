@@ -7,6 +7,7 @@ use std::fmt;
 
 /// Overlap exponent n of the hysteretic law (MODEL.md §4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
 pub enum Exponent {
     /// n = 3/2: the paper's law, stiffnesses in N·m^-3/2.
     ThreeHalves,
@@ -16,6 +17,7 @@ pub enum Exponent {
 
 /// Dependence of the unloading coefficient k2* on the maximum overlap.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
 pub enum K2Mode {
     /// k2* grows from k1 to k2 with δ_max/δ*_max (MODEL.md Eq. 10).
     Growing,
@@ -25,6 +27,7 @@ pub enum K2Mode {
 
 /// How δ_max is lowered on the adhesive branch (MODEL.md Eq. 16).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
 pub enum ResetMode {
     /// δ_max = ((k2*+kc)/(k2*−k1))^(1/n)·δ with the pre-reset k2*.
     Liggghts,
@@ -36,6 +39,7 @@ pub enum ResetMode {
 
 /// Pair pressure P of the multi-contact term.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
 pub enum PressureMode {
     /// P = (T_i + T_j)/3 (MODEL.md Eq. 20).
     Trace,
@@ -45,6 +49,7 @@ pub enum PressureMode {
 
 /// Multi-contact term on particle–wall contacts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
 pub enum WallMode {
     /// No multi-contact term on wall contacts (they still count in T_i).
     Off,
@@ -54,6 +59,7 @@ pub enum WallMode {
 
 /// Normal force used by CDT rolling friction (MODEL.md §8).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
 pub enum CdtForce {
     /// max(0, F_hys + F0 + F_mc).
     ElasticActual,
@@ -63,6 +69,7 @@ pub enum CdtForce {
 
 /// Tangential model (MODEL.md §7).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
 pub enum Tangential {
     /// LIGGGHTS `tangential history`.
     History,
@@ -74,6 +81,7 @@ pub enum Tangential {
 
 /// Rolling model (MODEL.md §8).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
 pub enum Rolling {
     /// No rolling resistance.
     Off,
@@ -82,7 +90,9 @@ pub enum Rolling {
 }
 
 /// The law's options; `Options::default()` is the decisions table of MODEL.md.
+/// (`repr(C)` with one byte per field, so that [`Options::same_as`] compares them as bytes.)
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(C)]
 pub struct Options {
     pub exponent: Exponent,
     pub k2_mode: K2Mode,
@@ -124,6 +134,29 @@ impl Options {
         torsion_torque: false,
         clamp_pressure: false,
     };
+
+    /// The options as their twelve bytes (one per field, in declaration order).
+    #[inline(always)]
+    fn as_bytes(&self) -> &[u8; 12] {
+        const _: () = assert!(std::mem::size_of::<Options>() == 12);
+        // SAFETY: repr(C) struct of twelve one-byte fields (repr(u8) enums and bools): size 12,
+        // alignment 1, no padding, every byte initialised.
+        unsafe { &*(self as *const Options as *const [u8; 12]) }
+    }
+
+    /// `self == other`, as one comparison of twelve bytes (cheap enough for every contact).
+    #[inline(always)]
+    pub fn same_as(&self, other: &Options) -> bool {
+        self.as_bytes() == other.as_bytes()
+    }
+
+    /// `self == other` for every option the normal part of a contact reads (all but `tangential`
+    /// and `rolling`).
+    #[inline(always)]
+    pub fn same_normal_part(&self, other: &Options) -> bool {
+        let (a, b) = (self.as_bytes(), other.as_bytes());
+        a[..6] == b[..6] && a[8..] == b[8..]
+    }
 
     /// [`Options::DEFAULT`] with CDT rolling friction.
     pub const DEFAULT_CDT: Options = Options {
