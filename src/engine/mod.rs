@@ -48,6 +48,7 @@ pub mod neighbor;
 pub mod particles;
 pub mod simulation;
 pub mod stress;
+mod team;
 pub mod timestep;
 pub mod walls;
 

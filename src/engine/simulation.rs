@@ -2,9 +2,9 @@
 //! and the fixes, and advances them in LIGGGHTS' order (module docs of [`super`]).
 
 use std::fmt;
+use std::sync::Mutex;
 
 use nalgebra::Vector3;
-use rayon::prelude::*;
 
 use crate::law::normal::unloading_coefficient;
 use crate::law::stress::particle_volume;
@@ -22,6 +22,7 @@ use super::mesh::TriMesh;
 use super::neighbor::{image_table, NeighborList, NeighborSettings, PairList};
 use super::particles::{ParticleSpec, Particles};
 use super::stress::{GainStats, StressTrace};
+use super::team::Team;
 use super::timestep::{rayleigh_timestep, TimestepReport};
 use super::walls::{MeshHandle, MeshState, PlaneHandle, PlaneState, PlaneWall};
 
@@ -106,7 +107,7 @@ pub struct Simulation {
     virial: [f64; 6],
     contacts: u64,
     threads: usize,
-    pool: Option<rayon::ThreadPool>,
+    team: Option<Team>,
     buffers: Vec<ThreadBuffer>,
     config: KernelConfig,
     pass: PassFn,
@@ -151,7 +152,7 @@ impl Simulation {
             virial: [0.0; 6],
             contacts: 0,
             threads: 1,
-            pool: None,
+            team: None,
             buffers: Vec::new(),
             config: KernelConfig::default(),
             pass: select_pass(KernelConfig::default()),
@@ -317,12 +318,10 @@ impl Simulation {
     /// counts agree to round-off; with one count they are reproducible bit for bit.
     pub fn set_threads(&mut self, threads: usize) -> Result<(), EngineError> {
         let threads = threads.max(1);
-        self.pool = if threads > 1 {
+        self.team = if threads > 1 {
             Some(
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
-                    .build()
-                    .map_err(|e| EngineError::Config(format!("thread pool: {e}")))?,
+                Team::new(threads)
+                    .map_err(|e| EngineError::Config(format!("worker threads: {e}")))?,
             )
         } else {
             None
@@ -982,15 +981,10 @@ fn force_pass<const MC: bool, const H: bool, const T: bool, const G: bool>(
         virial: [0.0; 6],
     };
     let pairs = &mut sim.neighbor.pairs;
-    match &sim.pool {
-        Some(pool) if sim.threads > 1 && n > 0 => parallel_pairs::<MC, H, T>(
-            &frame,
-            pairs,
-            &mut sums,
-            pool,
-            &mut sim.buffers,
-            sim.threads,
-        )?,
+    match &sim.team {
+        Some(team) if n > 0 => {
+            parallel_pairs::<MC, H, T>(&frame, pairs, &mut sums, team, &mut sim.buffers)?
+        }
         _ => {
             if n > 0 {
                 pair_rows::<MC, H, T>(
@@ -1020,16 +1014,18 @@ fn force_pass<const MC: bool, const H: bool, const T: bool, const G: bool>(
     Ok(())
 }
 
-/// The pair loop on `threads` threads: contiguous row ranges of about equal pair counts,
-/// thread 0 writing the main arrays and the others private buffers, added in thread order.
+/// The pair loop on the team's threads: contiguous row ranges of about equal pair counts,
+/// member 0 writing the main arrays and the others private buffers, then added to the main
+/// arrays in member order (so a result depends on the number of threads only through the order
+/// of those additions, i.e. to round-off).
 fn parallel_pairs<const MC: bool, const H: bool, const T: bool>(
     fr: &Frame,
     pairs: &mut PairList,
     main: &mut Sums,
-    pool: &rayon::ThreadPool,
+    team: &Team,
     buffers: &mut Vec<ThreadBuffer>,
-    threads: usize,
 ) -> Result<(), EngineError> {
+    let threads = team.members();
     let n = fr.position.len();
     let total = pairs.partner.len();
     let mut bounds = vec![0usize];
@@ -1062,7 +1058,7 @@ fn parallel_pairs<const MC: bool, const H: bool, const T: bool>(
     let constants = &pairs.constants;
     let mut rest: &mut [ContactHistory] = &mut pairs.history;
     let mut offset = 0usize;
-    let mut jobs: Vec<Job> = Vec::with_capacity(threads);
+    let mut jobs: Vec<Mutex<Job>> = Vec::with_capacity(threads);
     let mut buffer_iter = buffers.iter_mut();
     let mut main_sums = Some(Sums {
         force: &mut *main.force,
@@ -1096,43 +1092,45 @@ fn parallel_pairs<const MC: bool, const H: bool, const T: bool>(
                 virial: [0.0; 6],
             }
         };
-        jobs.push(Job {
+        jobs.push(Mutex::new(Job {
             rows: a..b,
             history: head,
             sums,
             zero: t > 0,
             result: Ok(()),
-        });
+        }));
     }
-    pool.install(|| {
-        jobs.par_iter_mut().for_each(|job| {
-            if job.zero {
-                job.sums.force.fill(Vector3::zeros());
-                if T {
-                    job.sums.torque.fill(Vector3::zeros());
-                }
-                if MC {
-                    job.sums.stress.fill(0.0);
-                    job.sums.gain.fill(0.0);
-                }
+    // Each member locks only its own job: the locks are never contended.
+    team.run(|k| {
+        let mut guard = jobs[k].lock().expect("pair job");
+        let job = &mut *guard;
+        if job.zero {
+            job.sums.force.fill(Vector3::zeros());
+            if T {
+                job.sums.torque.fill(Vector3::zeros());
             }
-            if job.rows.start < job.rows.end {
-                job.result = pair_rows::<MC, H, T>(
-                    fr,
-                    job.rows.clone(),
-                    row_start,
-                    partner,
-                    image,
-                    constants,
-                    job.history,
-                    &mut job.sums,
-                );
+            if MC {
+                job.sums.stress.fill(0.0);
+                job.sums.gain.fill(0.0);
             }
-        })
+        }
+        if job.rows.start < job.rows.end {
+            job.result = pair_rows::<MC, H, T>(
+                fr,
+                job.rows.clone(),
+                row_start,
+                partner,
+                image,
+                constants,
+                job.history,
+                &mut job.sums,
+            );
+        }
     });
     let mut contacts = 0;
     let mut virial = [0.0; 6];
     for job in jobs {
+        let job = job.into_inner().expect("pair job");
         job.result?;
         contacts += job.sums.contacts;
         for (v, w) in virial.iter_mut().zip(job.sums.virial) {
@@ -1143,27 +1141,64 @@ fn parallel_pairs<const MC: bool, const H: bool, const T: bool>(
     for (v, w) in main.virial.iter_mut().zip(virial) {
         *v += w;
     }
-    pool.install(|| {
-        for b in buffers.iter() {
-            main.force
-                .par_iter_mut()
-                .zip(b.force.par_iter())
-                .for_each(|(a, x)| *a += x);
+
+    // Add the buffers to the main arrays, each member over its own range of particles.
+    let chunk = n.div_ceil(threads);
+    /// One member's range of the main force, torque, stress and gain arrays.
+    type Range<'a> = (
+        &'a mut [Vector3<f64>],
+        &'a mut [Vector3<f64>],
+        &'a mut [f64],
+        &'a mut [f64],
+    );
+    let parts: Vec<Mutex<Range>> = {
+        let mut force = &mut *main.force;
+        let mut torque: &mut [Vector3<f64>] = if T { &mut *main.torque } else { &mut [] };
+        let mut stress: &mut [f64] = if MC { &mut *main.stress } else { &mut [] };
+        let mut gain: &mut [f64] = if MC { &mut *main.gain } else { &mut [] };
+        (0..threads)
+            .map(|_| {
+                // (the lengths are read before `take` empties the slices)
+                let (nf, nt, ns, ng) = (
+                    chunk.min(force.len()),
+                    chunk.min(torque.len()),
+                    chunk.min(stress.len()),
+                    chunk.min(gain.len()),
+                );
+                let (f, f_rest) = std::mem::take(&mut force).split_at_mut(nf);
+                force = f_rest;
+                let (t, t_rest) = std::mem::take(&mut torque).split_at_mut(nt);
+                torque = t_rest;
+                let (s, s_rest) = std::mem::take(&mut stress).split_at_mut(ns);
+                stress = s_rest;
+                let (g, g_rest) = std::mem::take(&mut gain).split_at_mut(ng);
+                gain = g_rest;
+                Mutex::new((f, t, s, g))
+            })
+            .collect()
+    };
+    let buffers = &*buffers;
+    team.run(|k| {
+        let mut guard = parts[k].lock().expect("reduction range");
+        let (force, torque, stress, gain) = &mut *guard;
+        let start = k * chunk;
+        for b in buffers {
+            let range = start..start + force.len();
+            for (a, x) in force.iter_mut().zip(&b.force[range.clone()]) {
+                *a += x;
+            }
             if T {
-                main.torque
-                    .par_iter_mut()
-                    .zip(b.torque.par_iter())
-                    .for_each(|(a, x)| *a += x);
+                for (a, x) in torque.iter_mut().zip(&b.torque[range.clone()]) {
+                    *a += x;
+                }
             }
             if MC {
-                main.stress
-                    .par_iter_mut()
-                    .zip(b.stress.par_iter())
-                    .for_each(|(a, x)| *a += x);
-                main.gain
-                    .par_iter_mut()
-                    .zip(b.gain.par_iter())
-                    .for_each(|(a, x)| *a += x);
+                for (a, x) in stress.iter_mut().zip(&b.stress[range.clone()]) {
+                    *a += x;
+                }
+                for (a, x) in gain.iter_mut().zip(&b.gain[range]) {
+                    *a += x;
+                }
             }
         }
     });
