@@ -112,30 +112,61 @@ pub(crate) fn pair_rows<const MC: bool, const H: bool, const T: bool>(
 ) -> Result<(), EngineError> {
     let base = row_start[rows.start] as usize;
     let mut scratch: ContactHistory;
+    // Every per-particle array re-sliced to the particle count: the checks of `j < n` for all of
+    // them are then one comparison (the compiler merges bounds checks on equal lengths).
+    let n = fr.position.len();
+    let position = &fr.position[..n];
+    let velocity = &fr.velocity[..n];
+    let omega = &fr.omega[..n];
+    let radius = &fr.radius[..n];
+    let mass = &fr.mass[..n];
+    let atom_type = &fr.atom_type[..n];
+    let trace = if MC { &fr.trace[..n] } else { &[][..] };
+    let force = &mut sums.force[..n];
+    let torque = if T {
+        &mut sums.torque[..n]
+    } else {
+        &mut [][..]
+    };
+    let (stress, gain) = if MC {
+        (&mut sums.stress[..n], &mut sums.gain[..n])
+    } else {
+        (&mut [][..], &mut [][..])
+    };
+    let (mut contacts, mut virial) = (0u64, sums.virial);
     for i in rows {
         let (k0, k1) = (row_start[i] as usize, row_start[i + 1] as usize);
         if k0 == k1 {
             continue;
         }
-        let xi = fr.position[i];
-        let ri = fr.radius[i];
-        let mi = fr.mass[i];
-        let ti = fr.atom_type[i];
-        let vi = fr.velocity[i];
-        let wi = fr.omega[i];
-        let trace_i = if MC { fr.trace[i] } else { 0.0 };
+        let xi = position[i];
+        let ri = radius[i];
+        let mi = mass[i];
+        let ti = atom_type[i];
+        let vi = velocity[i];
+        let wi = omega[i];
+        let trace_i = if MC { trace[i] } else { 0.0 };
         let mut fi = Vector3::zeros();
         let mut taui = Vector3::zeros();
         let mut si = 0.0;
         let mut gi = 0.0;
-        for k in k0..k1 {
-            let j = partner[k] as usize;
-            let d = xi - fr.position[j] - fr.images[image[k] as usize];
+        // The row's entries as slices of one length (no per-entry bounds checks on them).
+        let row_partner = &partner[k0..k1];
+        let row_image = &image[k0..k1][..row_partner.len()];
+        let row_constants = &constants[k0..k1][..row_partner.len()];
+        let row_history: &mut [ContactHistory] = if H {
+            &mut history[k0 - base..k1 - base][..row_partner.len()]
+        } else {
+            &mut []
+        };
+        for e in 0..row_partner.len() {
+            let j = row_partner[e] as usize;
+            let d = xi - position[j] - fr.images[row_image[e] as usize];
             let rsq = d.norm_squared();
-            let rj = fr.radius[j];
+            let rj = radius[j];
             let radsum = ri + rj;
             let hist: &mut ContactHistory = if H {
-                &mut history[k - base]
+                &mut row_history[e]
             } else {
                 scratch = ContactHistory::default();
                 &mut scratch
@@ -147,7 +178,7 @@ pub(crate) fn pair_rows<const MC: bool, const H: bool, const T: bool>(
                 }
                 continue;
             }
-            let tj = fr.atom_type[j];
+            let tj = atom_type[j];
             let law = fr
                 .laws
                 .pair(ti, tj)
@@ -155,8 +186,8 @@ pub(crate) fn pair_rows<const MC: bool, const H: bool, const T: bool>(
             let r = rsq.sqrt();
             let normal = d * (1.0 / r);
             let delta = radsum - r;
-            let mj = fr.mass[j];
-            let c = &constants[k];
+            let mj = mass[j];
+            let c = &row_constants[e];
             let input = ContactInput {
                 normal,
                 overlap: delta,
@@ -165,11 +196,11 @@ pub(crate) fn pair_rows<const MC: bool, const H: bool, const T: bool>(
                 mass_i: mi,
                 mass_j: mj,
                 velocity_i: vi,
-                velocity_j: fr.velocity[j],
+                velocity_j: velocity[j],
                 omega_i: wi,
-                omega_j: fr.omega[j],
+                omega_j: omega[j],
                 trace_i,
-                trace_j: if MC { fr.trace[j] } else { 0.0 },
+                trace_j: if MC { trace[j] } else { 0.0 },
                 stress: None,
                 dt: fr.dt,
                 update_history: fr.update_history,
@@ -178,35 +209,37 @@ pub(crate) fn pair_rows<const MC: bool, const H: bool, const T: bool>(
                 .evaluate_with_constants(c, &input, hist)
                 .map_err(|e| law_error(fr, i, Partner::Particle(fr.id[j]), delta, e))?;
             fi += out.force_i;
-            sums.force[j] -= out.force_i;
+            force[j] -= out.force_i;
             if T {
                 taui += out.torque_i;
-                sums.torque[j] += out.torque_j;
+                torque[j] += out.torque_j;
             }
             if MC {
                 si += out.stress_i;
-                sums.stress[j] += out.stress_j;
+                stress[j] += out.stress_j;
                 let bn = mc_factor(law);
                 if bn > 0.0 {
                     let a = std::f64::consts::PI * c.effective_radius * delta;
                     gi += bn * a * (ri - 0.5 * delta);
-                    sums.gain[j] += bn * a * (rj - 0.5 * delta);
+                    gain[j] += bn * a * (rj - 0.5 * delta);
                 }
             }
             if fr.virial {
-                add_virial(&mut sums.virial, &d, &out.force_i);
+                add_virial(&mut virial, &d, &out.force_i);
             }
-            sums.contacts += 1;
+            contacts += 1;
         }
-        sums.force[i] += fi;
+        force[i] += fi;
         if T {
-            sums.torque[i] += taui;
+            torque[i] += taui;
         }
         if MC {
-            sums.stress[i] += si;
-            sums.gain[i] += gi;
+            stress[i] += si;
+            gain[i] += gi;
         }
     }
+    sums.contacts += contacts;
+    sums.virial = virial;
     Ok(())
 }
 
