@@ -241,7 +241,8 @@ done
 # ---------------------------------------------------------------------------------- page
 page=results/README.md
 commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
-dirty=$(git status --porcelain 2>/dev/null | grep -q . && echo ", with uncommitted changes" || true)
+# (this script's own outputs under results/ do not count as changes to the code that made them)
+dirty=$(git status --porcelain 2>/dev/null | grep -v ' results/' | grep -q . && echo ", with uncommitted changes" || true)
 {
   cat <<PAGE
 # The compaction study: MCC-A and MCC-P (issue 5)
