@@ -127,15 +127,28 @@ fn the_good_deck_runs_and_writes_its_output() {
 
 #[test]
 fn unsupported_command() {
-    let text = deck("0.3", "1e-8", "lattice fcc 2e-4");
+    let text = deck(
+        "0.3",
+        "1e-8",
+        "displace_atoms all random 1e-6 1e-6 1e-6 123457 units box",
+    );
     let m = fails(
         "unsupported",
         &text,
         &[],
-        &line_of(&text, "lattice"),
-        "lattice: unknown command",
+        &line_of(&text, "displace_atoms"),
+        "displace_atoms: unknown command",
     );
     assert!(m.contains("mcdem runs this LIGGGHTS subset"), "{m}");
+    // A lattice command needs a lattice: `create_atoms box` before `lattice` names its line.
+    let text = deck("0.3", "1e-8", "create_atoms 1 box");
+    fails(
+        "no-lattice",
+        &text,
+        &[],
+        &line_of(&text, "create_atoms 1 box"),
+        "create_atoms box|region needs a lattice",
+    );
     // A known command with an unsupported style names its line too.
     let text = deck("0.3", "1e-8", "fix spin all move wiggle 1e-5 0 0 1e-3");
     fails(

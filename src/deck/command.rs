@@ -46,11 +46,21 @@ pub enum Command {
     CreateBox { atom_types: usize, region: String },
     /// `read_data FILE` (the file already read and checked).
     ReadData { path: PathBuf, data: Box<DataFile> },
-    /// `create_atoms TYPE single x y z [units box]`
+    /// `create_atoms TYPE single x y z [units box|lattice]` (default box, as in LIGGGHTS 3.8).
     CreateAtoms {
         atom_type: usize,
         position: [f64; 3],
+        /// The position is in lattice units (scaled by the lattice spacing).
+        lattice_units: bool,
     },
+    /// `create_atoms TYPE box` or `create_atoms TYPE region ID`: one atom on every point of the
+    /// current lattice inside the box (and the region).
+    CreateAtomsLattice {
+        atom_type: usize,
+        region: Option<String>,
+    },
+    /// `lattice none|sc|bcc|fcc SCALE`: the lattice constant SCALE in m (`units si`).
+    Lattice { style: LatticeStyle, scale: f64 },
     /// `set atom|type|group|region ID keyword value ...`
     Set(Set),
     /// `group ID style args`
@@ -138,16 +148,47 @@ pub enum BoundaryKind {
     ShrinkMin,
 }
 
-/// `region ID block xlo xhi ylo yhi zlo zhi [units box] [side in|out]`. Bounds may be ±INF.
+/// `region ID block xlo xhi ylo yhi zlo zhi [units box|lattice] [side in|out]`. Bounds may be
+/// ±INF.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Region {
     pub id: String,
-    /// Lower corner, m.
+    /// Lower corner (m, or lattice spacings with `lattice_units`).
     pub lo: [f64; 3],
-    /// Upper corner, m.
+    /// Upper corner.
     pub hi: [f64; 3],
     /// `side out`: the region is everything outside the block.
     pub outside: bool,
+    /// `units lattice`: the bounds are in lattice spacings (LIGGGHTS 3.8's default is box units,
+    /// unlike LAMMPS').
+    pub lattice_units: bool,
+}
+
+/// The unit cell of a `lattice` command (cubic cells, default orientation and origin).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LatticeStyle {
+    /// No lattice points; the scale only sets the spacing of lattice units.
+    None,
+    Sc,
+    Bcc,
+    Fcc,
+}
+
+impl LatticeStyle {
+    /// The basis atoms of the cubic unit cell, in units of the lattice constant.
+    pub fn basis(self) -> &'static [[f64; 3]] {
+        match self {
+            LatticeStyle::None => &[],
+            LatticeStyle::Sc => &[[0.0, 0.0, 0.0]],
+            LatticeStyle::Bcc => &[[0.0, 0.0, 0.0], [0.5, 0.5, 0.5]],
+            LatticeStyle::Fcc => &[
+                [0.0, 0.0, 0.0],
+                [0.5, 0.5, 0.0],
+                [0.5, 0.0, 0.5],
+                [0.0, 0.5, 0.5],
+            ],
+        }
+    }
 }
 
 /// `set` target.
@@ -351,13 +392,20 @@ pub enum FixStyle {
     /// `nve/sphere`
     NveSphere,
     /// `move linear vx vy vz`, `None` for NULL (that component is integrated from the forces).
-    MoveLinear { velocity: [Option<f64>; 3] },
-    /// `move rotate Px Py Pz Rx Ry Rz period`: rigid rotation about the axis R through P (m),
-    /// period in s; position, velocity and angular velocity are prescribed.
+    /// `lattice_units` (`units lattice`; default box): the velocity is in lattice spacings per
+    /// second.
+    MoveLinear {
+        velocity: [Option<f64>; 3],
+        lattice_units: bool,
+    },
+    /// `move rotate Px Py Pz Rx Ry Rz period`: rigid rotation about the axis R through P (m, or
+    /// lattice spacings with `lattice_units`), period in s; position, velocity and angular
+    /// velocity are prescribed.
     MoveRotate {
         point: [f64; 3],
         axis: [f64; 3],
         period: f64,
+        lattice_units: bool,
     },
     /// `wall/gran ...`
     WallGran(WallGran),

@@ -33,6 +33,7 @@ pub const COMMANDS: &[&str] = &[
     "include",
     "jump",
     "label",
+    "lattice",
     "neigh_modify",
     "neighbor",
     "newton",
@@ -90,6 +91,7 @@ pub fn parse_command(words: &[String]) -> Result<Command, CommandError> {
         "create_box" => create_box(&mut a),
         "read_data" => read_data(&mut a),
         "create_atoms" => create_atoms(&mut a),
+        "lattice" => lattice(&mut a),
         "set" => set(&mut a),
         "group" => group(&mut a),
         "neighbor" => neighbor(&mut a),
@@ -406,16 +408,10 @@ fn region(a: &mut Args) -> Result<Command, String> {
         }
     }
     let mut outside = false;
+    let mut lattice_units = false;
     while !a.done() {
         match a.keyword("region keyword", &["units", "side"])? {
-            "units" => match a.word("the units (box)")? {
-                "box" => {}
-                w => {
-                    return Err(format!(
-                        "units '{w}' is not supported: write 'units box' (lengths in m)"
-                    ))
-                }
-            },
+            "units" => lattice_units = units_keyword(a)?,
             _ => outside = a.keyword("side", &["in", "out"])? == "out",
         }
     }
@@ -424,7 +420,30 @@ fn region(a: &mut Args) -> Result<Command, String> {
         lo,
         hi,
         outside,
+        lattice_units,
     }))
+}
+
+/// The value of a `units box|lattice` keyword: true for lattice units.
+fn units_keyword(a: &mut Args) -> Result<bool, String> {
+    Ok(a.keyword("units", &["box", "lattice"])? == "lattice")
+}
+
+/// `lattice none|sc|bcc|fcc SCALE`.
+fn lattice(a: &mut Args) -> Result<Command, String> {
+    let style = match a.keyword("lattice style", &["none", "sc", "bcc", "fcc"])? {
+        "none" => LatticeStyle::None,
+        "sc" => LatticeStyle::Sc,
+        "bcc" => LatticeStyle::Bcc,
+        _ => LatticeStyle::Fcc,
+    };
+    let scale = a.positive("the lattice constant (m)")?;
+    if let Some(w) = a.peek() {
+        return Err(format!(
+            "lattice keyword '{w}' is not supported (only 'lattice STYLE SCALE': cubic cell, default origin and orientation)"
+        ));
+    }
+    Ok(Command::Lattice { style, scale })
 }
 
 fn create_box(a: &mut Args) -> Result<Command, String> {
@@ -449,28 +468,34 @@ fn read_data(a: &mut Args) -> Result<Command, String> {
 
 fn create_atoms(a: &mut Args) -> Result<Command, String> {
     let atom_type = a.count("the atom type")?;
-    let style = a.word("the style (single)")?;
-    if style != "single" {
-        return Err(format!(
-            "create_atoms style '{style}' is not supported (supported: single; use read_data for packings)"
-        ));
-    }
-    let position = a.vec3("the position")?;
-    while !a.done() {
-        a.keyword("create_atoms keyword", &["units"])?;
-        match a.word("the units (box)")? {
-            "box" => {}
-            w => {
-                return Err(format!(
-                    "units '{w}' is not supported: write 'units box' (coordinates in m)"
-                ))
+    match a.keyword("create_atoms style", &["single", "box", "region"])? {
+        "single" => {
+            let position = a.vec3("the position")?;
+            let mut lattice_units = false;
+            while !a.done() {
+                a.keyword("create_atoms keyword", &["units"])?;
+                lattice_units = units_keyword(a)?;
             }
+            Ok(Command::CreateAtoms {
+                atom_type,
+                position,
+                lattice_units,
+            })
+        }
+        style => {
+            let region = if style == "region" {
+                Some(a.id("the region ID")?)
+            } else {
+                None
+            };
+            if let Some(w) = a.peek() {
+                return Err(format!(
+                    "create_atoms {style} keyword '{w}' is not supported (the atoms go on the lattice points of the current lattice)"
+                ));
+            }
+            Ok(Command::CreateAtomsLattice { atom_type, region })
         }
     }
-    Ok(Command::CreateAtoms {
-        atom_type,
-        position,
-    })
 }
 
 /// `*`, `n`, `n*`, `*n`, `m*n`.
@@ -823,7 +848,10 @@ fn fix_move(a: &mut Args) -> Result<FixStyle, String> {
                     _ => Some(a.f64(&format!("{n} (m/s or NULL)"))?),
                 };
             }
-            FixStyle::MoveLinear { velocity }
+            FixStyle::MoveLinear {
+                velocity,
+                lattice_units: false,
+            }
         }
         "rotate" => {
             let point = a.vec3("the rotation point")?;
@@ -836,6 +864,7 @@ fn fix_move(a: &mut Args) -> Result<FixStyle, String> {
                 point,
                 axis,
                 period,
+                lattice_units: false,
             }
         }
         w => {
@@ -844,27 +873,37 @@ fn fix_move(a: &mut Args) -> Result<FixStyle, String> {
             ))
         }
     };
-    move_units(a)?;
-    Ok(style)
+    let units = move_units(a)?;
+    Ok(match style {
+        FixStyle::MoveLinear { velocity, .. } => FixStyle::MoveLinear {
+            velocity,
+            lattice_units: units,
+        },
+        FixStyle::MoveRotate {
+            point,
+            axis,
+            period,
+            ..
+        } => FixStyle::MoveRotate {
+            point,
+            axis,
+            period,
+            lattice_units: units,
+        },
+        other => other,
+    })
 }
 
-/// The optional `units box` of `fix move` (lengths in m; `units lattice` needs a lattice).
-fn move_units(a: &mut Args) -> Result<(), String> {
+/// The optional `units box|lattice` of `fix move`: true for lattice units (default box).
+fn move_units(a: &mut Args) -> Result<bool, String> {
     match a.peek() {
-        None => Ok(()),
+        None => Ok(false),
         Some("units") => {
             a.i += 1;
-            match a.word("the units (box)")? {
-                "box" => {}
-                w => {
-                    return Err(format!(
-                        "units '{w}' is not supported: write 'units box' (lengths in m)"
-                    ))
-                }
-            }
+            let lattice = units_keyword(a)?;
             match a.peek() {
                 Some(w) => Err(format!("move keyword '{w}' is not supported")),
-                None => Ok(()),
+                None => Ok(lattice),
             }
         }
         Some(w) => Err(format!("move keyword '{w}' is not supported")),
@@ -1800,7 +1839,8 @@ mod tests {
                 id: "box".into(),
                 lo: [-5e-4, -3e-4, -3e-4],
                 hi: [5e-4, 3e-4, 3e-4],
-                outside: false
+                outside: false,
+                lattice_units: false,
             })
         );
         match p("region r block -INF INF 0 1 0 1 side out") {
@@ -1814,7 +1854,29 @@ mod tests {
         assert!(e("region r block 0 1 0 1 1 0").contains("zhi (0) must be greater than zlo (1)"));
         assert!(e("region r sphere 0 0 0 1")
             .contains("unknown region style 'sphere' (supported: block)"));
-        assert!(e("region r block 0 1 0 1 0 1 units lattice").contains("units box"));
+        match p("region r block 0 1 0 1 0 1 units lattice") {
+            Command::Region(r) => assert!(r.lattice_units),
+            c => panic!("{c:?}"),
+        }
+        // LIGGGHTS 3.8 reads region bounds in box units unless told otherwise
+        match p("region r block 0 1 0 1 0 1") {
+            Command::Region(r) => assert!(!r.lattice_units),
+            c => panic!("{c:?}"),
+        }
+        assert!(e("region r block 0 1 0 1 0 1 units metres")
+            .contains("unknown units 'metres' (supported: box lattice)"));
+        assert_eq!(
+            p("lattice fcc 2.743574e-4"),
+            Command::Lattice {
+                style: LatticeStyle::Fcc,
+                scale: 2.743574e-4
+            }
+        );
+        assert!(e("lattice hcp 1e-3")
+            .contains("unknown lattice style 'hcp' (supported: none sc bcc fcc)"));
+        assert!(e("lattice fcc -1e-3").contains("must be > 0"));
+        assert!(e("lattice fcc 1e-3 orient x 1 1 0")
+            .contains("lattice keyword 'orient' is not supported"));
         assert!(e("region r block 0 1 0 EDGE 0 1").contains("EDGE is not supported"));
         assert!(e("region r block 0 1 0 a 0 1").contains("yhi: expected a number, got 'a'"));
         assert_eq!(
@@ -1833,10 +1895,27 @@ mod tests {
             p("create_atoms 1 single -1e-4 0 0 units box"),
             Command::CreateAtoms {
                 atom_type: 1,
-                position: [-1e-4, 0.0, 0.0]
+                position: [-1e-4, 0.0, 0.0],
+                lattice_units: false,
             }
         );
-        assert!(e("create_atoms 1 box").contains("style 'box' is not supported"));
+        assert_eq!(
+            p("create_atoms 1 box"),
+            Command::CreateAtomsLattice {
+                atom_type: 1,
+                region: None
+            }
+        );
+        assert_eq!(
+            p("create_atoms 2 region r1"),
+            Command::CreateAtomsLattice {
+                atom_type: 2,
+                region: Some("r1".into())
+            }
+        );
+        assert!(e("create_atoms 1 box basis 1 2").contains("keyword 'basis' is not supported"));
+        assert!(e("create_atoms 1 random 10 1 NULL")
+            .contains("unknown create_atoms style 'random' (supported: single box region)"));
         assert!(e("create_atoms 1 single 0 0").contains("missing the position (z)"));
         assert_eq!(
             p("set atom * diameter 2e-4 density 1541.1"),
@@ -2033,7 +2112,8 @@ mod tests {
         assert_eq!(
             fix("fix m_1 p1 move linear 0.005 NULL 0"),
             FixStyle::MoveLinear {
-                velocity: [Some(0.005), None, Some(0.0)]
+                velocity: [Some(0.005), None, Some(0.0)],
+                lattice_units: false,
             }
         );
         assert!(e("fix m p1 move wiggle 1 0 0 1").contains("move style 'wiggle'"));
@@ -2042,12 +2122,13 @@ mod tests {
             FixStyle::MoveRotate {
                 point: [1.98e-4, 0.0, 0.0],
                 axis: [0.0, 1.0, 0.0],
-                period: 0.31
+                period: 0.31,
+                lattice_units: false,
             }
         );
         assert!(e("fix s p2 move rotate 0 0 0 0 0 0 1").contains("axis must not be 0 0 0"));
         assert!(e("fix s p2 move rotate 0 0 0 0 0 1 -1").contains("period (s) must be > 0"));
-        assert!(e("fix m p1 move linear 1 0 0 units lattice").contains("units 'lattice'"));
+        assert!(e("fix m p1 move linear 1 0 0 units metres").contains("unknown units 'metres'"));
         assert!(e("fix m p1 move linear 1 0").contains("missing vz"));
         assert!(e("fix m all nvt 1")
             .starts_with("fix nvt: unknown fix style 'nvt' (supported: ave/time"));

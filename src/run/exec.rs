@@ -196,6 +196,8 @@ pub(crate) struct State {
     soft: bool,
     hard: bool,
     pub(crate) regions: HashMap<String, Region>,
+    /// The last `lattice` command (style, lattice constant in m).
+    pub(crate) lattice: Option<(LatticeStyle, f64)>,
     pub(crate) box_spec: Option<BoxSpec>,
     pub(crate) groups: HashMap<String, u32>,
     /// Particles before the engine exists (moved into it at the first run).
@@ -258,6 +260,7 @@ impl<'w> Executor<'w> {
                 soft: false,
                 hard: false,
                 regions: HashMap::new(),
+                lattice: None,
                 box_spec: None,
                 groups,
                 particles: Particles::default(),
@@ -411,14 +414,35 @@ impl<'w> Executor<'w> {
                 if self.st.regions.contains_key(&r.id) {
                     return Err(err(s, format!("region ID '{}' is already used", r.id)));
                 }
-                self.st.regions.insert(r.id.clone(), r.clone());
+                // Stored in metres: lattice units scale by the spacing of the lattice defined now.
+                let mut r = r.clone();
+                if r.lattice_units {
+                    let a = self.st.lattice_spacing();
+                    for v in r.lo.iter_mut().chain(r.hi.iter_mut()) {
+                        *v *= a;
+                    }
+                    r.lattice_units = false;
+                }
+                self.st.regions.insert(r.id.clone(), r);
+            }
+            Command::Lattice { style, scale } => self.st.lattice = Some((*style, *scale)),
+            Command::CreateAtomsLattice { atom_type, region } => {
+                self.create_atoms_on_lattice(s, *atom_type, region.as_deref())?
             }
             Command::CreateBox { atom_types, region } => self.create_box(s, *atom_types, region)?,
             Command::ReadData { data, .. } => self.read_data(s, data)?,
             Command::CreateAtoms {
                 atom_type,
                 position,
-            } => self.create_atoms(s, *atom_type, *position)?,
+                lattice_units,
+            } => {
+                let a = if *lattice_units {
+                    self.st.lattice_spacing()
+                } else {
+                    1.0
+                };
+                self.create_atoms(s, *atom_type, position.map(|x| x * a))?
+            }
             Command::Set(set) => self.set(s, set)?,
             Command::Group(g) => self.group(s, g)?,
             Command::Neighbor { skin } => {
@@ -639,6 +663,72 @@ impl<'w> Executor<'w> {
         self.st
             .add_particle(&spec, DEFAULT_DENSITY)
             .map_err(|m| err(s, m))?;
+        Ok(())
+    }
+
+    /// `create_atoms TYPE box|region ID`: an atom on every lattice point in the box (lo ≤ x < hi
+    /// in each direction, as LIGGGHTS creates them) and, with a region, inside it; numbered in
+    /// LIGGGHTS' order (z cells outermost, then y, then x, then the basis atoms of a cell).
+    fn create_atoms_on_lattice(
+        &mut self,
+        s: &Statement,
+        atom_type: usize,
+        region: Option<&str>,
+    ) -> Result<(), DeckError> {
+        let (style, a) = match self.st.lattice {
+            Some((style, a)) if style != LatticeStyle::None => (style, a),
+            _ => {
+                return Err(err(
+                    s,
+                    "create_atoms box|region needs a lattice: define one first with 'lattice sc|bcc|fcc SCALE'",
+                ))
+            }
+        };
+        let b = self.st.box_spec.ok_or_else(|| {
+            err(
+                s,
+                "create_atoms needs the simulation box (create_box or read_data first)",
+            )
+        })?;
+        let region = match region {
+            Some(id) => Some(
+                self.st
+                    .regions
+                    .get(id)
+                    .cloned()
+                    .ok_or_else(|| err(s, format!("no region with ID '{id}'")))?,
+            ),
+            None => None,
+        };
+        let cells = |k: usize| {
+            let lo = (b.lo[k] / a).floor() as i64 - 1;
+            let hi = (b.hi[k] / a).ceil() as i64 + 1;
+            lo..=hi
+        };
+        let mut points = Vec::new();
+        for kz in cells(2) {
+            for ky in cells(1) {
+                for kx in cells(0) {
+                    for basis in style.basis() {
+                        let x = Vector3::new(
+                            (kx as f64 + basis[0]) * a,
+                            (ky as f64 + basis[1]) * a,
+                            (kz as f64 + basis[2]) * a,
+                        );
+                        let in_box = (0..3).all(|k| x[k] >= b.lo[k] && x[k] < b.hi[k]);
+                        if in_box && region.as_ref().map_or(true, |r| in_region(r, &x)) {
+                            points.push(x);
+                        }
+                    }
+                }
+            }
+        }
+        if points.is_empty() {
+            return Err(err(s, "create_atoms: no lattice point lies in the box"));
+        }
+        for x in points {
+            self.create_atoms(s, atom_type, [x.x, x.y, x.z])?;
+        }
         Ok(())
     }
 
@@ -869,18 +959,34 @@ impl<'w> Executor<'w> {
                 }
             }
             FixStyle::NveSphere => FixKind::Nve { mask, handle: None },
-            FixStyle::MoveLinear { velocity } => FixKind::MoveLinear {
-                mask,
-                velocity: *velocity,
-                handle: None,
-            },
+            FixStyle::MoveLinear {
+                velocity,
+                lattice_units,
+            } => {
+                let a = if *lattice_units {
+                    self.st.lattice_spacing()
+                } else {
+                    1.0
+                };
+                FixKind::MoveLinear {
+                    mask,
+                    velocity: velocity.map(|v| v.map(|v| v * a)),
+                    handle: None,
+                }
+            }
             FixStyle::MoveRotate {
                 point,
                 axis,
                 period,
+                lattice_units,
             } => FixKind::MoveRotate {
                 mask,
-                point: Vector3::from(*point),
+                point: Vector3::from(*point)
+                    * if *lattice_units {
+                        self.st.lattice_spacing()
+                    } else {
+                        1.0
+                    },
                 axis: Vector3::from(*axis),
                 period: *period,
                 handle: None,
@@ -1582,6 +1688,12 @@ fn in_region(r: &Region, x: &Vector3<f64>) -> bool {
 }
 
 impl State {
+    /// The length of one lattice unit, m: the lattice constant, 1 before any `lattice` command
+    /// (LIGGGHTS' default `lattice none 1.0`).
+    pub(crate) fn lattice_spacing(&self) -> f64 {
+        self.lattice.map_or(1.0, |(_, a)| a)
+    }
+
     /// The particles, wherever they live now.
     pub(crate) fn parts(&self) -> &Particles {
         match &self.sim {
