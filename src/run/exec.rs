@@ -416,13 +416,11 @@ impl<'w> Executor<'w> {
                 }
                 // Stored in metres: lattice units scale by the spacing of the lattice defined now.
                 let mut r = r.clone();
-                if r.lattice_units {
-                    let a = self.st.lattice_spacing();
-                    for v in r.lo.iter_mut().chain(r.hi.iter_mut()) {
-                        *v *= a;
-                    }
-                    r.lattice_units = false;
+                let a = self.st.length_unit(r.lattice_units);
+                for v in r.lo.iter_mut().chain(r.hi.iter_mut()) {
+                    *v *= a;
                 }
+                r.lattice_units = false;
                 self.st.regions.insert(r.id.clone(), r);
             }
             Command::Lattice { style, scale } => self.st.lattice = Some((*style, *scale)),
@@ -436,11 +434,7 @@ impl<'w> Executor<'w> {
                 position,
                 lattice_units,
             } => {
-                let a = if *lattice_units {
-                    self.st.lattice_spacing()
-                } else {
-                    1.0
-                };
+                let a = self.st.length_unit(*lattice_units);
                 self.create_atoms(s, *atom_type, position.map(|x| x * a))?
             }
             Command::Set(set) => self.set(s, set)?,
@@ -963,11 +957,7 @@ impl<'w> Executor<'w> {
                 velocity,
                 lattice_units,
             } => {
-                let a = if *lattice_units {
-                    self.st.lattice_spacing()
-                } else {
-                    1.0
-                };
+                let a = self.st.length_unit(*lattice_units);
                 FixKind::MoveLinear {
                     mask,
                     velocity: velocity.map(|v| v.map(|v| v * a)),
@@ -981,12 +971,7 @@ impl<'w> Executor<'w> {
                 lattice_units,
             } => FixKind::MoveRotate {
                 mask,
-                point: Vector3::from(*point)
-                    * if *lattice_units {
-                        self.st.lattice_spacing()
-                    } else {
-                        1.0
-                    },
+                point: Vector3::from(*point) * self.st.length_unit(*lattice_units),
                 axis: Vector3::from(*axis),
                 period: *period,
                 handle: None,
@@ -1688,10 +1673,13 @@ fn in_region(r: &Region, x: &Vector3<f64>) -> bool {
 }
 
 impl State {
-    /// The length of one lattice unit, m: the lattice constant, 1 before any `lattice` command
-    /// (LIGGGHTS' default `lattice none 1.0`).
-    pub(crate) fn lattice_spacing(&self) -> f64 {
-        self.lattice.map_or(1.0, |(_, a)| a)
+    /// Metres per length unit of a command: the lattice constant for `units lattice` (1 before
+    /// any `lattice` command, LIGGGHTS' default `lattice none 1.0`), 1 for box units.
+    pub(crate) fn length_unit(&self, lattice_units: bool) -> f64 {
+        match self.lattice {
+            Some((_, a)) if lattice_units => a,
+            _ => 1.0,
+        }
     }
 
     /// The particles, wherever they live now.
