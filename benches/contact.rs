@@ -11,12 +11,14 @@
 //! * `constants per call`: as `one contact repeated`, computing R*, m*, k1, δ*_max each time (what
 //!   the LIGGGHTS plugin does).
 
+#[path = "support/paper.rs"]
+mod paper;
+
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use mcdem::law::{
-    ContactConstants, ContactHistory, ContactInput, Material, Options, PairCoefficients, PairKind,
-    PairLaw, Rolling,
+    ContactConstants, ContactHistory, ContactInput, Options, PairKind, PairLaw, Rolling,
 };
 use nalgebra::Vector3;
 
@@ -24,21 +26,8 @@ const RADIUS: f64 = 1e-4;
 const DENSITY: f64 = 1541.1;
 
 fn law() -> PairLaw {
-    let m = Material {
-        youngs_modulus: 2.58e8,
-        poissons_ratio: 0.3,
-    };
-    let c = PairCoefficients {
-        coefficient_restitution: 0.352,
-        coefficient_friction: 0.561,
-        coefficient_rolling_friction: 0.3,
-        unloading_stiffness: 120.0,
-        adhesion_stiffness: 0.5,
-        plasticity_depth: 0.99,
-        pull_off_force: 0.0,
-        multicontact_prefactor: 1.3,
-        loading_stiffness: 0.0,
-    };
+    let m = paper::particle();
+    let c = paper::paper_coefficients();
     let o = Options {
         rolling: Rolling::Cdt,
         ..Options::default()

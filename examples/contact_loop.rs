@@ -3,12 +3,13 @@
 //! shared machine, unlike timings). Prints ns per evaluation as a rough figure too; with a second
 //! argument `independent`, also for 256 contacts evaluated in turn.
 
+#[path = "../benches/support/paper.rs"]
+mod paper;
+
 use std::hint::black_box;
 use std::time::Instant;
 
-use mcdem::law::{
-    ContactHistory, ContactInput, Material, Options, PairCoefficients, PairKind, PairLaw, Rolling,
-};
+use mcdem::law::{ContactHistory, ContactInput, Options, PairKind, PairLaw, Rolling};
 use nalgebra::Vector3;
 
 fn main() {
@@ -16,21 +17,8 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(1_000_000);
-    let m = Material {
-        youngs_modulus: 2.58e8,
-        poissons_ratio: 0.3,
-    };
-    let c = PairCoefficients {
-        coefficient_restitution: 0.352,
-        coefficient_friction: 0.561,
-        coefficient_rolling_friction: 0.3,
-        unloading_stiffness: 120.0,
-        adhesion_stiffness: 0.5,
-        plasticity_depth: 0.99,
-        pull_off_force: 0.0,
-        multicontact_prefactor: 1.3,
-        loading_stiffness: 0.0,
-    };
+    let m = paper::particle();
+    let c = paper::paper_coefficients();
     let o = Options {
         rolling: Rolling::Cdt,
         ..Options::default()

@@ -12,6 +12,9 @@
 //!
 //! `nve/sphere` on all particles. Prints ns per particle-step.
 
+#[path = "../benches/support/paper.rs"]
+mod paper;
+
 use std::time::Instant;
 
 /// CPU time of the whole process (all threads), s: unlike wall time, not inflated when the
@@ -51,25 +54,12 @@ fn main() {
     let a = (2.0 * r - overlap) * std::f64::consts::SQRT_2;
     let (nx, nz) = (cells, cells / 2);
     let (lx, lz) = (nx as f64 * a, nz as f64 * a);
-    let particle = Material {
-        youngs_modulus: 2.58e8,
-        poissons_ratio: 0.3,
-    };
+    let particle = paper::particle();
     let steel = Material {
         youngs_modulus: 7.62e10,
         poissons_ratio: 0.31,
     };
-    let coefficients = PairCoefficients {
-        coefficient_restitution: 0.352,
-        coefficient_friction: 0.561,
-        coefficient_rolling_friction: 0.3,
-        unloading_stiffness: 120.0,
-        adhesion_stiffness: 0.5,
-        plasticity_depth: 0.99,
-        pull_off_force: 0.0,
-        multicontact_prefactor: 1.3,
-        loading_stiffness: 0.0,
-    };
+    let coefficients = paper::paper_coefficients();
     let (coefficients, options) = if hertz {
         (PairCoefficients::hertz(0.352, 0.561), Options::default())
     } else {
