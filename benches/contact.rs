@@ -8,6 +8,9 @@
 //!   and constants cached, as an engine's force loop does; the figure is per contact.
 //! * `one contact repeated`: the same contact again and again (its tangential history carries
 //!   from one evaluation to the next, so this measures a chain of dependent evaluations).
+//! * `contacts, 4 at a time`: the same 64 contacts through the four-lane law
+//!   (`PairLaw::evaluate_lanes`, what `mcdem run` uses), portable and compiled for AVX2; per
+//!   contact.
 //! * `constants per call`: as `one contact repeated`, computing R*, m*, k1, δ*_max each time (what
 //!   the LIGGGHTS plugin does).
 
@@ -17,6 +20,7 @@ mod paper;
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use mcdem::law::lanes::{LaneContact, LaneInput, LANES};
 use mcdem::law::{
     ContactConstants, ContactHistory, ContactInput, Options, PairKind, PairLaw, Rolling,
 };
@@ -67,7 +71,8 @@ fn one_contact() -> (ContactInput<'static>, ContactHistory) {
 }
 
 /// 64 different contacts: k cycles through loading (δ_max < δ), un/reloading (δ_max > δ),
-/// sticking (small ξ) and sliding (large ξ), with directions and velocities varying smoothly.
+/// sticking (small ξ) and sliding (large ξ), with directions and velocities varying smoothly;
+/// one adhesive reset.
 fn contact_set(law: &PairLaw) -> Vec<(ContactInput<'static>, ContactConstants, ContactHistory)> {
     (0..64)
         .map(|k| {
@@ -77,10 +82,15 @@ fn contact_set(law: &PairLaw) -> Vec<(ContactInput<'static>, ContactConstants, C
             let tangent = Vector3::new(-phase.sin(), phase.cos(), 0.0);
             let (ri, rj) = (RADIUS * (0.8 + 0.4 * t), RADIUS * (1.2 - 0.3 * t));
             let overlap = 1e-6 + 5e-6 * ((k * 37) % 64) as f64 / 64.0;
-            let max_overlap = if k % 2 == 0 {
+            // With k2/k1 = 120 the un/reloading branch spans δ_max down to ≈ 0.995 δ_max (below
+            // it the contact is adhesive and δ_max is reset): un/reloading contacts sit within
+            // it, and one contact in 64 reaches the adhesive reset.
+            let max_overlap = if k == 63 {
+                1.3 * overlap
+            } else if k % 2 == 0 {
                 0.5 * overlap
             } else {
-                1.3 * overlap
+                (1.0 + 0.004 * t) * overlap
             };
             let xi = if k % 4 < 2 { 1e-9 } else { 2e-6 };
             let input = ContactInput {
@@ -130,6 +140,56 @@ fn bench(c: &mut Criterion) {
             histories.copy_from_slice(&start);
         })
     });
+    // The same 64 contacts four at a time (PairLaw::evaluate_lanes), every output consumed.
+    let lanes: Vec<LaneInput> = set
+        .chunks(LANES)
+        .map(|chunk| {
+            let mut l = LaneInput::default();
+            for (k, (input, constants, history)) in chunk.iter().enumerate() {
+                l.set(
+                    k,
+                    &LaneContact {
+                        normal: input.normal,
+                        overlap: input.overlap,
+                        radius_i: input.radius_i,
+                        radius_j: input.radius_j,
+                        relative_velocity: input.velocity_i - input.velocity_j,
+                        omega_i: input.omega_i,
+                        omega_j: input.omega_j,
+                        trace_i: input.trace_i,
+                        trace_j: input.trace_j,
+                        constants,
+                        history,
+                    },
+                );
+            }
+            l
+        })
+        .collect();
+    // Lanes the lanes hand back (here the contacts that reach the adhesive branch) go through
+    // the scalar law, as in the engine: the figure covers the same work as `contacts`.
+    let handed_back: usize = lanes
+        .iter()
+        .map(|l| {
+            let m = law.evaluate_lanes(l, 1e-8, true).scalar;
+            (0..LANES).filter(|&k| m.lane(k)).count()
+        })
+        .sum();
+    println!(
+        "lanes: {handed_back} of {} contacts handed to the scalar law",
+        set.len()
+    );
+    let mut scratch = start.clone();
+    group.bench_function("contacts, 4 at a time (portable lanes, per contact)", |b| {
+        b.iter(|| lanes_portable(&law, &lanes, &set, &mut scratch))
+    });
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        group.bench_function("contacts, 4 at a time (AVX2 lanes, per contact)", |b| {
+            // SAFETY: AVX2 is present (checked above).
+            b.iter(|| unsafe { lanes_avx2(&law, &lanes, &set, &mut scratch) })
+        });
+    }
     group.finish();
 
     let (input, start) = one_contact();
@@ -159,6 +219,43 @@ fn bench(c: &mut Criterion) {
             })
         },
     );
+}
+
+type Set = [(ContactInput<'static>, ContactConstants, ContactHistory)];
+
+/// Every batch of `lanes` through the law, the lanes it hands back through the scalar law
+/// (on a copy of their history in `scratch`).
+#[inline(always)]
+fn lanes_body(law: &PairLaw, lanes: &[LaneInput], set: &Set, scratch: &mut [ContactHistory]) {
+    for (b, l) in lanes.iter().enumerate() {
+        let out = law.evaluate_lanes(black_box(l), 1e-8, true);
+        for k in 0..LANES {
+            if out.scalar.lane(k) {
+                let (input, constants, history) = &set[b * LANES + k];
+                scratch[b * LANES + k] = *history;
+                let o = law.evaluate_with_constants(constants, input, &mut scratch[b * LANES + k]);
+                black_box(o.unwrap().force_i);
+            }
+        }
+        black_box(out);
+    }
+}
+
+#[inline(never)]
+fn lanes_portable(law: &PairLaw, lanes: &[LaneInput], set: &Set, scratch: &mut [ContactHistory]) {
+    lanes_body(law, lanes, set, scratch)
+}
+
+/// [`lanes_body`] compiled for AVX2 (as the engine's pair loop is).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn lanes_avx2(
+    law: &PairLaw,
+    lanes: &[LaneInput],
+    set: &Set,
+    scratch: &mut [ContactHistory],
+) {
+    lanes_body(law, lanes, set, scratch)
 }
 
 criterion_group!(benches, bench);

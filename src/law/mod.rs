@@ -6,10 +6,12 @@
 //! * [`multicontact`]: the β·ν·A·P term;
 //! * [`damping`], [`tangential`], [`rolling`]: the LIGGGHTS-compatible dissipative parts;
 //! * [`stress`]: the per-contact contribution to the particle stress trace;
-//! * [`contact`]: one full contact evaluation in the order of MODEL.md §10.
+//! * [`contact`]: one full contact evaluation in the order of MODEL.md §10;
+//! * [`lanes`]: the same evaluation for four contacts at once (vector instructions).
 
 pub mod contact;
 pub mod damping;
+pub mod lanes;
 pub mod multicontact;
 pub mod normal;
 pub mod pair;

@@ -1,0 +1,484 @@
+//! Four particle–particle contacts of one law evaluated together, for engines that can batch
+//! their contacts (the `mcdem run` pair loop).
+//!
+//! This is [`PairLaw::evaluate_with_constants`] for the default options (with or without CDT
+//! rolling friction) written on `[f64; 4]` lanes: the same operations in the same order, so that
+//! the compiler can map each one to a vector instruction and every lane's result equals the
+//! scalar law's bit for bit (`tests/law_lanes.rs` checks it on random contacts). Branches become
+//! selections: both sides are computed and each lane keeps its own.
+//!
+//! Rare paths are not duplicated here: a lane that reaches the adhesive reset, has an overlap
+//! outside the law's range (or no overlap), or gives a non-finite result is marked in
+//! [`LaneOutput::scalar`], and the caller evaluates that contact with the scalar law instead
+//! (which then also reports the error). Its outputs in the lane are meaningless.
+
+use std::ops::{Add, Div, Mul, Neg, Not, Sub};
+
+use nalgebra::Vector3;
+
+use super::contact::ContactHistory;
+use super::pair::{ContactConstants, PairKind, PairLaw};
+use super::params::{Options, Rolling};
+
+/// Number of contacts evaluated together.
+pub const LANES: usize = 4;
+
+/// One `f64` per lane (aligned for one 256-bit load).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(32))]
+pub struct F4(pub [f64; LANES]);
+
+/// One mask per lane: all bits set (true) or none, the form vector comparisons give, so that a
+/// selection is a bitwise blend.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[repr(C, align(32))]
+pub struct M4(pub [u64; LANES]);
+
+const TRUE: u64 = u64::MAX;
+
+macro_rules! lanewise {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl $trait for F4 {
+            type Output = F4;
+            #[inline(always)]
+            fn $method(self, o: F4) -> F4 {
+                let (a, b) = (self.0, o.0);
+                F4(std::array::from_fn(|k| a[k] $op b[k]))
+            }
+        }
+    };
+}
+lanewise!(Add, add, +);
+lanewise!(Sub, sub, -);
+lanewise!(Mul, mul, *);
+lanewise!(Div, div, /);
+
+macro_rules! compare {
+    ($method:ident, $op:tt) => {
+        #[inline(always)]
+        pub fn $method(self, o: F4) -> M4 {
+            let (a, b) = (self.0, o.0);
+            let m = |x: bool| if x { TRUE } else { 0 };
+            M4(std::array::from_fn(|k| m(a[k] $op b[k])))
+        }
+    };
+}
+
+impl Neg for F4 {
+    type Output = F4;
+    #[inline(always)]
+    fn neg(self) -> F4 {
+        let a = self.0;
+        F4(std::array::from_fn(|k| -a[k]))
+    }
+}
+
+impl F4 {
+    #[inline(always)]
+    pub fn splat(x: f64) -> F4 {
+        F4([x; LANES])
+    }
+    #[inline(always)]
+    pub fn sqrt(self) -> F4 {
+        let a = self.0;
+        F4(std::array::from_fn(|k| a[k].sqrt()))
+    }
+    #[inline(always)]
+    pub fn abs(self) -> F4 {
+        let a = self.0;
+        F4(std::array::from_fn(|k| a[k].abs()))
+    }
+    /// Lanes that are neither NaN nor infinite.
+    #[inline(always)]
+    pub fn finite(self) -> M4 {
+        self.abs().lt(F4::splat(f64::INFINITY))
+    }
+    compare!(lt, <);
+    compare!(le, <=);
+    compare!(gt, >);
+    compare!(ge, >=);
+    compare!(eq, ==);
+    compare!(ne, !=);
+}
+
+impl M4 {
+    /// Whether lane `l` is set.
+    #[inline(always)]
+    pub fn lane(&self, l: usize) -> bool {
+        self.0[l] != 0
+    }
+    /// `a` where the lane is set, else `b`.
+    #[inline(always)]
+    pub fn select(self, a: F4, b: F4) -> F4 {
+        let (m, a, b) = (self.0, a.0, b.0);
+        let pick = |k: usize| f64::from_bits((m[k] & a[k].to_bits()) | (!m[k] & b[k].to_bits()));
+        F4(std::array::from_fn(pick))
+    }
+    /// [`M4::select`] for each component.
+    #[inline(always)]
+    pub fn select3(self, a: V4, b: V4) -> V4 {
+        V4 {
+            x: self.select(a.x, b.x),
+            y: self.select(a.y, b.y),
+            z: self.select(a.z, b.z),
+        }
+    }
+    /// `a` where the lane is set, else `b` (masks).
+    #[inline(always)]
+    fn select_mask(self, a: M4, b: M4) -> M4 {
+        let (m, a, b) = (self.0, a.0, b.0);
+        let pick = |k: usize| (m[k] & a[k]) | (!m[k] & b[k]);
+        M4(std::array::from_fn(pick))
+    }
+    #[inline(always)]
+    pub fn and(self, o: M4) -> M4 {
+        let (a, b) = (self.0, o.0);
+        M4(std::array::from_fn(|k| a[k] & b[k]))
+    }
+    #[inline(always)]
+    pub fn or(self, o: M4) -> M4 {
+        let (a, b) = (self.0, o.0);
+        M4(std::array::from_fn(|k| a[k] | b[k]))
+    }
+}
+
+impl Not for M4 {
+    type Output = M4;
+    #[inline(always)]
+    fn not(self) -> M4 {
+        let a = self.0;
+        M4(std::array::from_fn(|k| !a[k]))
+    }
+}
+
+/// One three-vector per lane (components as lanes).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct V4 {
+    pub x: F4,
+    pub y: F4,
+    pub z: F4,
+}
+
+impl V4 {
+    /// Lane `l` of the vector.
+    #[inline(always)]
+    pub fn lane(&self, l: usize) -> Vector3<f64> {
+        Vector3::new(self.x.0[l], self.y.0[l], self.z.0[l])
+    }
+    /// Set lane `l` to `v`.
+    #[inline(always)]
+    pub fn set_lane(&mut self, l: usize, v: &Vector3<f64>) {
+        self.x.0[l] = v.x;
+        self.y.0[l] = v.y;
+        self.z.0[l] = v.z;
+    }
+    /// a·b as nalgebra computes it for three-vectors: (a_x b_x + a_y b_y) + a_z b_z.
+    #[inline(always)]
+    pub fn dot(&self, o: &V4) -> F4 {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+    /// a × b as nalgebra computes it.
+    #[inline(always)]
+    pub fn cross(&self, o: &V4) -> V4 {
+        V4 {
+            x: self.y * o.z - self.z * o.y,
+            y: self.z * o.x - self.x * o.z,
+            z: self.x * o.y - self.y * o.x,
+        }
+    }
+    /// Each component times `s`.
+    #[inline(always)]
+    pub fn scale(&self, s: F4) -> V4 {
+        V4 {
+            x: self.x * s,
+            y: self.y * s,
+            z: self.z * s,
+        }
+    }
+    /// a + b.
+    #[inline(always)]
+    pub fn plus(&self, o: &V4) -> V4 {
+        V4 {
+            x: self.x + o.x,
+            y: self.y + o.y,
+            z: self.z + o.z,
+        }
+    }
+    /// a − b.
+    #[inline(always)]
+    pub fn minus(&self, o: &V4) -> V4 {
+        V4 {
+            x: self.x - o.x,
+            y: self.y - o.y,
+            z: self.z - o.z,
+        }
+    }
+}
+
+/// The per-contact constants ([`ContactConstants`]) the lanes read, one contact per lane.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LaneConstants {
+    pub effective_radius: F4,
+    pub sqrt_effective_radius: F4,
+    pub effective_mass: F4,
+    pub loading_stiffness: F4,
+    pub unloading_stiffness_max: F4,
+    pub adhesion_stiffness: F4,
+    pub saturation_overlap: F4,
+    pub saturation_power: F4,
+    pub unloading_slope: F4,
+}
+
+/// Four contacts' kinematics, constants and stored history (fields as in
+/// [`super::ContactInput`], [`ContactConstants`] and [`ContactHistory`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LaneInput {
+    /// Unit normal from j towards i.
+    pub normal: V4,
+    /// Overlap δ, m.
+    pub overlap: F4,
+    pub radius_i: F4,
+    pub radius_j: F4,
+    /// v_i − v_j, m/s.
+    pub relative_velocity: V4,
+    pub omega_i: V4,
+    pub omega_j: V4,
+    /// tr σ of the previous step, Pa.
+    pub trace_i: F4,
+    pub trace_j: F4,
+    pub constants: LaneConstants,
+    /// Stored δ_max, m.
+    pub max_overlap: F4,
+    /// Stored tangential displacement ξ, m.
+    pub displacement: V4,
+}
+
+/// One contact's data, to be put in a lane with [`LaneInput::set`].
+#[derive(Clone, Copy, Debug)]
+pub struct LaneContact<'a> {
+    pub normal: Vector3<f64>,
+    pub overlap: f64,
+    pub radius_i: f64,
+    pub radius_j: f64,
+    /// v_i − v_j, m/s.
+    pub relative_velocity: Vector3<f64>,
+    pub omega_i: Vector3<f64>,
+    pub omega_j: Vector3<f64>,
+    pub trace_i: f64,
+    pub trace_j: f64,
+    pub constants: &'a ContactConstants,
+    pub history: &'a ContactHistory,
+}
+
+impl LaneInput {
+    /// Put contact `c` in lane `l`.
+    #[inline(always)]
+    pub fn set(&mut self, l: usize, c: &LaneContact) {
+        self.normal.set_lane(l, &c.normal);
+        self.overlap.0[l] = c.overlap;
+        self.radius_i.0[l] = c.radius_i;
+        self.radius_j.0[l] = c.radius_j;
+        self.relative_velocity.set_lane(l, &c.relative_velocity);
+        self.omega_i.set_lane(l, &c.omega_i);
+        self.omega_j.set_lane(l, &c.omega_j);
+        self.trace_i.0[l] = c.trace_i;
+        self.trace_j.0[l] = c.trace_j;
+        let (k, s) = (&mut self.constants, c.constants);
+        k.effective_radius.0[l] = s.effective_radius;
+        k.sqrt_effective_radius.0[l] = s.sqrt_effective_radius;
+        k.effective_mass.0[l] = s.effective_mass;
+        k.loading_stiffness.0[l] = s.loading_stiffness;
+        k.unloading_stiffness_max.0[l] = s.unloading_stiffness_max;
+        k.adhesion_stiffness.0[l] = s.adhesion_stiffness;
+        k.saturation_overlap.0[l] = s.saturation_overlap;
+        k.saturation_power.0[l] = s.saturation_power;
+        k.unloading_slope.0[l] = s.unloading_slope;
+        self.max_overlap.0[l] = c.history.max_overlap;
+        self.displacement
+            .set_lane(l, &Vector3::from(c.history.tangential_displacement));
+    }
+}
+
+/// What the lanes give: the outputs an engine accumulates, and the new history.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LaneOutput {
+    /// Total force on i, N.
+    pub force_i: V4,
+    pub torque_i: V4,
+    pub torque_j: V4,
+    /// l_i·F_n,el and l_j·F_n,el, N·m.
+    pub stress_i: F4,
+    pub stress_j: F4,
+    /// The history after the evaluation (store it only when updating).
+    pub max_overlap: F4,
+    pub displacement: V4,
+    /// Lanes to evaluate with the scalar law instead (their outputs here are meaningless).
+    pub scalar: M4,
+}
+
+impl LaneOutput {
+    /// Lane `l`'s new history.
+    #[inline(always)]
+    pub fn history(&self, l: usize) -> ContactHistory {
+        let d = self.displacement.lane(l);
+        ContactHistory {
+            max_overlap: self.max_overlap.0[l],
+            tangential_displacement: [d.x, d.y, d.z],
+        }
+    }
+}
+
+impl PairLaw {
+    /// Whether [`PairLaw::evaluate_lanes`] serves this law: two particles, the default options
+    /// with or without CDT rolling friction, and a hysteretic law (k2 > k1).
+    pub fn supports_lanes(&self) -> bool {
+        self.kind == PairKind::Particle
+            && (self.options.same_as(&Options::DEFAULT)
+                || self.options.same_as(&Options::DEFAULT_CDT))
+            && self.coefficients.unloading_stiffness > 1.0
+    }
+
+    /// Four contacts of this law at once: for every lane not marked in
+    /// [`LaneOutput::scalar`], the result of [`PairLaw::evaluate_with_constants`] with time step
+    /// `dt` and `update_history`, bit for bit. A law that [`PairLaw::supports_lanes`] denies
+    /// marks every lane.
+    #[inline(always)]
+    pub fn evaluate_lanes(&self, input: &LaneInput, dt: f64, update_history: bool) -> LaneOutput {
+        if !self.supports_lanes() {
+            return LaneOutput {
+                scalar: M4([TRUE; LANES]),
+                ..LaneOutput::default()
+            };
+        }
+        let cdt = self.options.rolling == Rolling::Cdt;
+        let coef = &self.coefficients;
+        let c = &input.constants;
+        let zero = F4::splat(0.0);
+        let half = F4::splat(0.5);
+        let delta = input.overlap;
+        let (ri, rj) = (input.radius_i, input.radius_j);
+        let n = &input.normal;
+        let rel_v = &input.relative_velocity;
+
+        // Range: 0 < δ < 2·min(R_i, R_j) (a NaN overlap fails both).
+        let smaller = ri.lt(rj).select(ri, rj);
+        let in_range = zero.lt(delta).and(delta.lt(F4::splat(2.0) * smaller));
+        let mut scalar = !in_range;
+
+        // Hysteretic force (MODEL.md Eqs. 9–13), as `hysteretic_force_with_power`.
+        let sd = delta.sqrt();
+        let sqrt_rd = c.sqrt_effective_radius * sd;
+        let dn = delta * sd;
+        let k1 = c.loading_stiffness;
+        let kc = c.adhesion_stiffness;
+        let stored = input.max_overlap;
+        let max_overlap = stored.gt(delta).select(stored, delta);
+        let saturated = max_overlap.ge(c.saturation_overlap);
+        let adhesive_limit = -kc * dn;
+        // saturated regime (Eq. 11)
+        let dsn = c.saturation_power;
+        let trial_saturated = c.unloading_stiffness_max * (dn - dsn) + k1 * dsn;
+        let saturated_ok = trial_saturated.ge(adhesive_limit);
+        // plastic-flow regime (Eq. 10, growing k2*)
+        let k2s = k1 + c.unloading_slope * max_overlap;
+        let dmn = max_overlap
+            .eq(delta)
+            .select(dn, max_overlap * max_overlap.sqrt());
+        let trial = k2s * (dn - dmn) + k1 * dmn;
+        let virgin = k1 * dn;
+        let loading = trial.ge(virgin);
+        let flow_ok = loading.or(trial.gt(adhesive_limit));
+        let flow_force = loading.select(virgin, trial);
+        // the adhesive branch resets δ_max: the scalar law's rare path
+        scalar = scalar.or(!saturated.select_mask(saturated_ok, flow_ok));
+        let hysteretic =
+            saturated.select(trial_saturated, flow_force) + F4::splat(coef.pull_off_force);
+
+        // Multi-contact term (Eq. 18, trace variant).
+        let mc = if coef.multicontact_prefactor == 0.0 {
+            zero
+        } else {
+            F4::splat(self.multicontact_trace_prefactor)
+                * (c.effective_radius * delta)
+                * (input.trace_i + input.trace_j)
+        };
+        let elastic = hysteretic + mc;
+
+        // Damping (Eqs. 25–27), one square root for γ_n and γ_t.
+        let kt = F4::splat(8.0 * self.effective_shear_modulus) * sqrt_rd;
+        let q = (c.effective_mass * sqrt_rd).sqrt();
+        let gammat = F4::splat(self.damping_tangential_prefactor) * q;
+        let gamman = F4::splat(self.damping_normal_prefactor) * q;
+        let vn = rel_v.dot(n);
+        let damping = -gamman * vn;
+        let normal_force = elastic + damping;
+        let cdt_force = elastic.gt(zero).select(elastic, zero);
+        let arm_i = ri - half * delta;
+        let arm_j = rj - half * delta;
+        let stress_i = arm_i * elastic;
+        let stress_j = arm_j * elastic;
+        scalar = scalar.or(!(normal_force + cdt_force).finite());
+
+        // Tangential history (Eqs. 28–33).
+        let spin = input.omega_i.scale(arm_i).plus(&input.omega_j.scale(arm_j));
+        let vtr = rel_v.minus(&n.scale(vn)).plus(&n.cross(&spin));
+        let mut xi = input.displacement;
+        if update_history {
+            xi = xi.plus(&vtr.scale(F4::splat(dt)));
+            let along = xi.dot(n);
+            xi = xi.minus(&n.scale(along));
+        }
+        let xi_mag = xi.dot(&xi).sqrt();
+        let elastic_t = xi.scale(-kt);
+        let shear = kt * xi_mag;
+        let inverse_shear = F4::splat(1.0) / shear;
+        let limit = F4::splat(coef.coefficient_friction) * normal_force.abs();
+        let sliding = shear.gt(limit);
+        // (sliding without displacement cannot happen for a finite force; left to the scalar law)
+        scalar = scalar.or(sliding.and(xi_mag.eq(zero)));
+        let ratio = limit * inverse_shear;
+        let tangential =
+            sliding.select3(elastic_t.scale(ratio), elastic_t.minus(&vtr.scale(gammat)));
+        let displacement = if update_history {
+            sliding.select3(xi.scale(ratio), xi)
+        } else {
+            xi
+        };
+        let t = n.cross(&tangential);
+        let mut torque_i = t.scale(-arm_i);
+        let mut torque_j = t.scale(-arm_j);
+
+        // CDT rolling friction (Eqs. 34–35), without the torsion part.
+        if cdt {
+            let w = input.omega_i.minus(&input.omega_j);
+            let w_mag = w.dot(&w).sqrt();
+            let direction_scale =
+                (F4::splat(coef.coefficient_rolling_friction) * c.effective_radius) / w_mag;
+            let mut m = w.scale(direction_scale * cdt_force);
+            let along = m.dot(n);
+            m = m.minus(&n.scale(along));
+            let rolling = w_mag.gt(zero);
+            let none = V4::default();
+            m = rolling.select3(m, none);
+            torque_i = torque_i.minus(&m);
+            torque_j = torque_j.plus(&m);
+        }
+
+        let force_i = n.scale(normal_force).plus(&tangential);
+        let (f, ti, tj) = (&force_i, &torque_i, &torque_j);
+        let probe =
+            ((normal_force + f.x) + (f.y + f.z)) + ((ti.x + ti.y) + (ti.z + tj.x)) + (tj.y + tj.z);
+        scalar = scalar.or(!probe.finite());
+
+        LaneOutput {
+            force_i,
+            torque_i,
+            torque_j,
+            stress_i,
+            stress_j,
+            max_overlap,
+            displacement,
+            scalar,
+        }
+    }
+}
