@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Times `mcdem run` against LIGGGHTS + the mcdem plugin on the same dense compaction deck and
 # prints ns per particle-step of each and their ratio (mcdem on 1 and on 2 threads, LIGGGHTS
-# serial; one core each for the serial runs, the engines run one after the other).
+# serial; one core each for the serial runs, the engines run one after the other). mcdem also
+# runs with `--lanes off` (one contact at a time instead of four: same results, for the record).
 #
 # The deck is tests/compaction/compaction.in (MCC-P, beta = 1.3, tangential history, rolling
 # friction cdt, two STL plates in one fix wall/gran, the top one pressing) on a dense packing
@@ -63,13 +64,17 @@ timed=$((steps / 2))
 echo "dense compaction: $atoms MCC-P spheres (solid fraction $fraction, mean coordination $coordination), beta $beta, $timed timed steps, best of $repeat"
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 t_lig=$(bench liggghts "$liggghts" -in "$deckdir/compaction.in" -log log.liggghts "${vars[@]}")
+t_m0=$(bench mcdem-1-scalar "$mcdem" run "$deckdir/compaction.in" --progress off --threads 1 --lanes off "${vars[@]}")
 t_m1=$(bench mcdem-1 "$mcdem" run "$deckdir/compaction.in" --progress off --threads 1 "${vars[@]}")
 t_m2=$(bench mcdem-2 "$mcdem" run "$deckdir/compaction.in" --progress off --threads 2 "${vars[@]}")
-awk -v tl="$t_lig" -v t1="$t_m1" -v t2="$t_m2" -v n="$atoms" -v s="$timed" 'BEGIN {
+lanes=$(grep -m1 '^mcdem kernel:' "$work/mcdem-1/screen.txt" | sed 's/.*, pairs //')
+awk -v tl="$t_lig" -v t0="$t_m0" -v t1="$t_m1" -v t2="$t_m2" -v n="$atoms" -v s="$timed" -v lanes="$lanes" 'BEGIN {
     ps = n * s
-    printf "%-36s %10s %18s %14s\n", "engine", "loop (s)", "ns/particle-step", "LIGGGHTS / it"
-    printf "%-36s %10.3f %18.1f %14.2f\n", "LIGGGHTS + plugin, 1 rank", tl, tl / ps * 1e9, 1
-    printf "%-36s %10.3f %18.1f %14.2f\n", "mcdem run, 1 thread", t1, t1 / ps * 1e9, tl / t1
-    printf "%-36s %10.3f %18.1f %14.2f\n", "mcdem run, 2 threads (wall time)", t2, t2 / ps * 1e9, tl / t2
+    printf "%-44s %10s %18s %14s\n", "engine", "loop (s)", "ns/particle-step", "LIGGGHTS / it"
+    printf "%-44s %10.3f %18.1f %14.2f\n", "LIGGGHTS + plugin, 1 rank", tl, tl / ps * 1e9, 1
+    printf "%-44s %10.3f %18.1f %14.2f\n", "mcdem run, 1 thread, one contact at a time", t0, t0 / ps * 1e9, tl / t0
+    printf "%-44s %10.3f %18.1f %14.2f\n", "mcdem run, 1 thread", t1, t1 / ps * 1e9, tl / t1
+    printf "%-44s %10.3f %18.1f %14.2f\n", "mcdem run, 2 threads (wall time)", t2, t2 / ps * 1e9, tl / t2
+    printf "(mcdem pairs: %s)\n", lanes
 }'
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"

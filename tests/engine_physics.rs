@@ -450,7 +450,7 @@ fn kernel_combination_follows_the_laws() {
     assert!(!c.multicontact && !c.history && c.torques && !c.gravity);
     assert_eq!(
         c.to_string(),
-        "kernel: multicontact off, contact history off, torques on, gravity off"
+        "kernel: multicontact off, contact history off, torques on, gravity off, pairs one contact at a time"
     );
     sim.set_track_stress(true);
     sim.setup().unwrap();

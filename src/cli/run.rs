@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+use crate::engine::LaneChoice;
 use crate::run::{run_deck, Progress, RunOptions};
 
 /// Arguments of `mcdem run`.
@@ -14,6 +15,10 @@ pub struct RunArgs {
     /// Threads for the contact loop (results agree with 1 thread to round-off)
     #[arg(long, default_value_t = 1)]
     pub threads: usize,
+    /// Evaluate particle contacts four at a time (vector instructions; the results are the
+    /// same bit for bit): auto (AVX2 when the processor has it), avx2, portable, or off
+    #[arg(long, default_value = "auto", value_parser = ["auto", "avx2", "portable", "off"])]
+    pub lanes: String,
     /// No screen output (thermo, print, summary)
     #[arg(long)]
     pub quiet: bool,
@@ -69,6 +74,12 @@ pub fn run(args: &RunArgs) -> Result<(), String> {
             _ => Progress::Auto,
         },
         threads: args.threads.max(1),
+        lanes: match args.lanes.as_str() {
+            "avx2" => LaneChoice::Avx2,
+            "portable" => LaneChoice::Portable,
+            "off" => LaneChoice::Off,
+            _ => LaneChoice::Auto,
+        },
         quiet: args.quiet,
         compaction_csv: args.compaction_csv.clone(),
     };

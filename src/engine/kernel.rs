@@ -3,8 +3,9 @@
 //! Each kernel is generic over compile-time flags (`MC`: multi-contact stress-trace work,
 //! `H`: per-contact history storage, `T`: torques), so the combination a scene uses is built
 //! without the work of the others; [`super::KernelConfig`] picks the instance once per run.
-//! The law itself ([`PairLaw::evaluate_with_constants`]) is called for every contact: the
-//! engine adds no physics of its own.
+//! The law itself ([`PairLaw::evaluate_with_constants`], or [`PairLaw::evaluate_lanes`] for
+//! four contacts at a time, [`super::Lanes`]) is called for every contact: the engine adds no
+//! physics of its own.
 //!
 //! Geometry, as LIGGGHTS `pair gran`: for the pair (i, j) with i < j (index order, which is
 //! insertion order), d = x_i − x_j (minimum image), e_n = d/|d| points from j to i,
@@ -14,12 +15,16 @@ use std::ops::Range;
 
 use nalgebra::Vector3;
 
-use crate::law::{ContactConstants, ContactHistory, ContactInput, LawError, PairLaw, WallMode};
+use crate::law::lanes::{LaneContact, LaneInput, F4, LANES, V4};
+use crate::law::{
+    ContactConstants, ContactHistory, ContactInput, ContactOutput, LawError, PairLaw, WallMode,
+};
 
 use super::domain::Periodicity;
 use super::error::{EngineError, Partner};
 use super::laws::LawTable;
 use super::mesh::closest_point_on_triangle;
+use super::simulation::Lanes;
 use super::walls::{MeshEntry, MeshState, PlaneState};
 
 /// Read-only state of one force evaluation.
@@ -42,6 +47,8 @@ pub(crate) struct Frame<'a> {
     pub(crate) step: u64,
     /// Accumulate the box virial Σ d ⊗ F.
     pub(crate) virial: bool,
+    /// How [`pair_rows`] evaluates contacts.
+    pub(crate) lanes: Lanes,
 }
 
 /// Accumulators of one evaluation (the main arrays, or one thread's private copy).
@@ -101,6 +108,398 @@ fn mc_factor(law: &PairLaw) -> f64 {
 #[inline(never)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn pair_rows<const MC: bool, const H: bool, const T: bool>(
+    fr: &Frame,
+    rows: Range<usize>,
+    row_start: &[u32],
+    partner: &[u32],
+    image: &[u8],
+    constants: &[ContactConstants],
+    history: &mut [ContactHistory],
+    sums: &mut Sums,
+) -> Result<(), EngineError> {
+    // (the lanes serve only laws with history: `Simulation::resolve_lanes`)
+    if H {
+        match fr.lanes {
+            Lanes::Off => {}
+            Lanes::Avx2 => {
+                return pair_rows_lanes::<MC, T, true>(
+                    fr, rows, row_start, partner, image, constants, history, sums,
+                )
+            }
+            Lanes::Portable => {
+                return pair_rows_lanes::<MC, T, false>(
+                    fr, rows, row_start, partner, image, constants, history, sums,
+                )
+            }
+        }
+    }
+    pair_rows_scalar::<MC, H, T>(
+        fr, rows, row_start, partner, image, constants, history, sums,
+    )
+}
+
+/// Where a lane's contact came from.
+#[derive(Clone, Copy, Default)]
+struct LaneSlot {
+    i: usize,
+    j: usize,
+    /// Index of the entry in the list (constants) and in `history` (offset by the rows' base).
+    entry: usize,
+    history: usize,
+}
+
+/// The running sums of the row being accumulated (flushed when the row changes), as the scalar
+/// loop keeps them: the same additions in the same order.
+struct RowSums {
+    row: usize,
+    force: Vector3<f64>,
+    torque: Vector3<f64>,
+    stress: f64,
+    gain: f64,
+}
+
+impl RowSums {
+    #[inline(always)]
+    fn flush<const MC: bool, const T: bool>(&mut self, sums: &mut Sums) {
+        if self.row != usize::MAX {
+            sums.force[self.row] += self.force;
+            if T {
+                sums.torque[self.row] += self.torque;
+            }
+            if MC {
+                sums.stress[self.row] += self.stress;
+                sums.gain[self.row] += self.gain;
+            }
+        }
+        *self = RowSums::new(self.row);
+    }
+    fn new(row: usize) -> RowSums {
+        RowSums {
+            row,
+            force: Vector3::zeros(),
+            torque: Vector3::zeros(),
+            stress: 0.0,
+            gain: 0.0,
+        }
+    }
+}
+
+/// [`flush_lanes_body`] compiled for AVX2 (`AVX`) or in portable code.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn flush_lanes<const MC: bool, const T: bool, const AVX: bool>(
+    fr: &Frame,
+    law: &PairLaw,
+    batch: &mut LaneInput,
+    geometry: &LaneGeometry,
+    slots: &[LaneSlot],
+    filled: usize,
+    constants: &[ContactConstants],
+    history: &mut [ContactHistory],
+    row: &mut RowSums,
+    sums: &mut Sums,
+) -> Result<(), EngineError> {
+    #[cfg(target_arch = "x86_64")]
+    if AVX {
+        // SAFETY: `Lanes::Avx2` (AVX = true) is chosen only when the processor has AVX2.
+        return unsafe {
+            flush_lanes_avx2::<MC, T>(
+                fr, law, batch, geometry, slots, filled, constants, history, row, sums,
+            )
+        };
+    }
+    flush_lanes_portable::<MC, T>(
+        fr, law, batch, geometry, slots, filled, constants, history, row, sums,
+    )
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn flush_lanes_avx2<const MC: bool, const T: bool>(
+    fr: &Frame,
+    law: &PairLaw,
+    batch: &mut LaneInput,
+    geometry: &LaneGeometry,
+    slots: &[LaneSlot],
+    filled: usize,
+    constants: &[ContactConstants],
+    history: &mut [ContactHistory],
+    row: &mut RowSums,
+    sums: &mut Sums,
+) -> Result<(), EngineError> {
+    flush_lanes_body::<MC, T>(
+        fr, law, batch, geometry, slots, filled, constants, history, row, sums,
+    )
+}
+
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn flush_lanes_portable<const MC: bool, const T: bool>(
+    fr: &Frame,
+    law: &PairLaw,
+    batch: &mut LaneInput,
+    geometry: &LaneGeometry,
+    slots: &[LaneSlot],
+    filled: usize,
+    constants: &[ContactConstants],
+    history: &mut [ContactHistory],
+    row: &mut RowSums,
+    sums: &mut Sums,
+) -> Result<(), EngineError> {
+    flush_lanes_body::<MC, T>(
+        fr, law, batch, geometry, slots, filled, constants, history, row, sums,
+    )
+}
+
+/// The result of the scalar law for lane `l` of `batch` (a rare path: kept out of line).
+#[cold]
+#[inline(never)]
+fn scalar_lane(
+    fr: &Frame,
+    law: &PairLaw,
+    batch: &LaneInput,
+    l: usize,
+    slot: &LaneSlot,
+    c: &ContactConstants,
+    history: &mut ContactHistory,
+) -> Result<ContactOutput, EngineError> {
+    let (i, j) = (slot.i, slot.j);
+    let delta = batch.overlap.0[l];
+    let input = ContactInput {
+        normal: batch.normal.lane(l),
+        overlap: delta,
+        radius_i: fr.radius[i],
+        radius_j: fr.radius[j],
+        mass_i: fr.mass[i],
+        mass_j: fr.mass[j],
+        velocity_i: fr.velocity[i],
+        velocity_j: fr.velocity[j],
+        omega_i: fr.omega[i],
+        omega_j: fr.omega[j],
+        trace_i: batch.trace_i.0[l],
+        trace_j: batch.trace_j.0[l],
+        stress: None,
+        dt: fr.dt,
+        update_history: fr.update_history,
+    };
+    law.evaluate_with_constants(c, &input, history)
+        .map_err(|e| law_error(fr, i, Partner::Particle(fr.id[j]), delta, e))
+}
+
+/// The separations of a batch's contacts; [`flush_lanes`] turns them into normals and overlaps.
+#[derive(Clone, Copy, Default)]
+struct LaneGeometry {
+    /// d = x_i − x_j (minimum image), m.
+    d: V4,
+    /// |d|², m².
+    distance_squared: F4,
+    /// R_i + R_j, m.
+    radius_sum: F4,
+}
+
+/// The lanes of one batch: the first `filled` lanes of `batch` (the others are ignored),
+/// contacts of `law`, evaluated together and accumulated in list order; lanes on a rare path go
+/// through the scalar law.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn flush_lanes_body<const MC: bool, const T: bool>(
+    fr: &Frame,
+    law: &PairLaw,
+    batch: &mut LaneInput,
+    geometry: &LaneGeometry,
+    slots: &[LaneSlot],
+    filled: usize,
+    constants: &[ContactConstants],
+    history: &mut [ContactHistory],
+    row: &mut RowSums,
+    sums: &mut Sums,
+) -> Result<(), EngineError> {
+    // The geometry of the scalar loop, lane by lane: |d|, e_n = d·(1/|d|), δ = R_i + R_j − |d|.
+    let d = &geometry.d;
+    let r = geometry.distance_squared.sqrt();
+    batch.normal = d.scale(F4::splat(1.0) / r);
+    batch.overlap = geometry.radius_sum - r;
+    let batch = &*batch;
+    let out = law.evaluate_lanes(batch, fr.dt, fr.update_history);
+    // The numerators of the gains, β·ν·A·l (A = π·R*·δ), as the scalar loop computes them.
+    let bn = mc_factor(law);
+    let (gain_i, gain_j) = if MC && bn > 0.0 {
+        let delta = batch.overlap;
+        let a = F4::splat(std::f64::consts::PI) * batch.constants.effective_radius * delta;
+        let half = F4::splat(0.5);
+        (
+            F4::splat(bn) * a * (batch.radius_i - half * delta),
+            F4::splat(bn) * a * (batch.radius_j - half * delta),
+        )
+    } else {
+        (F4::default(), F4::default())
+    };
+    for (l, s) in slots[..filled].iter().enumerate() {
+        let (i, j) = (s.i, s.j);
+        let (force_i, torque_i, torque_j, stress_i, stress_j);
+        if out.scalar.lane(l) {
+            let c = &constants[s.entry];
+            let o = scalar_lane(fr, law, batch, l, s, c, &mut history[s.history])?;
+            (force_i, torque_i, torque_j) = (o.force_i, o.torque_i, o.torque_j);
+            (stress_i, stress_j) = (o.stress_i, o.stress_j);
+        } else {
+            if fr.update_history {
+                history[s.history] = out.history(l);
+            }
+            force_i = out.force_i.lane(l);
+            (torque_i, torque_j) = (out.torque_i.lane(l), out.torque_j.lane(l));
+            (stress_i, stress_j) = (out.stress_i.0[l], out.stress_j.0[l]);
+        }
+        if row.row != i {
+            row.flush::<MC, T>(sums);
+            row.row = i;
+        }
+        row.force += force_i;
+        sums.force[j] -= force_i;
+        if T {
+            row.torque += torque_i;
+            sums.torque[j] += torque_j;
+        }
+        if MC {
+            row.stress += stress_i;
+            sums.stress[j] += stress_j;
+            if bn > 0.0 {
+                row.gain += gain_i.0[l];
+                sums.gain[j] += gain_j.0[l];
+            }
+        }
+        if fr.virial {
+            add_virial(&mut sums.virial, &d.lane(l), &force_i);
+        }
+        sums.contacts += 1;
+    }
+    Ok(())
+}
+
+/// [`pair_rows_scalar`] with the contacts taken four at a time: the loop finds the touching
+/// pairs and writes each one's data into the next lane of a [`LaneInput`]; [`flush_lanes`]
+/// evaluates a full batch with [`PairLaw::evaluate_lanes`] (a batch also ends where the law
+/// changes, and at the end of the rows). The forces, torques and stresses are added in the
+/// scalar loop's order, so the results are the same bit for bit (`tests/engine_lanes.rs`).
+/// (Writing the data as the contacts are found measured faster than gathering it at the
+/// flush, and faster than writing every entry without a branch.)
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn pair_rows_lanes<const MC: bool, const T: bool, const AVX: bool>(
+    fr: &Frame,
+    rows: Range<usize>,
+    row_start: &[u32],
+    partner: &[u32],
+    image: &[u8],
+    constants: &[ContactConstants],
+    history: &mut [ContactHistory],
+    sums: &mut Sums,
+) -> Result<(), EngineError> {
+    let base = row_start[rows.start] as usize;
+    let n = fr.position.len();
+    let position = &fr.position[..n];
+    let velocity = &fr.velocity[..n];
+    let omega = &fr.omega[..n];
+    let radius = &fr.radius[..n];
+    let atom_type = &fr.atom_type[..n];
+    let trace = if MC { &fr.trace[..n] } else { &[][..] };
+    let mut batch = LaneInput::default();
+    let mut geometry = LaneGeometry::default();
+    let mut slots = [LaneSlot::default(); LANES];
+    let mut filled = 0;
+    let mut batch_law: Option<&PairLaw> = None;
+    let mut row = RowSums::new(usize::MAX);
+    for i in rows {
+        let (k0, k1) = (row_start[i] as usize, row_start[i + 1] as usize);
+        if k0 == k1 {
+            continue;
+        }
+        let xi = position[i];
+        let ri = radius[i];
+        let ti = atom_type[i];
+        let vi = velocity[i];
+        let wi = omega[i];
+        let trace_i = if MC { trace[i] } else { 0.0 };
+        let row_partner = &partner[k0..k1];
+        let row_image = &image[k0..k1][..row_partner.len()];
+        for e in 0..row_partner.len() {
+            let j = row_partner[e] as usize;
+            let d = xi - position[j] - fr.images[row_image[e] as usize];
+            let rsq = d.norm_squared();
+            let rj = radius[j];
+            let radsum = ri + rj;
+            let k = k0 + e;
+            if rsq >= radsum * radsum {
+                // separated: the contact is over (LIGGGHTS surfacesClose)
+                history[k - base] = ContactHistory::default();
+                continue;
+            }
+            let tj = atom_type[j];
+            let law = fr
+                .laws
+                .pair(ti, tj)
+                .ok_or_else(|| missing_pair_law(ti, tj))?;
+            if let Some(b) = batch_law {
+                if !std::ptr::eq(b, law) {
+                    flush_lanes::<MC, T, AVX>(
+                        fr, b, &mut batch, &geometry, &slots, filled, constants, history, &mut row,
+                        sums,
+                    )?;
+                    filled = 0;
+                }
+            }
+            batch_law = Some(law);
+            geometry.d.set_lane(filled, &d);
+            geometry.distance_squared.0[filled] = rsq;
+            geometry.radius_sum.0[filled] = radsum;
+            batch.set(
+                filled,
+                &LaneContact {
+                    // (e_n and δ follow from the geometry when the batch is evaluated)
+                    normal: Vector3::zeros(),
+                    overlap: 0.0,
+                    radius_i: ri,
+                    radius_j: rj,
+                    relative_velocity: vi - velocity[j],
+                    omega_i: wi,
+                    omega_j: omega[j],
+                    trace_i,
+                    trace_j: if MC { trace[j] } else { 0.0 },
+                    constants: &constants[k],
+                    history: &history[k - base],
+                },
+            );
+            slots[filled] = LaneSlot {
+                i,
+                j,
+                entry: k,
+                history: k - base,
+            };
+            filled += 1;
+            if filled == LANES {
+                flush_lanes::<MC, T, AVX>(
+                    fr, law, &mut batch, &geometry, &slots, filled, constants, history, &mut row,
+                    sums,
+                )?;
+                filled = 0;
+                batch_law = None;
+            }
+        }
+    }
+    if let Some(b) = batch_law {
+        flush_lanes::<MC, T, AVX>(
+            fr, b, &mut batch, &geometry, &slots, filled, constants, history, &mut row, sums,
+        )?;
+    }
+    row.flush::<MC, T>(sums);
+    Ok(())
+}
+
+/// One contact at a time (see [`pair_rows`]).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn pair_rows_scalar<const MC: bool, const H: bool, const T: bool>(
     fr: &Frame,
     rows: Range<usize>,
     row_start: &[u32],

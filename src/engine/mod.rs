@@ -59,7 +59,7 @@ pub use laws::LawTable;
 pub use mesh::TriMesh;
 pub use neighbor::NeighborSettings;
 pub use particles::{sphere_mass, ParticleSpec, Particles, GROUP_ALL};
-pub use simulation::{KernelConfig, PairContact, Simulation};
+pub use simulation::{KernelConfig, LaneChoice, Lanes, PairContact, Simulation};
 pub use stress::{GainStats, GAIN_LIMIT};
 pub use timestep::{rayleigh_timestep, TimestepReport};
 pub use walls::{MeshHandle, PlaneHandle, PlaneWall};

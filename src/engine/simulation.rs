@@ -38,6 +38,59 @@ pub struct KernelConfig {
     pub torques: bool,
     /// Gravity (fused into the force clear).
     pub gravity: bool,
+    /// How the pair loop evaluates its contacts (four at a time when every pair law allows it).
+    pub lanes: Lanes,
+}
+
+/// How the pair loop evaluates particle–particle contacts: one at a time with the scalar law,
+/// or four at a time with [`crate::law::lanes`] (same results bit for bit), in portable code or
+/// compiled for AVX2 (chosen at run time when the processor has it).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Lanes {
+    /// One contact at a time.
+    #[default]
+    Off,
+    /// Four at a time, portable code (SSE2 on x86-64: two registers per lane group).
+    Portable,
+    /// Four at a time in AVX2 registers.
+    Avx2,
+}
+
+/// Which [`Lanes`] a run may use: the fastest the scene and the processor allow (`Auto`), or
+/// one forced (`Off`, `Portable`; `Avx2` falls back to `Portable` without AVX2).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LaneChoice {
+    /// AVX2 lanes when the processor has AVX2, else portable lanes (when the laws allow lanes).
+    #[default]
+    Auto,
+    /// Always one contact at a time.
+    Off,
+    /// Portable lanes even with AVX2.
+    Portable,
+    /// AVX2 lanes (portable ones without AVX2).
+    Avx2,
+}
+
+impl fmt::Display for Lanes {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Lanes::Off => "one contact at a time",
+            Lanes::Portable => "4 contacts at a time",
+            Lanes::Avx2 => "4 contacts at a time (AVX2)",
+        })
+    }
+}
+
+/// Whether the processor running this has AVX2.
+fn has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
 }
 
 impl fmt::Display for KernelConfig {
@@ -45,11 +98,12 @@ impl fmt::Display for KernelConfig {
         let on = |b: bool| if b { "on" } else { "off" };
         write!(
             f,
-            "kernel: multicontact {}, contact history {}, torques {}, gravity {}",
+            "kernel: multicontact {}, contact history {}, torques {}, gravity {}, pairs {}",
             on(self.multicontact),
             on(self.history),
             on(self.torques),
-            on(self.gravity)
+            on(self.gravity),
+            self.lanes
         )
     }
 }
@@ -107,6 +161,7 @@ pub struct Simulation {
     virial: [f64; 6],
     contacts: u64,
     threads: usize,
+    lane_choice: LaneChoice,
     team: Option<Team>,
     buffers: Vec<ThreadBuffer>,
     config: KernelConfig,
@@ -152,6 +207,7 @@ impl Simulation {
             virial: [0.0; 6],
             contacts: 0,
             threads: 1,
+            lane_choice: LaneChoice::Auto,
             team: None,
             buffers: Vec::new(),
             config: KernelConfig::default(),
@@ -328,6 +384,13 @@ impl Simulation {
         };
         self.threads = threads;
         Ok(())
+    }
+
+    /// Whether the pair loop may evaluate four contacts at a time ([`Lanes`]; results are the
+    /// same bit for bit, only the speed differs). Default [`LaneChoice::Auto`].
+    pub fn set_lanes(&mut self, choice: LaneChoice) {
+        self.lane_choice = choice;
+        self.prepared = false;
     }
 
     /// Accumulate the stress trace S_i even when no law has a multi-contact term (for output).
@@ -591,6 +654,20 @@ impl Simulation {
             history: laws().any(needs_history),
             torques: laws().any(makes_torque),
             gravity: self.gravity.is_some(),
+            lanes: self.resolve_lanes(),
+        }
+    }
+
+    fn resolve_lanes(&self) -> Lanes {
+        // The lanes serve hysteretic particle laws with the default options, which keep history.
+        let served = self.laws.pair_laws().all(PairLaw::supports_lanes)
+            && self.laws.pair_laws().any(needs_history);
+        match self.lane_choice {
+            _ if !served => Lanes::Off,
+            LaneChoice::Off => Lanes::Off,
+            LaneChoice::Portable => Lanes::Portable,
+            LaneChoice::Auto | LaneChoice::Avx2 if has_avx2() => Lanes::Avx2,
+            LaneChoice::Auto | LaneChoice::Avx2 => Lanes::Portable,
         }
     }
 
@@ -966,6 +1043,7 @@ fn force_pass<const MC: bool, const H: bool, const T: bool, const G: bool>(
         update_history,
         step,
         virial: sim.track_virial,
+        lanes: sim.config.lanes,
     };
     let (stress, gain): (&mut [f64], &mut [f64]) = if MC {
         (&mut sim.stress.sum, &mut sim.stress.gain_sum)

@@ -217,6 +217,8 @@ pub(crate) struct State {
     pub(crate) run: Option<RunInfo>,
     /// First step of the first run (`elaplong` counts from it).
     pub(crate) first_step: Option<u64>,
+    /// The kernel combination last printed (printed again when a run changes it).
+    kernel_said: Option<crate::engine::KernelConfig>,
     notes: HashSet<String>,
     outputs: Vec<PathBuf>,
     runs: usize,
@@ -277,6 +279,7 @@ impl<'w> Executor<'w> {
                 sim: None,
                 run: None,
                 first_step: None,
+                kernel_said: None,
                 notes: HashSet::new(),
                 outputs: Vec::new(),
                 runs: 0,
@@ -1309,6 +1312,11 @@ impl<'w> Executor<'w> {
             sim.setup().map_err(|e| err(s, e.to_string()))?;
         }
         self.st.check_timestep(s)?;
+        let kernel = self.st.sim.as_ref().expect("built above").kernel_config();
+        if self.st.kernel_said != Some(kernel) {
+            self.say(&format!("mcdem {kernel}"));
+            self.st.kernel_said = Some(kernel);
+        }
         self.say(&format!(
             "Setting up run of {n} steps ({}:{})",
             s.file, s.line
@@ -1965,6 +1973,7 @@ impl State {
             .map_err(|e| e.to_string())?;
         sim.set_threads(self.opts.threads)
             .map_err(|e| e.to_string())?;
+        sim.set_lanes(self.opts.lanes);
         let p = std::mem::take(&mut self.particles);
         for i in 0..p.len() {
             sim.add_particle(&ParticleSpec {

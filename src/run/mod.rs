@@ -55,6 +55,8 @@ pub struct RunOptions {
     pub progress: Progress,
     /// Threads for the pair loop (1: none).
     pub threads: usize,
+    /// Whether the pair loop may evaluate four contacts at a time (same results, faster).
+    pub lanes: crate::engine::LaneChoice,
     /// No screen output (thermo, print, notes, summary) on stdout.
     pub quiet: bool,
     /// Write the compaction table ([`compaction`]) to this CSV file at every thermo output.
@@ -66,6 +68,7 @@ impl Default for RunOptions {
         RunOptions {
             progress: Progress::Auto,
             threads: 1,
+            lanes: crate::engine::LaneChoice::Auto,
             quiet: false,
             compaction_csv: None,
         }

@@ -17,6 +17,7 @@ fn opts() -> RunOptions {
         threads: 1,
         quiet: false,
         compaction_csv: None,
+        ..RunOptions::default()
     }
 }
 
