@@ -107,6 +107,52 @@ impl LawTable {
             .and_then(|l| l.as_ref())
     }
 
+    /// One line per distinct law among the particle types for which `used` is true: the type
+    /// pairs it serves (particle pairs `a-b`, particle on wall `a/w`), its main coefficients
+    /// and every option, so that a run's output names its laws.
+    pub fn describe(&self, used: impl Fn(u32) -> bool) -> Vec<String> {
+        let n = self.ntypes as u32;
+        let mut groups: Vec<(&PairLaw, Vec<String>)> = Vec::new();
+        let pairs = (1..=n).flat_map(|a| (a..=n).map(move |b| (a, b)));
+        let pairs = pairs.filter(|&(a, b)| used(a) && used(b));
+        let walls = (1..=n).flat_map(|a| (1..=n).map(move |w| (a, w)));
+        let walls = walls.filter(|&(a, _)| used(a));
+        let entries = pairs
+            .filter_map(|(a, b)| self.pair(a, b).map(|l| (l, format!("{a}-{b}"))))
+            .chain(walls.filter_map(|(a, w)| self.wall(a, w).map(|l| (l, format!("{a}/{w}")))));
+        for (law, label) in entries {
+            match groups.iter_mut().find(|(l, _)| *l == law) {
+                Some((_, labels)) => labels.push(label),
+                None => groups.push((law, vec![label])),
+            }
+        }
+        groups
+            .into_iter()
+            .map(|(law, labels)| {
+                let c = &law.coefficients;
+                format!(
+                    "{} {}: E* {:.4e} Pa, e {}, mu {}, mu_r {}, k2/k1 {}, kc/k1 {}, phi_f {}, F0 {} N, beta {}; {}",
+                    if law.kind == PairKind::Wall {
+                        "particle/wall types"
+                    } else {
+                        "particle types"
+                    },
+                    labels.join(" "),
+                    law.effective_youngs_modulus,
+                    c.coefficient_restitution,
+                    c.coefficient_friction,
+                    c.coefficient_rolling_friction,
+                    c.unloading_stiffness,
+                    c.adhesion_stiffness,
+                    c.plasticity_depth,
+                    c.pull_off_force,
+                    c.multicontact_prefactor,
+                    law.options.describe()
+                )
+            })
+            .collect()
+    }
+
     /// All particle–particle laws that are set.
     pub fn pair_laws(&self) -> impl Iterator<Item = &PairLaw> {
         self.pair.iter().flatten()

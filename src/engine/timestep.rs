@@ -37,15 +37,15 @@ impl TimestepReport {
 
 impl fmt::Display for TimestepReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "time step {:e} s", self.dt)?;
+        write!(f, "time step {:.3e} s", self.dt)?;
         match self.rayleigh {
-            Some(r) => write!(f, "; Rayleigh {:e} s ({:.1} %)", r, 100.0 * self.dt / r)?,
+            Some(r) => write!(f, "; Rayleigh {:.3e} s ({:.1} %)", r, 100.0 * self.dt / r)?,
             None => write!(f, "; Rayleigh n/a (no materials)")?,
         }
         match self.contact {
             Some(c) => write!(
                 f,
-                "; contact 2/omega_max {:e} s (C = {:.3})",
+                "; contact 2/omega_max {:.3e} s (C = {:.3})",
                 c,
                 self.dt / c
             ),

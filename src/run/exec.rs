@@ -1312,11 +1312,19 @@ impl<'w> Executor<'w> {
             sim.setup().map_err(|e| err(s, e.to_string()))?;
         }
         self.st.check_timestep(s)?;
-        let kernel = self.st.sim.as_ref().expect("built above").kernel_config();
+        let sim = self.st.sim.as_ref().expect("built above");
+        let (kernel, timestep) = (sim.kernel_config(), sim.timestep_report());
+        if self.st.kernel_said.is_none() {
+            let types = &sim.particles.atom_type;
+            for line in sim.laws().describe(|t| types.contains(&t)) {
+                self.say(&format!("mcdem law, {line}"));
+            }
+        }
         if self.st.kernel_said != Some(kernel) {
             self.say(&format!("mcdem {kernel}"));
             self.st.kernel_said = Some(kernel);
         }
+        self.say(&format!("mcdem {timestep}"));
         self.say(&format!(
             "Setting up run of {n} steps ({}:{})",
             s.file, s.line
@@ -1324,6 +1332,7 @@ impl<'w> Executor<'w> {
         self.end_of_step(s, true)?;
         self.thermo_header();
         self.thermo_line(s)?;
+        self.gain_line();
         self.record_compaction(s)?;
         let label = format!("{}:{}", s.file, s.line);
         self.progress = Some(Reporter::new(self.st.opts.progress, label, n));
@@ -1365,6 +1374,7 @@ impl<'w> Executor<'w> {
             let step = self.st.step();
             if k == n || (every > 0 && step % every == 0) {
                 self.thermo_line(s)?;
+                self.gain_line();
                 self.record_compaction(s)?;
             }
             if let Some((m, cmds)) = &r.every {
@@ -1510,6 +1520,30 @@ impl<'w> Executor<'w> {
             }
         }
         self.say(&line);
+    }
+
+    /// After a thermo line, when some law has a multi-contact term: the feedback gain of the
+    /// last force pass (MODEL.md §11.4 D1; the engine stops at g ≥ GAIN_LIMIT).
+    fn gain_line(&mut self) {
+        let Some(sim) = self.st.sim.as_ref() else {
+            return;
+        };
+        if !sim
+            .laws()
+            .pair_laws()
+            .chain(sim.laws().wall_laws())
+            .any(|l| l.coefficients.multicontact_prefactor > 0.0)
+        {
+            return;
+        }
+        let g = sim.gain_stats();
+        self.say(&format!(
+            "  multi-contact gain: max {:.4} (particle {}), mean {:.4} (limit {})",
+            g.max,
+            g.max_id,
+            g.mean,
+            crate::engine::GAIN_LIMIT
+        ));
     }
 
     fn thermo_line(&mut self, s: &Statement) -> Result<(), DeckError> {

@@ -56,6 +56,37 @@ thermo 20
     )
 }
 
+/// With the paper's law and β > 0 the multi-contact gain follows every thermo line, and the
+/// pair loop takes four contacts at a time.
+#[test]
+fn multicontact_runs_print_the_gain() {
+    let dir = temp_dir("gain");
+    let deck = falling(&dir, "run 40\n")
+        .replace("model hertz", "model mcdem")
+        .replace(
+            "pair_style",
+            "fix m5 all property/global UnloadingStiffness peratomtypepair 1 120
+fix m6 all property/global coefficientAdhesionStiffness peratomtypepair 1 0.5
+fix m7 all property/global coefficientPlasticityDepth peratomtypepair 1 0.99
+fix m8 all property/global multicontactPrefactor peratomtypepair 1 1.3
+pair_style",
+        );
+    let mut screen = Vec::new();
+    run_deck_text("gain.in", &deck, &[], &opts(), &mut screen).unwrap();
+    let screen = String::from_utf8(screen).unwrap();
+    assert!(
+        screen.contains("k2/k1 120, kc/k1 0.5, phi_f 0.99, F0 0 N, beta 1.3; exponent=3/2"),
+        "{screen}"
+    );
+    assert!(screen.contains("mcdem kernel: multicontact on, contact history on, torques on, gravity on, pairs 4 contacts at a time"), "{screen}");
+    // thermo every 20 steps: steps 0, 20, 40
+    assert_eq!(
+        screen.matches("  multi-contact gain: max ").count(),
+        3,
+        "{screen}"
+    );
+}
+
 #[test]
 fn ave_time_print_and_thermo_formats() {
     let dir = temp_dir("formats");
@@ -89,6 +120,20 @@ fn ave_time_print_and_thermo_formats() {
         screen.contains("mcdem run: 2 runs, 80 steps, 1 particles"),
         "{screen}"
     );
+    // The law, the kernel and the time-step estimates are named before the first run; no gain
+    // line without a multi-contact term.
+    assert!(
+        screen.contains(
+            "mcdem law, particle types 1-1: E* 1.4176e8 Pa, e 0.5, mu 0.5, mu_r 0, k2/k1 1,"
+        ),
+        "{screen}"
+    );
+    assert!(screen.contains("mcdem kernel: multicontact off, contact history on, torques on, gravity on, pairs one contact at a time\n"), "{screen}");
+    assert!(
+        screen.contains("mcdem time step 1.000e-8 s; Rayleigh "),
+        "{screen}"
+    );
+    assert!(!screen.contains("multi-contact gain"), "{screen}");
     // No partial files remain.
     for e in std::fs::read_dir(&dir).unwrap() {
         let name = e.unwrap().file_name().into_string().unwrap();
