@@ -2,15 +2,15 @@
 //! CDT rolling) through the public law API. Run: `cargo bench --bench contact`.
 //! Goal (issue 2): under 30 ns per evaluation on the project's 2-core machine.
 //!
-//! Three figures:
-//! * `contacts`: a set of 64 different contacts (overlaps, directions, velocities, loading,
-//!   un/reloading, sticking and sliding), each evaluated once per iteration with its own history
-//!   and constants cached, as an engine's force loop does; the figure is per contact.
+//! Four figures:
+//! * `64 contacts, one at a time`: a set of 64 different contacts (overlaps, directions,
+//!   velocities, loading, un/reloading, sticking and sliding), each evaluated once per iteration
+//!   with its own history and constants cached, as an engine's force loop does (criterion's time
+//!   is per set of 64; the line printed after the group gives ns per contact).
 //! * `one contact repeated`: the same contact again and again (its tangential history carries
 //!   from one evaluation to the next, so this measures a chain of dependent evaluations).
-//! * `contacts, 4 at a time`: the same 64 contacts through the four-lane law
-//!   (`PairLaw::evaluate_lanes`, what `mcdem run` uses), portable and compiled for AVX2; per
-//!   contact.
+//! * `64 contacts, 4 at a time`: the same 64 contacts through the four-lane law
+//!   (`PairLaw::evaluate_lanes`, what `mcdem run` uses), portable and compiled for AVX2.
 //! * `constants per call`: as `one contact repeated`, computing R*, m*, k1, δ*_max each time (what
 //!   the LIGGGHTS plugin does).
 
@@ -128,17 +128,8 @@ fn bench(c: &mut Criterion) {
     let mut histories = start.clone();
     let mut group = c.benchmark_group("contact evaluate");
     group.throughput(Throughput::Elements(set.len() as u64));
-    group.bench_function("contacts (cached constants, per contact)", |b| {
-        b.iter(|| {
-            for ((input, constants, _), history) in set.iter().zip(histories.iter_mut()) {
-                let out = law
-                    .evaluate_with_constants(constants, black_box(input), history)
-                    .unwrap();
-                black_box(out.force_i);
-                black_box(out.torque_i);
-            }
-            histories.copy_from_slice(&start);
-        })
+    group.bench_function("64 contacts, one at a time (cached constants)", |b| {
+        b.iter(|| scalar_set(&law, &set, &mut histories, &start))
     });
     // The same 64 contacts four at a time (PairLaw::evaluate_lanes), every output consumed.
     let lanes: Vec<LaneInput> = set
@@ -180,17 +171,43 @@ fn bench(c: &mut Criterion) {
         set.len()
     );
     let mut scratch = start.clone();
-    group.bench_function("contacts, 4 at a time (portable lanes, per contact)", |b| {
+    group.bench_function("64 contacts, 4 at a time (portable lanes)", |b| {
         b.iter(|| lanes_portable(&law, &lanes, &set, &mut scratch))
     });
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
-        group.bench_function("contacts, 4 at a time (AVX2 lanes, per contact)", |b| {
+        group.bench_function("64 contacts, 4 at a time (AVX2 lanes)", |b| {
             // SAFETY: AVX2 is present (checked above).
             b.iter(|| unsafe { lanes_avx2(&law, &lanes, &set, &mut scratch) })
         });
     }
     group.finish();
+
+    // The figures per contact, timed here directly (best of 7 rounds of 2000 sets).
+    let per_contact = |f: &mut dyn FnMut()| {
+        (0..7)
+            .map(|_| {
+                let t = std::time::Instant::now();
+                for _ in 0..2000 {
+                    f();
+                }
+                t.elapsed().as_secs_f64() * 1e9 / (2000.0 * set.len() as f64)
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let one = per_contact(&mut || scalar_set(&law, &set, &mut histories, &start));
+    let portable = per_contact(&mut || lanes_portable(&law, &lanes, &set, &mut scratch));
+    #[cfg(target_arch = "x86_64")]
+    let avx2 = std::arch::is_x86_feature_detected!("avx2").then(|| {
+        // SAFETY: AVX2 is present (checked).
+        per_contact(&mut || unsafe { lanes_avx2(&law, &lanes, &set, &mut scratch) })
+    });
+    #[cfg(not(target_arch = "x86_64"))]
+    let avx2: Option<f64> = None;
+    println!(
+        "ns per full contact evaluation (normal, multi-contact, damping, tangential history, CDT rolling), 64 different contacts: one at a time {one:.1}; four at a time {portable:.1} (portable), {} (AVX2)",
+        avx2.map_or("n/a".to_string(), |t| format!("{t:.1}"))
+    );
 
     let (input, start) = one_contact();
     let constants =
@@ -222,6 +239,28 @@ fn bench(c: &mut Criterion) {
 }
 
 type Set = [(ContactInput<'static>, ContactConstants, ContactHistory)];
+
+/// Every contact of `set` through the scalar law, each with its own history (restored from
+/// `start` afterwards); the outputs the engine uses are consumed.
+#[inline(never)]
+fn scalar_set(
+    law: &PairLaw,
+    set: &Set,
+    histories: &mut [ContactHistory],
+    start: &[ContactHistory],
+) {
+    for ((input, constants, _), history) in set.iter().zip(histories.iter_mut()) {
+        let out = law
+            .evaluate_with_constants(constants, black_box(input), history)
+            .unwrap();
+        black_box(out.force_i);
+        black_box(out.torque_i);
+        black_box(out.torque_j);
+        black_box(out.stress_i);
+        black_box(out.stress_j);
+    }
+    histories.copy_from_slice(start);
+}
 
 /// Every batch of `lanes` through the law, the lanes it hands back through the scalar law
 /// (on a copy of their history in `scratch`).
