@@ -33,6 +33,14 @@
 //! * Stress trace: lagged, T = 0 in the first evaluation ([`stress`] module docs).
 //! * SI units throughout; atom and wall types are 1-based as in LIGGGHTS; groups are bitmasks
 //!   with [`GROUP_ALL`] = 1.
+//!
+//! # Speed without changing results
+//!
+//! The kernel instance is chosen once per run for what the scene uses ([`KernelConfig`]), and
+//! when every particle law is the paper's law with the default options the pair loop evaluates
+//! four contacts at a time ([`Lanes`]; `crate::law::lanes`), adding their forces in the scalar
+//! loop's order: results are the same bit for bit ([`Simulation::set_lanes`] to choose).
+//! Threads ([`Simulation::set_threads`]) change the order of the sums, hence agree to round-off.
 
 // `!(x > 0.0)` is meant: it is also true for NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
