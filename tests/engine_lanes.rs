@@ -72,13 +72,7 @@ fn packing(lanes: LaneChoice, threads: usize, options: &Options) -> Simulation {
         group: GROUP_ALL,
     };
     sim.add_plane(floor(0.0)).unwrap();
-    let mut state = 11u64;
-    let mut rnd = || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rnd = uniform(11);
     let (n, spacing) = (6, 2.05e-4);
     let mut id = 1;
     for k in 0..8 {

@@ -272,13 +272,7 @@ fn settling_packing(threads: usize, steps: usize) -> Simulation {
     );
     sim.set_threads(threads).unwrap();
     sim.add_plane(plane(2, 0.0)).unwrap();
-    let mut state = 7u64;
-    let mut rnd = || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rnd = uniform(7);
     let (n, spacing) = (6, 2.05e-4);
     let mut id = 1;
     for k in 0..10 {

@@ -90,3 +90,14 @@ pub fn sphere(id: u64, r: f64, x: [f64; 3], v: [f64; 3]) -> ParticleSpec {
 pub fn close(a: f64, b: f64, tol: f64, scale: f64) -> bool {
     (a - b).abs() <= tol * scale
 }
+
+/// A seeded uniform [0, 1) generator (64-bit LCG, top 53 bits) for reproducible test scenes.
+pub fn uniform(seed: u64) -> impl FnMut() -> f64 {
+    let mut state = seed;
+    move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
