@@ -9,6 +9,8 @@
 //! `make -C liggghts-plugin`). Skipped when it is missing, unless MCDEM_REQUIRE_LIGGGHTS=1.
 //! Deck constants below must match the decks.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -94,17 +96,7 @@ fn sphere_mass(radius: f64) -> f64 {
 /// materials_two_types.in with its default variables (k2k1 120, kck1 0.5, phif 0.99, beta 0,
 /// f0 0, e 0.352, mu 0.561, mur 0.3), overridable like the deck's -var.
 fn coefficients(restitution: f64, beta: f64) -> PairCoefficients {
-    PairCoefficients {
-        coefficient_restitution: restitution,
-        coefficient_friction: 0.561,
-        coefficient_rolling_friction: 0.3,
-        unloading_stiffness: 120.0,
-        adhesion_stiffness: 0.5,
-        plasticity_depth: 0.99,
-        pull_off_force: 0.0,
-        multicontact_prefactor: beta,
-        loading_stiffness: 0.0,
-    }
+    common::paper_coefficients(restitution, beta)
 }
 
 fn particle() -> Material {

@@ -56,20 +56,9 @@ pub fn hertz_laws(e: f64, mu: f64, e_wall: f64, mu_wall: f64) -> LawTable {
     )
 }
 
-/// The paper's law (Table 3 ratios) with multi-contact prefactor β.
-pub fn paper_coefficients(restitution: f64, beta: f64) -> PairCoefficients {
-    PairCoefficients {
-        coefficient_restitution: restitution,
-        coefficient_friction: 0.561,
-        coefficient_rolling_friction: 0.3,
-        unloading_stiffness: 120.0,
-        adhesion_stiffness: 0.5,
-        plasticity_depth: 0.99,
-        pull_off_force: 0.0,
-        multicontact_prefactor: beta,
-        loading_stiffness: 0.0,
-    }
-}
+/// The paper's law (Table 3 ratios) with a chosen restitution and multi-contact prefactor β.
+#[allow(unused_imports)]
+pub use common::paper_coefficients;
 
 pub fn domain(lo: [f64; 3], hi: [f64; 3], periodic: [bool; 3]) -> Domain {
     Domain::new(Vector3::from(lo), Vector3::from(hi), periodic).unwrap()
