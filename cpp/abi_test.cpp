@@ -23,6 +23,8 @@ public:
     Law(const Law &) = delete;
     Law &operator=(const Law &) = delete;
 
+    const mcdem_law *get() const { return law_; }
+
     mcdem_contact_output evaluate(const mcdem_contact_input &in, mcdem_history &h) const {
         mcdem_contact_output out;
         char message[256];
@@ -203,6 +205,52 @@ int mcdem_cpp_overlap_error(char *buffer, size_t len) {
 int mcdem_cpp_history_layout() {
     return sizeof(mcdem_history) == MCDEM_HISTORY_LEN * sizeof(double) &&
            offsetof(mcdem_history, delta_max) == 0;
+}
+
+// The lean normal call along a path of overlaps with damping and particle stresses; R_j
+// becomes 0.8 R from step `change` on (the stored constants must follow). Per step: the force
+// of a call with update_history 0 (which must leave the history as it was: else returns 2),
+// then the advancing call's force and the history after it (MCDEM_NORMAL_HISTORY_LEN values).
+int mcdem_cpp_normal_path(const double *overlaps, int n, int change, double *probe_forces,
+                          double *forces, double *histories, char *buffer, size_t len) {
+    try {
+        mcdem_options o;
+        mcdem_options_default(&o);
+        Law law(particle(), particle(), paper(0.352, 1.3), o, false);
+        mcdem_normal_history h;
+        std::memset(&h, 0, sizeof h);
+        for (int k = 0; k < n; ++k) {
+            mcdem_normal_input in;
+            in.overlap = overlaps[k];
+            in.radius_i = kRadius;
+            in.radius_j = k < change ? kRadius : 0.8 * kRadius;
+            in.mass_i = mass(kRadius);
+            in.mass_j = mass(in.radius_j);
+            in.normal_velocity = -0.01;
+            in.trace_i = 1e6;
+            in.trace_j = 2e6;
+            in.update_history = 0;
+            mcdem_normal_output out;
+            const mcdem_normal_history before = h;
+            if (mcdem_normal_evaluate(law.get(), &in, &h, &out, buffer, len) != MCDEM_OK) return 1;
+            if (std::memcmp(&before, &h, sizeof h) != 0) return 2;
+            probe_forces[k] = out.fn;
+            in.update_history = 1;
+            if (mcdem_normal_evaluate(law.get(), &in, &h, &out, buffer, len) != MCDEM_OK) return 1;
+            forces[k] = out.fn;
+            std::memcpy(histories + k * MCDEM_NORMAL_HISTORY_LEN, &h, sizeof h);
+        }
+        return 0;
+    } catch (const std::exception &e) {
+        copy_message(e, buffer, len);
+        return 1;
+    }
+}
+
+// The lean history as a flat array: MCDEM_NORMAL_HISTORY_LEN doubles, delta_max first.
+int mcdem_cpp_normal_history_layout() {
+    return sizeof(mcdem_normal_history) == MCDEM_NORMAL_HISTORY_LEN * sizeof(double) &&
+           offsetof(mcdem_normal_history, delta_max) == 0;
 }
 
 }  // extern "C"

@@ -24,10 +24,12 @@ extern "C" {
 #endif
 
 /** Version of this ABI; bump when a struct layout or a function signature changes. */
-#define MCDEM_ABI_VERSION 1
+#define MCDEM_ABI_VERSION 2
 
 /** Number of doubles of per-contact history (mcdem_history viewed as a flat array). */
 #define MCDEM_HISTORY_LEN 4
+/** Number of doubles in mcdem_normal_history. */
+#define MCDEM_NORMAL_HISTORY_LEN 6
 
 /** Return codes. */
 typedef enum mcdem_status {
@@ -229,6 +231,21 @@ typedef struct mcdem_normal_input {
     int32_t update_history; /**< 1: store the new delta_max; 0: evaluate without side effects */
 } mcdem_normal_input;
 
+/** Per-contact storage of the lean normal evaluation, MCDEM_NORMAL_HISTORY_LEN doubles, all 0 for
+ *  a new contact (a LIGGGHTS model reserves them as consecutive contact history values).
+ *  Besides delta_max it keeps the contact's constants that cost a division or a square root,
+ *  with the radii they were made for: mcdem_normal_evaluate computes them at the first
+ *  evaluation and again only when a radius changes, and gives the same results as without
+ *  them. A caller only ever writes delta_max (0 when the contact separates). */
+typedef struct mcdem_normal_history {
+    double delta_max;             /**< maximum overlap of the current contact, m */
+    double radius_sum;            /**< R_i + R_j the constants below belong to, m (0: none yet) */
+    double radius_product;        /**< R_i R_j, m^2 */
+    double effective_radius;      /**< R*, m */
+    double sqrt_effective_radius; /**< sqrt(R*), m^(1/2) */
+    double unloading_slope;       /**< (k2 - k1)/delta*_max, N m^-(n+1) */
+} mcdem_normal_history;
+
 /** Result of the lean normal evaluation (fields as in mcdem_contact_output). */
 typedef struct mcdem_normal_output {
     double fn;         /**< total normal force, N (repulsive +) */
@@ -261,10 +278,11 @@ mcdem_status mcdem_contact_evaluate(const mcdem_law *law, const mcdem_contact_in
                                     char *message, size_t message_len);
 
 /** Evaluate the normal part of one contact (no tangential or rolling work, small structs).
- *  `delta_max` is the contact's history slot: read, and written when input->update_history is 1
- *  (0 when the contact has separated). Not available with the lateral pressure variant. */
+ *  `history` is the contact's storage: read, and written only when input->update_history is 1
+ *  (delta_max advanced, the constants stored when they were made). Not available with the
+ *  lateral pressure variant. */
 mcdem_status mcdem_normal_evaluate(const mcdem_law *law, const mcdem_normal_input *input,
-                                   double *delta_max, mcdem_normal_output *output,
+                                   mcdem_normal_history *history, mcdem_normal_output *output,
                                    char *message, size_t message_len);
 
 /** Particle volume used for the stress trace, 4/3 pi R^3 (m^3): T_i = S_i / volume. */

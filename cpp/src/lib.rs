@@ -24,6 +24,18 @@ extern "C" {
     pub fn mcdem_cpp_wall_force(overlap: f64) -> f64;
     pub fn mcdem_cpp_overlap_error(buffer: *mut c_char, len: usize) -> i32;
     pub fn mcdem_cpp_history_layout() -> i32;
+    #[allow(clippy::too_many_arguments)]
+    pub fn mcdem_cpp_normal_path(
+        overlaps: *const f64,
+        n: i32,
+        change: i32,
+        probe_forces: *mut f64,
+        forces: *mut f64,
+        histories: *mut f64,
+        buffer: *mut c_char,
+        len: usize,
+    ) -> i32;
+    pub fn mcdem_cpp_normal_history_layout() -> i32;
 }
 
 /// A message buffer's text up to its NUL.

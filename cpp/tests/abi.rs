@@ -2,7 +2,8 @@
 //! called directly, and the MODEL.md §17 values.
 
 use mcdem::law::{
-    Branch, ContactHistory, ContactInput, Material, Options, PairCoefficients, PairKind, PairLaw,
+    Branch, ContactHistory, ContactInput, Material, NormalInput, Options, PairCoefficients,
+    PairKind, PairLaw,
 };
 use mcdem_abi_test::*;
 use nalgebra::Vector3;
@@ -42,6 +43,7 @@ fn close(a: f64, b: f64, rel: f64) -> bool {
 fn defaults_and_layout_seen_from_cpp() {
     assert_eq!(unsafe { mcdem_cpp_defaults_ok() }, 1);
     assert_eq!(unsafe { mcdem_cpp_history_layout() }, 1);
+    assert_eq!(unsafe { mcdem_cpp_normal_history_layout() }, 1);
 }
 
 #[test]
@@ -154,4 +156,75 @@ fn t11_tangential_and_rolling_through_the_abi() {
 fn t9_wall_force_from_cpp() {
     let f = unsafe { mcdem_cpp_wall_force(2e-6) };
     assert!(close(f, 1.065624e-2, 5e-7), "{f}");
+}
+
+#[test]
+fn lean_normal_call_equals_the_rust_law_and_keeps_its_constants_current() {
+    // loading, unloading into adhesion, reloading; R_j changes at step 6 (mid-contact)
+    let path = [
+        1e-6, 3e-6, 5e-6, 4.5e-6, 4.2e-6, 4.4e-6, 4.6e-6, 5.2e-6, 6e-6,
+    ];
+    let (n, change) = (path.len(), 6);
+    const L: usize = mcdem::ffi::bindings::MCDEM_NORMAL_HISTORY_LEN as usize;
+    let (mut probe, mut f, mut h) = (vec![0.0; n], vec![0.0; n], vec![0.0; n * L]);
+    let mut buf = [0u8; 256];
+    let status = unsafe {
+        mcdem_cpp_normal_path(
+            path.as_ptr(),
+            n as i32,
+            change as i32,
+            probe.as_mut_ptr(),
+            f.as_mut_ptr(),
+            h.as_mut_ptr(),
+            buf.as_mut_ptr().cast(),
+            buf.len(),
+        )
+    };
+    assert_eq!(
+        status,
+        0,
+        "{} (2: update_history 0 changed the history)",
+        message(&buf)
+    );
+    let mut coefficients = paper(0.352);
+    coefficients.multicontact_prefactor = 1.3;
+    let law = PairLaw::new(
+        &particle(),
+        &particle(),
+        &coefficients,
+        &Options::default(),
+        PairKind::Particle,
+    )
+    .unwrap();
+    let mut delta_max = 0.0;
+    for k in 0..n {
+        let rj = if k < change { R } else { 0.8 * R };
+        // the constants made afresh at every call: what the cache must reproduce
+        let c = law.contact_constants(R, rj, mass(R), mass(rj));
+        let input = NormalInput {
+            overlap: path[k],
+            radius_i: R,
+            radius_j: rj,
+            normal_velocity: -0.01,
+            trace_i: 1e6,
+            trace_j: 2e6,
+            stress: None,
+            normal: Vector3::zeros(),
+        };
+        let out = law.evaluate_normal(&c, &input, delta_max).unwrap();
+        assert_eq!(probe[k], out.normal_force, "probe force at step {k}");
+        assert_eq!(f[k], out.normal_force, "force at step {k}");
+        delta_max = out.max_overlap;
+        let r = law.radius_constants(R, rj);
+        let expected = [
+            delta_max,
+            r.radius_sum,
+            r.radius_product,
+            r.effective_radius,
+            r.sqrt_effective_radius,
+            r.unloading_slope,
+        ];
+        assert_eq!(&h[k * L..(k + 1) * L], &expected, "history at step {k}");
+    }
+    assert!(f[change] != f[change - 1] && f[change] > 0.0);
 }

@@ -8,8 +8,11 @@
  *     Fn, kn, kt, gamman, gammat back into SurfacesIntersectData. LIGGGHTS' own tangential
  *     (`history` / `no_history`) and rolling (`cdt`) models then read them, exactly as they do
  *     after `model hertz` (kn * deltan is the normal force CDT rolling uses).
- *   - Per-contact history: one slot, delta_max (MODEL.md Eq. 9), advanced only when
- *     computeflag && shearupdate, cleared in surfacesClose.
+ *   - Per-contact history: mcdem_normal_history (cpp/mcdem.h) as MCDEM_NORMAL_HISTORY_LEN
+ *     consecutive values: delta_max (MODEL.md Eq. 9), advanced only when computeflag &&
+ *     shearupdate and cleared in surfacesClose, then the contact's constants (R*, sqrt R*, the
+ *     slope of k2*) that the Rust law stores at the first evaluation, so that a contact pays
+ *     their division and square root once.
  *   - Per-particle stress trace (MODEL.md Eqs. 21-23, explicit lagged): a fix property/atom
  *     named mcdemStressTrace with two columns (f_mcdemStressTrace[1], [2] in a deck),
  *         [0] T_i of the previous step, Pa (compression positive), forward-communicated;
@@ -255,7 +258,15 @@ public:
           stress_active_(false),
           last_pass_step_(-1),
           reported_(false) {
-        delta_max_offset_ = hsetup->add_history_value("mcdemDeltaMax", "0");
+        // mcdem_normal_history: delta_max, then the contact's constants and the radii they
+        // belong to (consecutive values; symmetric in i and j, so no sign change on a swap)
+        static const char *const names[MCDEM_NORMAL_HISTORY_LEN] = {
+            "mcdemDeltaMax", "mcdemRadiusSum", "mcdemRadiusProduct", "mcdemEffectiveRadius",
+            "mcdemSqrtEffectiveRadius", "mcdemUnloadingSlope"};
+        history_offset_ = hsetup->add_history_value(names[0], "0");
+        for (int k = 1; k < MCDEM_NORMAL_HISTORY_LEN; ++k)
+            if (hsetup->add_history_value(names[k], "0") != history_offset_ + k)
+                error->all(FLERR, "model mcdem: internal error: contact history values are not consecutive");
     }
 
     ~NormalModel() { free_laws(); }
@@ -344,11 +355,12 @@ public:
         in.trace_j = wall ? 0.0 : trace[j][0];
         in.update_history = advance ? 1 : 0;
 
-        double *const delta_max = &sidata.contact_history[delta_max_offset_];
+        mcdem_normal_history *const history =
+            reinterpret_cast<mcdem_normal_history *>(&sidata.contact_history[history_offset_]);
         mcdem_normal_output out;
         char message[mcdem_liggghts::MESSAGE_LEN];
         const mcdem_status status =
-            mcdem_normal_evaluate(law, &in, delta_max, &out, message, sizeof message);
+            mcdem_normal_evaluate(law, &in, history, &out, message, sizeof message);
         if (status != MCDEM_OK) evaluation_failed(sidata, message);
 
         sidata.Fn = out.fn;
@@ -381,7 +393,7 @@ public:
 
     void surfacesClose(SurfacesCloseData &scdata, ForceData &, ForceData &) {
         if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_NORMAL_MODEL;
-        scdata.contact_history[delta_max_offset_] = 0.0;
+        scdata.contact_history[history_offset_] = 0.0;  // delta_max (the constants stay valid)
     }
 
     /** Pair pass only: on a new step, T_i <- S_i / V_i for owned atoms; then S <- 0 and
@@ -629,7 +641,7 @@ private:
 
     ContactModelBase *cmb_;
     bool is_wall_;
-    int delta_max_offset_;
+    int history_offset_;  // first of the MCDEM_NORMAL_HISTORY_LEN values of mcdem_normal_history
 
     // settings (mcdem.h enums)
     int exponent_, k2_mode_, reset_, mc_wall_, cdt_force_;

@@ -20,7 +20,8 @@ use nalgebra::Vector3;
 
 use crate::law::{
     CdtForce, ContactHistory, ContactInput, Exponent, K2Mode, Material, NormalInput, Options,
-    PairCoefficients, PairKind, PairLaw, PressureMode, ResetMode, Rolling, Tangential, WallMode,
+    PairCoefficients, PairKind, PairLaw, PressureMode, RadiusConstants, ResetMode, Rolling,
+    Tangential, WallMode,
 };
 use bindings as b;
 
@@ -327,14 +328,14 @@ pub unsafe extern "C" fn mcdem_contact_evaluate(
 pub unsafe extern "C" fn mcdem_normal_evaluate(
     law: *const b::mcdem_law,
     input: *const b::mcdem_normal_input,
-    delta_max: *mut f64,
+    history: *mut b::mcdem_normal_history,
     output: *mut b::mcdem_normal_output,
     message: *mut c_char,
     message_len: usize,
 ) -> Status {
     // Called once per contact and step by the plugin: no closure, no `Result` of strings on the
     // path that succeeds (errors and panics are reported from cold functions).
-    if law.is_null() || input.is_null() || delta_max.is_null() || output.is_null() {
+    if law.is_null() || input.is_null() || history.is_null() || output.is_null() {
         return fail(
             message,
             message_len,
@@ -344,7 +345,7 @@ pub unsafe extern "C" fn mcdem_normal_evaluate(
     }
     let law = &*(law as *const PairLaw);
     let inp = &*input;
-    let stored = *delta_max;
+    let h = &mut *history;
     let normal = NormalInput {
         overlap: inp.overlap,
         radius_i: inp.radius_i,
@@ -355,13 +356,23 @@ pub unsafe extern "C" fn mcdem_normal_evaluate(
         stress: None,
         normal: Vector3::zeros(),
     };
+    let cached = RadiusConstants {
+        radius_sum: h.radius_sum,
+        radius_product: h.radius_product,
+        effective_radius: h.effective_radius,
+        sqrt_effective_radius: h.sqrt_effective_radius,
+        unloading_slope: h.unloading_slope,
+    };
     let result = catch_unwind(AssertUnwindSafe(|| {
-        law.evaluate_normal_sized(&normal, inp.mass_i, inp.mass_j, stored)
+        law.evaluate_normal_cached(&normal, inp.mass_i, inp.mass_j, h.delta_max, &cached)
     }));
     match result {
-        Ok(Ok(r)) => {
+        Ok(Ok((r, fresh))) => {
             if inp.update_history != 0 {
-                *delta_max = r.max_overlap;
+                h.delta_max = r.max_overlap;
+                if let Some(f) = fresh {
+                    store_radius_constants(h, &f);
+                }
             }
             *output = b::mcdem_normal_output {
                 fn_: r.normal_force,
@@ -389,6 +400,17 @@ pub unsafe extern "C" fn mcdem_normal_evaluate(
             "mcdem: internal error (panic in the contact law)",
         ),
     }
+}
+
+/// A contact's first evaluation (or one after a radius changed): keep its radius constants.
+#[cold]
+#[inline(never)]
+fn store_radius_constants(h: &mut b::mcdem_normal_history, r: &RadiusConstants) {
+    h.radius_sum = r.radius_sum;
+    h.radius_product = r.radius_product;
+    h.effective_radius = r.effective_radius;
+    h.sqrt_effective_radius = r.sqrt_effective_radius;
+    h.unloading_slope = r.unloading_slope;
 }
 
 /// Report an error of a hot entry point: message into the caller's buffer, status returned.

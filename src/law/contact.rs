@@ -8,7 +8,7 @@ use nalgebra::Vector3;
 use super::damping::damping_coefficient;
 use super::multicontact::{contact_area, multicontact_force, pair_pressure, Stress};
 use super::normal::{hysteretic_force_with_power, pow_n, Branch};
-use super::pair::{ContactConstants, PairKind, PairLaw};
+use super::pair::{ContactConstants, PairKind, PairLaw, RadiusConstants};
 use super::params::{CdtForce, Exponent, Options, PressureMode, Rolling, Tangential, WallMode};
 use super::rolling::cdt_torque;
 use super::stress::{branch_length, trace_contribution};
@@ -420,32 +420,54 @@ impl PairLaw {
         }
     }
 
-    /// [`PairLaw::evaluate_normal`] with the per-contact constants computed here from the masses
-    /// (`mass_j <= 0`: immovable partner; ignored for walls), inside the compiled instance, for
-    /// callers that cannot cache them (the LIGGGHTS plugin).
+    /// [`PairLaw::evaluate_normal`] for callers that cannot keep [`ContactConstants`] (the
+    /// LIGGGHTS plugin): the constants are made here, inside the compiled instance, from the
+    /// masses (`mass_j <= 0`: immovable partner; ignored for walls) and from `cached`, the
+    /// contact's stored [`RadiusConstants`], when they match the input radii. Returns the
+    /// output and, when `cached` did not match, the fresh radius constants for the caller to
+    /// store (results are the same either way, bit for bit).
     #[inline(always)]
-    pub fn evaluate_normal_sized(
+    pub fn evaluate_normal_cached(
         &self,
         input: &NormalInput,
         mass_i: f64,
         mass_j: f64,
         stored_max_overlap: f64,
-    ) -> Result<NormalOutput, LawError> {
-        let (ri, rj) = (input.radius_i, input.radius_j);
+        cached: &RadiusConstants,
+    ) -> Result<(NormalOutput, Option<RadiusConstants>), LawError> {
+        let (m, d, r) = (mass_i, stored_max_overlap, cached);
         match self.normal_spec() {
             SpecId::Default(PairKind::Particle) | SpecId::DefaultCdt(PairKind::Particle) => {
-                let c = self.contact_constants(ri, rj, mass_i, mass_j);
-                self.evaluate_normal_spec::<Fixed<false, false>>(&c, input, stored_max_overlap)
+                self.evaluate_normal_cached_spec::<Fixed<false, false>>(input, m, mass_j, d, r)
             }
             SpecId::Default(PairKind::Wall) | SpecId::DefaultCdt(PairKind::Wall) => {
-                let c = self.contact_constants(ri, rj, mass_i, mass_j);
-                self.evaluate_normal_spec::<Fixed<true, false>>(&c, input, stored_max_overlap)
+                self.evaluate_normal_cached_spec::<Fixed<true, false>>(input, m, mass_j, d, r)
             }
-            SpecId::General => {
-                let c = self.contact_constants(ri, rj, mass_i, mass_j);
-                self.evaluate_normal_spec::<General>(&c, input, stored_max_overlap)
-            }
+            SpecId::General => self.evaluate_normal_cached_spec::<General>(input, m, mass_j, d, r),
         }
+    }
+
+    /// [`PairLaw::evaluate_normal_cached`] for the options and kind that `S` fixes.
+    #[inline(always)]
+    fn evaluate_normal_cached_spec<S: Spec>(
+        &self,
+        input: &NormalInput,
+        mass_i: f64,
+        mass_j: f64,
+        stored_max_overlap: f64,
+        cached: &RadiusConstants,
+    ) -> Result<(NormalOutput, Option<RadiusConstants>), LawError> {
+        let (kind, exponent) = (S::kind(self), S::options(self).exponent);
+        let (ri, rj) = (input.radius_i, input.radius_j);
+        let (radius, fresh) = if cached.matches(ri, rj) {
+            (*cached, None)
+        } else {
+            let r = self.radius_constants_for(kind, exponent, ri, rj);
+            (r, Some(r))
+        };
+        let c = self.constants_from_radii_for(kind, exponent, &radius, mass_i, mass_j);
+        let out = self.evaluate_normal_spec::<S>(&c, input, stored_max_overlap)?;
+        Ok((out, fresh))
     }
 
     /// [`PairLaw::evaluate_normal`] for the options and kind that `S` fixes.

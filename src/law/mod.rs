@@ -25,7 +25,7 @@ pub use contact::{
     ContactHistory, ContactInput, ContactOutput, LawError, NormalInput, NormalOutput, HISTORY_LEN,
 };
 pub use normal::Branch;
-pub use pair::{ContactConstants, PairKind, PairLaw};
+pub use pair::{ContactConstants, PairKind, PairLaw, RadiusConstants};
 pub use params::{
     CdtForce, Exponent, K2Mode, Material, Options, PairCoefficients, ParamError, PressureMode,
     ResetMode, Rolling, Tangential, WallMode,

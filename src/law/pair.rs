@@ -117,39 +117,110 @@ impl PairLaw {
         mass_i: f64,
         mass_j: f64,
     ) -> ContactConstants {
-        let (effective_radius, effective_mass) = match self.kind {
-            PairKind::Wall => (radius_i, mass_i),
-            PairKind::Particle => (
-                radius_i * radius_j / (radius_i + radius_j),
+        self.constants_from_radii(&self.radius_constants(radius_i, radius_j), mass_i, mass_j)
+    }
+
+    /// The part of the per-contact constants that costs a division or a square root (R*, √R*,
+    /// the slope of k2*), with the radii it belongs to; see [`RadiusConstants`].
+    #[inline(always)]
+    pub fn radius_constants(&self, radius_i: f64, radius_j: f64) -> RadiusConstants {
+        self.radius_constants_for(self.kind, self.options.exponent, radius_i, radius_j)
+    }
+
+    /// [`PairLaw::radius_constants`] with the law's kind and exponent given (by a compiled
+    /// instance that fixes them).
+    #[inline(always)]
+    pub(crate) fn radius_constants_for(
+        &self,
+        kind: PairKind,
+        exponent: Exponent,
+        radius_i: f64,
+        radius_j: f64,
+    ) -> RadiusConstants {
+        let effective_radius = match kind {
+            PairKind::Wall => radius_i,
+            PairKind::Particle => radius_i * radius_j / (radius_i + radius_j),
+        };
+        let sqrt_effective_radius = effective_radius.sqrt();
+        // Eq. 10's slope (k2 − k1)/δ*_max = `slope`·k1/R*, so that the law multiplies.
+        let unloading_slope = if self.scaling.saturation.is_finite() {
+            self.scaling.slope * self.loading_stiffness(exponent, sqrt_effective_radius)
+                / effective_radius
+        } else {
+            0.0
+        };
+        RadiusConstants {
+            radius_sum: radius_i + radius_j,
+            radius_product: radius_i * radius_j,
+            effective_radius,
+            sqrt_effective_radius,
+            unloading_slope,
+        }
+    }
+
+    /// k1 = 4/3·E*·√R* (n = 3/2) or the given k1 (n = 1), N·m^-n (Eq. 6).
+    #[inline(always)]
+    fn loading_stiffness(&self, exponent: Exponent, sqrt_effective_radius: f64) -> f64 {
+        match exponent {
+            Exponent::ThreeHalves => {
+                4.0 / 3.0 * self.effective_youngs_modulus * sqrt_effective_radius
+            }
+            Exponent::Linear => self.coefficients.loading_stiffness,
+        }
+    }
+
+    /// The per-contact constants from their radius part (see [`PairLaw::contact_constants`]):
+    /// multiplications only.
+    #[inline(always)]
+    pub fn constants_from_radii(
+        &self,
+        r: &RadiusConstants,
+        mass_i: f64,
+        mass_j: f64,
+    ) -> ContactConstants {
+        self.constants_from_radii_for(self.kind, self.options.exponent, r, mass_i, mass_j)
+    }
+
+    /// [`PairLaw::constants_from_radii`] with the law's kind and exponent given.
+    #[inline(always)]
+    pub(crate) fn constants_from_radii_for(
+        &self,
+        kind: PairKind,
+        exponent: Exponent,
+        r: &RadiusConstants,
+        mass_i: f64,
+        mass_j: f64,
+    ) -> ContactConstants {
+        let effective_mass = match kind {
+            PairKind::Wall => mass_i,
+            PairKind::Particle => {
                 if mass_j > 0.0 {
                     mass_i * mass_j / (mass_i + mass_j)
                 } else {
                     mass_i
-                },
-            ),
+                }
+            }
         };
         let c = &self.coefficients;
         let k = &self.scaling;
-        let sqrt_effective_radius = effective_radius.sqrt();
-        // R*ⁿ and k1 = 4/3·E*·√R* (n = 3/2) or the given k1 (n = 1).
-        let (radius_power, loading) = match self.options.exponent {
-            Exponent::ThreeHalves => (
-                effective_radius * sqrt_effective_radius,
-                4.0 / 3.0 * self.effective_youngs_modulus * sqrt_effective_radius,
-            ),
-            Exponent::Linear => (effective_radius, c.loading_stiffness),
+        let (effective_radius, sqrt_effective_radius) =
+            (r.effective_radius, r.sqrt_effective_radius);
+        let loading = self.loading_stiffness(exponent, sqrt_effective_radius);
+        // R*ⁿ
+        let radius_power = match exponent {
+            Exponent::ThreeHalves => effective_radius * sqrt_effective_radius,
+            Exponent::Linear => effective_radius,
         };
         let unloading_max = c.unloading_stiffness * loading;
         // Eq. 8: δ*_max = k2/(k2−k1)·φ_f·2R*; infinite (no saturation) for an elastic law or in
-        // constant-k2 mode. Eq. 10's slope (k2 − k1)/δ*_max, so that the law multiplies.
-        let (saturation_overlap, saturation_power, unloading_slope) = if k.saturation.is_finite() {
+        // constant-k2 mode.
+        let (saturation_overlap, saturation_power) = if k.saturation.is_finite() {
             (
                 k.saturation * effective_radius,
                 k.saturation_power * radius_power,
-                k.slope * loading / effective_radius,
             )
         } else {
-            (f64::INFINITY, f64::INFINITY, 0.0)
+            (f64::INFINITY, f64::INFINITY)
         };
         ContactConstants {
             effective_radius,
@@ -160,9 +231,38 @@ impl PairLaw {
             unloading_stiffness_max: unloading_max,
             adhesion_stiffness: c.adhesion_stiffness * loading,
             saturation_overlap,
-            unloading_slope,
+            unloading_slope: r.unloading_slope,
             plastic: k.plastic,
         }
+    }
+}
+
+/// The radius part of a contact's constants, for callers that cannot keep [`ContactConstants`]
+/// but can store a few numbers per contact (the LIGGGHTS plugin, in LIGGGHTS' contact history):
+/// R*, √R* and the slope of k2* cost a division, a square root and a division, the rest of the
+/// constants follow by multiplication ([`PairLaw::constants_from_radii`]). Valid for the radii
+/// whose sum and product it records ([`RadiusConstants::matches`]); all zero matches no contact.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RadiusConstants {
+    /// R_i + R_j, m (R_j as given: 0 for a wall).
+    pub radius_sum: f64,
+    /// R_i·R_j, m².
+    pub radius_product: f64,
+    /// R*, m.
+    pub effective_radius: f64,
+    /// √R*, m^½.
+    pub sqrt_effective_radius: f64,
+    /// (k2 − k1)/δ*_max, N·m^-(n+1) (0 when the law cannot saturate).
+    pub unloading_slope: f64,
+}
+
+impl RadiusConstants {
+    /// Whether these constants were computed for the radii `radius_i`, `radius_j` (either
+    /// order; a NaN radius matches nothing).
+    #[inline(always)]
+    pub fn matches(&self, radius_i: f64, radius_j: f64) -> bool {
+        self.radius_sum == radius_i + radius_j && self.radius_product == radius_i * radius_j
     }
 }
 
