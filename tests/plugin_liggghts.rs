@@ -423,3 +423,53 @@ fn fcc_lattice_explicit_lagged_trace() {
     let last = rows.last().unwrap()[1];
     assert!((last / 1.294076e7 - 1.0).abs() < 1e-6, "T8 limit {last:e}");
 }
+
+/// radius_change.in: the radius of sphere 2 changes between runs while the contact persists;
+/// every step's force must be the Rust law's for the radii of that run (the plugin's stored
+/// per-contact constants are made again), with δ_max carried over.
+#[test]
+fn contact_constants_follow_a_radius_change() {
+    let Some(launcher) = launcher() else { return };
+    let nrun = 20usize;
+    let rows = run_deck(
+        &launcher,
+        "radius_change",
+        &[("nrun", &nrun.to_string())],
+        "radius_change.txt",
+    );
+    let law = PairLaw::new(
+        &particle(),
+        &particle(),
+        &coefficients(0.352, 0.0),
+        &Options::default(),
+        PairKind::Particle,
+    )
+    .unwrap();
+    // fix print writes steps 1..=nrun of each run (the history advances at every step, not
+    // in the setup pass of a run)
+    assert_eq!(rows.len(), 3 * nrun, "rows printed");
+    let distance = 0.99e-4 - -0.99e-4;
+    let mut history = ContactHistory::default();
+    let mut last = Vec::new();
+    let scale = column_scale(&rows, 1);
+    for (run, diameter) in [2e-4, 2.02e-4, 2.016e-4].into_iter().enumerate() {
+        let (r1, r2) = (RADIUS, 0.5 * diameter);
+        let input = ContactInput {
+            normal: -Vector3::x(),
+            overlap: (r1 + r2) - distance,
+            radius_i: r1,
+            radius_j: r2,
+            mass_i: sphere_mass(r1),
+            mass_j: sphere_mass(r2),
+            dt: DT,
+            ..Default::default()
+        };
+        for row in &rows[run * nrun..(run + 1) * nrun] {
+            let f = law.evaluate(&input, &mut history).unwrap().normal_force;
+            assert_close("f2x", row[0], row[1], f, scale);
+        }
+        last.push(rows[(run + 1) * nrun - 1][1]);
+    }
+    // the three runs are different contacts: a stale R* would have shown
+    assert!(last[1] > last[0] && last[2] < last[1] && last[2] > 0.0);
+}
