@@ -12,10 +12,10 @@
 //! * `64 contacts, 4 at a time`: the same 64 contacts through the four-lane law
 //!   (`PairLaw::evaluate_lanes`, what `mcdem run` uses), portable and compiled for AVX2.
 //! * `constants per call`: as `one contact repeated`, computing R*, m*, k1, δ*_max each time (what
-//!   the LIGGGHTS plugin does).
+//!   the LIGGGHTS plugin did before it kept R*, √R* and the slope of k2* in the contact history).
 
-#[path = "support/paper.rs"]
-mod paper;
+#[path = "../tests/common/mod.rs"]
+mod common;
 
 use std::hint::black_box;
 
@@ -30,8 +30,8 @@ const RADIUS: f64 = 1e-4;
 const DENSITY: f64 = 1541.1;
 
 fn law() -> PairLaw {
-    let m = paper::particle();
-    let c = paper::paper_coefficients();
+    let m = common::particle();
+    let c = common::paper_coefficients(0.352, 1.3);
     let o = Options {
         rolling: Rolling::Cdt,
         ..Options::default()

@@ -3,8 +3,8 @@
 //! shared machine, unlike timings). Prints ns per evaluation as a rough figure too; with a second
 //! argument `independent`, also for 256 contacts evaluated in turn.
 
-#[path = "../benches/support/paper.rs"]
-mod paper;
+#[path = "../tests/common/mod.rs"]
+mod common;
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -17,8 +17,8 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(1_000_000);
-    let m = paper::particle();
-    let c = paper::paper_coefficients();
+    let m = common::particle();
+    let c = common::paper_coefficients(0.352, 1.3);
     let o = Options {
         rolling: Rolling::Cdt,
         ..Options::default()

@@ -12,8 +12,8 @@
 //!
 //! `nve/sphere` on all particles. Prints ns per particle-step.
 
-#[path = "../benches/support/paper.rs"]
-mod paper;
+#[path = "../tests/common/mod.rs"]
+mod common;
 
 use std::time::Instant;
 
@@ -54,12 +54,12 @@ fn main() {
     let a = (2.0 * r - overlap) * std::f64::consts::SQRT_2;
     let (nx, nz) = (cells, cells / 2);
     let (lx, lz) = (nx as f64 * a, nz as f64 * a);
-    let particle = paper::particle();
+    let particle = common::particle();
     let steel = Material {
         youngs_modulus: 7.62e10,
         poissons_ratio: 0.31,
     };
-    let coefficients = paper::paper_coefficients();
+    let coefficients = common::paper_coefficients(0.352, 1.3);
     let (coefficients, options) = if hertz {
         (PairCoefficients::hertz(0.352, 0.561), Options::default())
     } else {

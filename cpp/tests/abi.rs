@@ -1,39 +1,14 @@
 //! The C++ client (abi_test.cpp) gets, through the C ABI, exactly what the Rust law gives when
 //! called directly, and the MODEL.md §17 values.
 
-use mcdem::law::{
-    Branch, ContactHistory, ContactInput, Material, NormalInput, Options, PairCoefficients,
-    PairKind, PairLaw,
-};
+use mcdem::law::{Branch, ContactHistory, ContactInput, NormalInput, Options, PairKind, PairLaw};
 use mcdem_abi_test::*;
 use nalgebra::Vector3;
 
-const R: f64 = 1e-4;
+#[path = "../../tests/common/mod.rs"]
+mod common;
 
-fn mass(r: f64) -> f64 {
-    1541.1 * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3)
-}
-
-fn particle() -> Material {
-    Material {
-        youngs_modulus: 2.58e8,
-        poissons_ratio: 0.3,
-    }
-}
-
-fn paper(restitution: f64) -> PairCoefficients {
-    PairCoefficients {
-        coefficient_restitution: restitution,
-        coefficient_friction: 0.561,
-        coefficient_rolling_friction: 0.3,
-        unloading_stiffness: 120.0,
-        adhesion_stiffness: 0.5,
-        plasticity_depth: 0.99,
-        pull_off_force: 0.0,
-        multicontact_prefactor: 0.0,
-        loading_stiffness: 0.0,
-    }
-}
+use common::{mass, particle, R};
 
 fn close(a: f64, b: f64, rel: f64) -> bool {
     (a - b).abs() <= rel * a.abs().max(b.abs())
@@ -89,7 +64,7 @@ fn t3_path_equals_the_rust_law() {
     let law = PairLaw::new(
         &particle(),
         &particle(),
-        &paper(1.0),
+        &common::paper_coefficients(1.0, 0.0),
         &Options::default(),
         PairKind::Particle,
     )
@@ -186,8 +161,7 @@ fn lean_normal_call_equals_the_rust_law_and_keeps_its_constants_current() {
         "{} (2: update_history 0 changed the history)",
         message(&buf)
     );
-    let mut coefficients = paper(0.352);
-    coefficients.multicontact_prefactor = 1.3;
+    let coefficients = common::paper_coefficients(0.352, 1.3);
     let law = PairLaw::new(
         &particle(),
         &particle(),
