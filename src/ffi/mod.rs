@@ -363,43 +363,46 @@ pub unsafe extern "C" fn mcdem_normal_evaluate(
         sqrt_effective_radius: h.sqrt_effective_radius,
         unloading_slope: h.unloading_slope,
     };
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        law.evaluate_normal_cached(&normal, inp.mass_i, inp.mass_j, h.delta_max, &cached)
-    }));
-    match result {
-        Ok(Ok((r, fresh))) => {
-            if inp.update_history != 0 {
-                h.delta_max = r.max_overlap;
-                if let Some(f) = fresh {
-                    store_radius_constants(h, &f);
+    // Everything happens inside the closure, which hands back only a status: its result is
+    // passed through memory by `catch_unwind`, and the law's output would be too.
+    let evaluated = catch_unwind(AssertUnwindSafe(|| {
+        match law.evaluate_normal_cached(&normal, inp.mass_i, inp.mass_j, h.delta_max, &cached) {
+            Ok((r, fresh)) => {
+                if inp.update_history != 0 {
+                    h.delta_max = r.max_overlap;
+                    if let Some(f) = fresh {
+                        store_radius_constants(h, &f);
+                    }
                 }
+                *output = b::mcdem_normal_output {
+                    fn_: r.normal_force,
+                    fn_elastic: r.elastic_normal_force,
+                    kn: r.kn,
+                    kt: r.kt,
+                    gamman: r.gamman,
+                    gammat: r.gammat,
+                    stress_i: r.stress_i,
+                    stress_j: r.stress_j,
+                    branch: r.branch as i32,
+                };
+                b::mcdem_status::MCDEM_OK
             }
-            *output = b::mcdem_normal_output {
-                fn_: r.normal_force,
-                fn_elastic: r.elastic_normal_force,
-                kn: r.kn,
-                kt: r.kt,
-                gamman: r.gamman,
-                gammat: r.gammat,
-                stress_i: r.stress_i,
-                stress_j: r.stress_j,
-                branch: r.branch as i32,
-            };
-            b::mcdem_status::MCDEM_OK
+            Err(e) => fail(
+                message,
+                message_len,
+                b::mcdem_status::MCDEM_ERR_NUMERICAL,
+                &e.message,
+            ),
         }
-        Ok(Err(e)) => fail(
-            message,
-            message_len,
-            b::mcdem_status::MCDEM_ERR_NUMERICAL,
-            &e.message,
-        ),
-        Err(_) => fail(
+    }));
+    evaluated.unwrap_or_else(|_| {
+        fail(
             message,
             message_len,
             b::mcdem_status::MCDEM_ERR_INTERNAL,
             "mcdem: internal error (panic in the contact law)",
-        ),
-    }
+        )
+    })
 }
 
 /// A contact's first evaluation (or one after a radius changed): keep its radius constants.
