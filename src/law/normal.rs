@@ -219,21 +219,23 @@ pub fn hysteretic_force_with_power(
             K2Mode::Growing => c.loading_stiffness + c.unloading_slope * max_overlap,
             K2Mode::Constant => c.unloading_stiffness_max,
         };
-        // On virgin loading δ_max = δ: reuse δⁿ.
-        let dmn = if max_overlap == overlap {
-            dn
-        } else {
-            pow_n(exponent, max_overlap)
-        };
-        let trial = k2s * (dn - dmn) + k1 * dmn; // Eq. 12
-        if trial >= k1 * dn {
+        if max_overlap == overlap {
+            // Virgin loading, δ_max = δ: Eq. 12's trial is k2*·0 + k1·δⁿ = k1·δⁿ exactly, which
+            // Eq. 13 puts on the loading branch. Decided here, so that the common case does not
+            // pay for (δ_max)ⁿ.
             (force, branch, new_max) = (k1 * dn, Branch::Loading, max_overlap);
-        } else if trial > -kc * dn {
-            (force, branch, new_max) = (trial, Branch::Unloading, max_overlap);
         } else {
-            force = -kc * dn;
-            branch = Branch::Adhesive;
-            new_max = reset_max_overlap(exponent, reset, *c, overlap, max_overlap, k2s);
+            let dmn = pow_n(exponent, max_overlap);
+            let trial = k2s * (dn - dmn) + k1 * dmn; // Eq. 12
+            if trial >= k1 * dn {
+                (force, branch, new_max) = (k1 * dn, Branch::Loading, max_overlap);
+            } else if trial > -kc * dn {
+                (force, branch, new_max) = (trial, Branch::Unloading, max_overlap);
+            } else {
+                force = -kc * dn;
+                branch = Branch::Adhesive;
+                new_max = reset_max_overlap(exponent, reset, *c, overlap, max_overlap, k2s);
+            }
         }
     }
     HystereticForce {
