@@ -333,9 +333,13 @@ pub unsafe extern "C" fn mcdem_normal_evaluate(
     message: *mut c_char,
     message_len: usize,
 ) -> Status {
-    // Called once per contact and step by the plugin: no closure, no `Result` of strings on the
-    // path that succeeds (errors and panics are reported from cold functions).
-    if law.is_null() || input.is_null() || history.is_null() || output.is_null() {
+    // Called once per contact and step by the plugin: no `Result` of strings on the path that
+    // succeeds (errors and panics are reported from cold functions). The four NULL tests as the
+    // smallest address (four `is_null` in a condition became twenty instructions of vector code).
+    let least = [input as usize, history as usize, output as usize]
+        .into_iter()
+        .fold(law as usize, usize::min);
+    if least == 0 {
         return fail(
             message,
             message_len,
