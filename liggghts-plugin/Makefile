@@ -64,11 +64,14 @@ $(GEN) $(BUILD):
 	@mkdir -p $@
 
 # (b) the Rust staticlib. cargo decides whether anything is stale; the phony prerequisite
-# makes make ask it every time.
+# makes make ask it every time. The empty recipe makes make look at the file's time again after
+# cargo ran (without one it keeps the time it saw before, and a changed law would be linked
+# only by the next make).
 ifeq ($(MCDEM_STATICLIB),$(RUST_STATICLIB))
 rust:
 	$(CARGO) build --release --lib --manifest-path $(REPO)/Cargo.toml
 $(RUST_STATICLIB): rust
+	@:
 else
 rust:
 	@echo "using MCDEM_STATICLIB=$(MCDEM_STATICLIB) (cargo skipped)"
