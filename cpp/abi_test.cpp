@@ -220,23 +220,19 @@ int mcdem_cpp_normal_path(const double *overlaps, int n, int change, double *pro
         mcdem_normal_history h;
         std::memset(&h, 0, sizeof h);
         for (int k = 0; k < n; ++k) {
-            mcdem_normal_input in;
-            in.overlap = overlaps[k];
-            in.radius_i = kRadius;
-            in.radius_j = k < change ? kRadius : 0.8 * kRadius;
-            in.mass_i = mass(kRadius);
-            in.mass_j = mass(in.radius_j);
-            in.normal_velocity = -0.01;
-            in.trace_i = 1e6;
-            in.trace_j = 2e6;
-            in.update_history = 0;
+            const double radius_j = k < change ? kRadius : 0.8 * kRadius;
             mcdem_normal_output out;
             const mcdem_normal_history before = h;
-            if (mcdem_normal_evaluate(law.get(), &in, &h, &out, buffer, len) != MCDEM_OK) return 1;
+            if (mcdem_normal_evaluate(law.get(), overlaps[k], kRadius, radius_j, mass(kRadius),
+                                      mass(radius_j), -0.01, 1e6, 2e6, 0, &h, &out, buffer,
+                                      len) != MCDEM_OK)
+                return 1;
             if (std::memcmp(&before, &h, sizeof h) != 0) return 2;
             probe_forces[k] = out.fn;
-            in.update_history = 1;
-            if (mcdem_normal_evaluate(law.get(), &in, &h, &out, buffer, len) != MCDEM_OK) return 1;
+            if (mcdem_normal_evaluate(law.get(), overlaps[k], kRadius, radius_j, mass(kRadius),
+                                      mass(radius_j), -0.01, 1e6, 2e6, 1, &h, &out, buffer,
+                                      len) != MCDEM_OK)
+                return 1;
             forces[k] = out.fn;
             std::memcpy(histories + k * MCDEM_NORMAL_HISTORY_LEN, &h, sizeof h);
         }

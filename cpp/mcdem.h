@@ -24,7 +24,7 @@ extern "C" {
 #endif
 
 /** Version of this ABI; bump when a struct layout or a function signature changes. */
-#define MCDEM_ABI_VERSION 2
+#define MCDEM_ABI_VERSION 3
 
 /** Number of doubles of per-contact history (mcdem_history viewed as a flat array). */
 #define MCDEM_HISTORY_LEN 4
@@ -218,19 +218,6 @@ typedef struct mcdem_contact_output {
     int32_t sliding;       /**< 1 if the Coulomb limit was active */
 } mcdem_contact_output;
 
-/** The normal part of one contact alone: what a LIGGGHTS normal model needs (the lean call). */
-typedef struct mcdem_normal_input {
-    double overlap;         /**< delta, m */
-    double radius_i;        /**< m */
-    double radius_j;        /**< m; ignored for walls */
-    double mass_i;          /**< kg */
-    double mass_j;          /**< kg; <= 0 means immovable (m* = m_i); ignored for walls */
-    double normal_velocity; /**< (v_i - v_j) . normal, m/s (negative when approaching) */
-    double trace_i;         /**< tr sigma_i of the previous step, Pa (compression positive) */
-    double trace_j;         /**< tr sigma_j, Pa; ignored for walls */
-    int32_t update_history; /**< 1: store the new delta_max; 0: evaluate without side effects */
-} mcdem_normal_input;
-
 /** Per-contact storage of the lean normal evaluation, MCDEM_NORMAL_HISTORY_LEN doubles, all 0 for
  *  a new contact (a LIGGGHTS model reserves them as consecutive contact history values).
  *  Besides delta_max it keeps the contact's constants that cost a division or a square root,
@@ -277,13 +264,26 @@ mcdem_status mcdem_contact_evaluate(const mcdem_law *law, const mcdem_contact_in
                                     mcdem_history *history, mcdem_contact_output *output,
                                     char *message, size_t message_len);
 
-/** Evaluate the normal part of one contact (no tangential or rolling work, small structs).
- *  `history` is the contact's storage: read, and written only when input->update_history is 1
+/** Evaluate the normal part of one contact: what a LIGGGHTS normal model needs (no tangential
+ *  or rolling work; the lean call). The contact's inputs are scalar arguments, so that they
+ *  arrive in registers (x86-64 System V: all eight doubles and all six other arguments):
+ *    overlap          delta, m
+ *    radius_i         m
+ *    radius_j         m; ignored for walls
+ *    mass_i           kg
+ *    mass_j           kg; <= 0 means an immovable partner (m* = m_i); ignored for walls
+ *    normal_velocity  (v_i - v_j) . normal, m/s (negative when approaching)
+ *    trace_i          tr sigma_i of the previous step, Pa (compression positive)
+ *    trace_j          tr sigma_j, Pa; ignored for walls
+ *    update_history   1: store the new delta_max; 0: evaluate without side effects
+ *  `history` is the contact's storage: read, and written only when update_history is 1
  *  (delta_max advanced, the constants stored when they were made). Not available with the
  *  lateral pressure variant. */
-mcdem_status mcdem_normal_evaluate(const mcdem_law *law, const mcdem_normal_input *input,
-                                   mcdem_normal_history *history, mcdem_normal_output *output,
-                                   char *message, size_t message_len);
+mcdem_status mcdem_normal_evaluate(const mcdem_law *law, double overlap, double radius_i,
+                                   double radius_j, double mass_i, double mass_j,
+                                   double normal_velocity, double trace_i, double trace_j,
+                                   int32_t update_history, mcdem_normal_history *history,
+                                   mcdem_normal_output *output, char *message, size_t message_len);
 
 /** Particle volume used for the stress trace, 4/3 pi R^3 (m^3): T_i = S_i / volume. */
 double mcdem_particle_volume(double radius);

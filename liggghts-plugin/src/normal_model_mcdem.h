@@ -344,23 +344,14 @@ public:
         // from what is written back into sidata. LIGGGHTS has already resolved m* (frozen
         // groups, rigid bodies, walls) into meff: hand it over as the mass of i against an
         // immovable partner, so that m* = meff. sidata.vn is LIGGGHTS' (v_i - v_j).e_n.
-        mcdem_normal_input in;
-        in.overlap = sidata.deltan;
-        in.radius_i = sidata.radi;
-        in.radius_j = wall ? 0.0 : sidata.radj;
-        in.mass_i = sidata.meff;
-        in.mass_j = 0.0;
-        in.normal_velocity = sidata.vn;
-        in.trace_i = trace[i][0];
-        in.trace_j = wall ? 0.0 : trace[j][0];
-        in.update_history = advance ? 1 : 0;
-
         mcdem_normal_history *const history =
             reinterpret_cast<mcdem_normal_history *>(&sidata.contact_history[history_offset_]);
         mcdem_normal_output out;
         char message[mcdem_liggghts::MESSAGE_LEN];
-        const mcdem_status status =
-            mcdem_normal_evaluate(law, &in, history, &out, message, sizeof message);
+        const mcdem_status status = mcdem_normal_evaluate(
+            law, sidata.deltan, sidata.radi, wall ? 0.0 : sidata.radj, sidata.meff, 0.0, sidata.vn,
+            trace[i][0], wall ? 0.0 : trace[j][0], advance ? 1 : 0, history, &out, message,
+            sizeof message);
         if (status != MCDEM_OK) evaluation_failed(sidata, message);
 
         sidata.Fn = out.fn;
