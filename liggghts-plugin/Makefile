@@ -25,14 +25,20 @@ MCDEM_STATICLIB ?= $(RUST_STATICLIB)
 # System libraries the Rust staticlib needs: `make native-libs` prints what rustc reports.
 RUST_NATIVE_LIBS ?= -lgcc_s -lutil -lrt -lpthread -lm -ldl -lc
 
-# Flags matching Debian's LIGGGHTS build (see /work/shared/LIGGGHTS-NOTES.md). Hidden
+# Definitions matching Debian's LIGGGHTS build (see /work/shared/LIGGGHTS-NOTES.md). Hidden
 # visibility keeps the plugin's copies of LIGGGHTS' header templates from replacing the
 # library's own under LD_PRELOAD.
+# -O3: the plugin compiles its own instance of LIGGGHTS' pair loop (with the tangential and
+# rolling models) for the mcdem model; at -O3 it inlines the surface model into the loop and
+# runs bench_dense 5-7 % faster than at -O2 (liggghts-plugin/README.md, "Performance"). No
+# -march: the library stays portable, and without FMA contraction the elastic limit still
+# equals the built-in hertz bit for bit. -Wno-maybe-uninitialized: at -O3 GCC warns about
+# `delta` in LIGGGHTS' tangential_model_history.h (a false positive in LIGGGHTS' code).
 DEFS     := -DLAMMPS_SMALLBIG -DLAMMPS_VTK -DLAMMPS_JPEG -DOMPI_SKIP_MPICXX
-CXXFLAGS ?= -O2 -g
+CXXFLAGS ?= -O3 -g
 CXXFLAGS += -std=c++11 -fPIC $(DEFS) -fvisibility=hidden -fvisibility-inlines-hidden \
             -Wall \
-            -Wextra -Wno-unused-parameter
+            -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized
 CPPFLAGS := -Isrc -I$(REPO)/cpp -isystem $(GEN) -isystem $(LIGGGHTS_INC)
 LDLIBS   := -lliggghts
 
