@@ -107,6 +107,11 @@ impl M4 {
     pub fn lane(&self, l: usize) -> bool {
         self.0[l] != 0
     }
+    /// Whether every lane is set.
+    #[inline(always)]
+    pub fn all(&self) -> bool {
+        self.0.iter().fold(TRUE, |acc, &m| acc & m) == TRUE
+    }
     /// `a` where the lane is set, else `b`.
     #[inline(always)]
     pub fn select(self, a: F4, b: F4) -> F4 {
@@ -381,9 +386,13 @@ impl PairLaw {
         let saturated_ok = trial_saturated.ge(adhesive_limit);
         // plastic-flow regime (Eq. 10, growing k2*)
         let k2s = k1 + c.unloading_slope * max_overlap;
-        let dmn = max_overlap
-            .eq(delta)
-            .select(dn, max_overlap * max_overlap.sqrt());
+        // On virgin loading δ_max = δ: reuse δⁿ; when all four lanes load, skip (δ_max)ⁿ.
+        let virgin_lanes = max_overlap.eq(delta);
+        let dmn = if virgin_lanes.all() {
+            dn
+        } else {
+            virgin_lanes.select(dn, max_overlap * max_overlap.sqrt())
+        };
         let trial = k2s * (dn - dmn) + k1 * dmn;
         let virgin = k1 * dn;
         let loading = trial.ge(virgin);
