@@ -222,17 +222,16 @@ int mcdem_cpp_normal_path(const double *overlaps, int n, int change, double *pro
         for (int k = 0; k < n; ++k) {
             const double radius_j = k < change ? kRadius : 0.8 * kRadius;
             mcdem_normal_output out;
+            auto evaluate = [&](int32_t update_history) {
+                return mcdem_normal_evaluate(law.get(), overlaps[k], kRadius, radius_j,
+                                             mass(kRadius), mass(radius_j), -0.01, 1e6, 2e6,
+                                             update_history, &h, &out, buffer, len);
+            };
             const mcdem_normal_history before = h;
-            if (mcdem_normal_evaluate(law.get(), overlaps[k], kRadius, radius_j, mass(kRadius),
-                                      mass(radius_j), -0.01, 1e6, 2e6, 0, &h, &out, buffer,
-                                      len) != MCDEM_OK)
-                return 1;
+            if (evaluate(0) != MCDEM_OK) return 1;
             if (std::memcmp(&before, &h, sizeof h) != 0) return 2;
             probe_forces[k] = out.fn;
-            if (mcdem_normal_evaluate(law.get(), overlaps[k], kRadius, radius_j, mass(kRadius),
-                                      mass(radius_j), -0.01, 1e6, 2e6, 1, &h, &out, buffer,
-                                      len) != MCDEM_OK)
-                return 1;
+            if (evaluate(1) != MCDEM_OK) return 1;
             forces[k] = out.fn;
             std::memcpy(histories + k * MCDEM_NORMAL_HISTORY_LEN, &h, sizeof h);
         }
