@@ -53,6 +53,7 @@ mod kernel;
 pub mod laws;
 pub mod mesh;
 pub mod neighbor;
+pub mod order;
 pub mod particles;
 pub mod simulation;
 pub mod stress;
