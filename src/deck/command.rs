@@ -19,6 +19,15 @@ pub struct Statement {
     pub command: Command,
 }
 
+/// `atom_modify sort N binsize`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AtomSort {
+    /// LIGGGHTS' sorting interval in steps; 0 turns sorting off.
+    pub every: u64,
+    /// Bin edge, m; 0 for half the neighbour cutoff.
+    pub binsize: f64,
+}
+
 /// One script command.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Command {
@@ -26,8 +35,11 @@ pub enum Command {
     Units,
     /// `atom_style sphere|granular` (the same thing in LIGGGHTS).
     AtomStyle(AtomStyle),
-    /// `atom_modify map array|hash [sort N binsize] [id yes]`: accepted, no effect on the engine.
-    AtomModify,
+    /// `atom_modify map array|hash [sort N binsize] [id yes]`: only `sort` has an effect (the
+    /// last one given): N = 0 keeps the particles in creation order, otherwise they are put in
+    /// spatial order once, at the first run, in bins of `binsize` (0: half the neighbour
+    /// cutoff). `None` when the command has no `sort`.
+    AtomModify { sort: Option<AtomSort> },
     /// `boundary x y z`, each `p`, `f`, `s`, `m` or a lo/hi pair such as `fm`.
     Boundary([[BoundaryKind; 2]; 3]),
     /// `newton on|off [on|off]` (pair setting; mcdem computes each pair once regardless).

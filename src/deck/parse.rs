@@ -283,21 +283,24 @@ fn atom_modify(a: &mut Args) -> Result<Command, String> {
     if a.done() {
         return Err("missing keyword (map, sort, id)".into());
     }
+    let mut sort = None;
     while !a.done() {
         match a.keyword("atom_modify keyword", &["map", "sort", "id"])? {
             "map" => {
                 a.keyword("map style", &["array", "hash"])?;
             }
             "sort" => {
-                a.u64("the sort interval")?;
-                a.non_negative("the sort bin size")?;
+                sort = Some(AtomSort {
+                    every: a.u64("the sort interval")?,
+                    binsize: a.non_negative("the sort bin size")?,
+                });
             }
             _ => {
                 a.yes_no("id")?;
             }
         }
     }
-    Ok(Command::AtomModify)
+    Ok(Command::AtomModify { sort })
 }
 
 fn boundary(a: &mut Args) -> Result<Command, String> {
@@ -1792,7 +1795,20 @@ mod tests {
             e("atom_style full"),
             "atom_style: unknown atom style 'full' (supported: sphere granular)"
         );
-        assert_eq!(p("atom_modify map array sort 0 0"), Command::AtomModify);
+        assert_eq!(
+            p("atom_modify map array sort 0 0"),
+            Command::AtomModify {
+                sort: Some(AtomSort {
+                    every: 0,
+                    binsize: 0.0
+                })
+            }
+        );
+        assert_eq!(
+            p("atom_modify map hash"),
+            Command::AtomModify { sort: None }
+        );
+        assert!(e("atom_modify sort 1000").contains("sort bin size"));
         assert!(e("atom_modify first g").contains("unknown atom_modify keyword 'first'"));
         assert_eq!(p("newton off"), Command::Newton(false));
         assert_eq!(p("newton on off"), Command::Newton(true));

@@ -7,8 +7,9 @@
 //! four contacts at a time, [`super::Lanes`]) is called for every contact: the engine adds no
 //! physics of its own.
 //!
-//! Geometry, as LIGGGHTS `pair gran`: for the pair (i, j) with i < j (index order, which is
-//! insertion order), d = x_i − x_j (minimum image), e_n = d/|d| points from j to i,
+//! Geometry, as LIGGGHTS `pair gran`: for the pair (i, j) with i < j (index order: the order
+//! the particles were added in, which `mcdem run` makes a spatial order, [`super::order`]),
+//! d = x_i − x_j (minimum image), e_n = d/|d| points from j to i,
 //! δ = R_i + R_j − |d|; the force of the law is the force on i, and j gets its negative.
 
 use std::ops::Range;

@@ -11,6 +11,7 @@ use nalgebra::{Rotation3, Unit, Vector3};
 use crate::deck::command::*;
 use crate::deck::format::{format_g, format_g_width};
 use crate::deck::{DeckError, EvalContext, Interpreter};
+use crate::engine::order::spatial_order;
 use crate::engine::{
     Domain, FixHandle, Gravity, LawTable, MeshHandle, NeighborSettings, ParticleSpec, Particles,
     PlaneHandle, PlaneWall, Simulation, TriMesh, GROUP_ALL,
@@ -204,6 +205,9 @@ pub(crate) struct State {
     pub(crate) particles: Particles,
     /// Density of every particle by index, kg/m³.
     pub(crate) density: Vec<f64>,
+    /// `atom_modify sort`: whether (and in which bins) the particles are put in spatial order
+    /// at the first run.
+    sort: AtomSort,
     skin: f64,
     dt: f64,
     props: Properties,
@@ -267,6 +271,10 @@ impl<'w> Executor<'w> {
                 groups,
                 particles: Particles::default(),
                 density: Vec::new(),
+                sort: AtomSort {
+                    every: 1000,
+                    binsize: 0.0,
+                },
                 skin: DEFAULT_SKIN,
                 dt: DEFAULT_TIMESTEP,
                 props: Properties::default(),
@@ -389,7 +397,11 @@ impl<'w> Executor<'w> {
 
     fn execute(&mut self, s: &Statement, in_run: bool) -> Result<(), DeckError> {
         match &s.command {
-            Command::Units | Command::AtomStyle(_) | Command::AtomModify | Command::Communicate => {
+            Command::Units | Command::AtomStyle(_) | Command::Communicate => {}
+            Command::AtomModify { sort } => {
+                if let Some(sort) = sort {
+                    self.st.sort = *sort;
+                }
             }
             Command::Newton(_) => {}
             Command::Processors => self.note(
@@ -2009,7 +2021,20 @@ impl State {
             .map_err(|e| e.to_string())?;
         sim.set_lanes(self.opts.lanes);
         let p = std::mem::take(&mut self.particles);
-        for i in 0..p.len() {
+        // Particles close in space close in memory (as LIGGGHTS' default `atom_modify sort 1000
+        // 0.0`, once): faster pair loops; the same results to round-off.
+        let order: Vec<usize> = if self.sort.every > 0 {
+            let bin = if self.sort.binsize > 0.0 {
+                self.sort.binsize
+            } else {
+                0.5 * (2.0 * p.max_radius() + self.skin)
+            };
+            spatial_order(&p.position, &b.lo, &b.hi, bin)
+        } else {
+            (0..p.len()).collect()
+        };
+        self.density = order.iter().map(|&i| self.density[i]).collect();
+        for i in order {
             sim.add_particle(&ParticleSpec {
                 id: p.id[i],
                 atom_type: p.atom_type[i],

@@ -285,3 +285,172 @@ fn run_every_executes_commands_between_segments() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// 27 spheres of two densities in a 3 × 3 × 3 cluster (periodic in x and y, overlaps of 2 µm)
+/// on a plane, the paper's law with β = 1.3 and CDT rolling friction, gravity, one column of
+/// spheres pushed down by `fix move linear`, one sphere's diameter changed between the runs (its
+/// mass follows from its density); created in an order far from spatial order. Writes `end.vtk` (the final state).
+fn cluster_deck(dir: &Path, atom_modify: &str) -> String {
+    let mut atoms = String::new();
+    // z fastest and descending, then y, then x: ids 1..27
+    for x in 0..3 {
+        for y in 0..3 {
+            for z in (0..3).rev() {
+                atoms += &format!(
+                    "create_atoms 1 single {:e} {:e} {:e} units box\n",
+                    -1.98e-4 + 1.98e-4 * x as f64,
+                    -1.98e-4 + 1.98e-4 * y as f64,
+                    0.99e-4 + 1.98e-4 * z as f64
+                );
+            }
+        }
+    }
+    format!(
+        "units si
+atom_style granular
+{atom_modify}
+boundary p p f
+newton off
+region box block -2.97e-4 2.97e-4 -2.97e-4 2.97e-4 0 1e-3 units box
+create_box 1 box
+neighbor 2e-5 bin
+neigh_modify delay 0
+fix m1 all property/global youngsModulus peratomtype 2.58e8
+fix m2 all property/global poissonsRatio peratomtype 0.3
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.35
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.56
+fix m5 all property/global coefficientRollingFriction peratomtypepair 1 0.3
+fix m6 all property/global UnloadingStiffness peratomtypepair 1 120
+fix m7 all property/global coefficientAdhesionStiffness peratomtypepair 1 0.5
+fix m8 all property/global coefficientPlasticityDepth peratomtypepair 1 0.99
+fix m9 all property/global multicontactPrefactor peratomtypepair 1 1.3
+pair_style gran model mcdem tangential history rolling_friction cdt
+pair_coeff * *
+timestep 2e-9
+{atoms}set atom * diameter 2e-4 density 1500
+set atom 14*27 density 3000
+group top id 1 4 7 10 13 16 19 22 25
+group rest subtract all top
+fix w all wall/gran model mcdem tangential history rolling_friction cdt primitive type 1 zplane 0
+fix g all gravity 9.81 vector 0 0 -1
+fix push top move linear NULL NULL -0.05
+fix i rest nve/sphere
+thermo 100
+run 300
+set atom 14 diameter 2.05e-4
+run 300
+dump d all custom/vtk 1 {dir}/end.vtk id x y z fx fy fz tqx tqy tqz
+run 0
+",
+        dir = dir.display()
+    )
+}
+
+/// The values of the VTK field (or of `POINTS`) `name`, `per` numbers per particle.
+fn vtk_field(text: &str, name: &str, n: usize, per: usize) -> Vec<f64> {
+    let start = text
+        .lines()
+        .position(|l| l.split_whitespace().next() == Some(name))
+        .unwrap_or_else(|| panic!("no {name} in the dump"));
+    text.lines()
+        .skip(start + 1)
+        .flat_map(|l| l.split_whitespace())
+        .take(n * per)
+        .map(|w| w.parse().unwrap())
+        .collect()
+}
+
+/// Putting the particles in spatial order (the default, as LIGGGHTS' `atom_modify sort`)
+/// changes their order in memory and nothing else: every particle's final state, matched by
+/// id, equals the run in creation order (`atom_modify sort 0 0`) to round-off. Per-particle
+/// data the engine and the deck keep by index (groups, densities, wall histories) must move
+/// with the particles for this to hold.
+#[test]
+fn spatial_order_changes_the_order_not_the_results() {
+    let n = 27;
+    let state = |name: &str, atom_modify: &str| {
+        let dir = temp_dir(name);
+        let deck = cluster_deck(&dir, atom_modify);
+        run_deck_text("cluster.in", &deck, &[], &opts(), &mut Vec::new()).unwrap();
+        let t = std::fs::read_to_string(dir.join("end.vtk")).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        let ids: Vec<usize> = vtk_field(&t, "id", n, 1)
+            .iter()
+            .map(|&v| v as usize)
+            .collect();
+        let mut by_id = vec![Vec::new(); n + 1];
+        let x = vtk_field(&t, "POINTS", n, 3);
+        let fields: Vec<Vec<f64>> = ["fx", "fy", "fz", "tqx", "tqy", "tqz"]
+            .iter()
+            .map(|f| vtk_field(&t, f, n, 1))
+            .collect();
+        for (k, &id) in ids.iter().enumerate() {
+            let mut v = x[3 * k..3 * k + 3].to_vec();
+            v.extend(fields.iter().map(|f| f[k]));
+            by_id[id] = v;
+        }
+        (ids, by_id)
+    };
+    let (sorted_ids, sorted) = state("order-sorted", "");
+    let (created_ids, created) = state("order-created", "atom_modify map array sort 0 0");
+    assert_eq!(created_ids, (1..=n).collect::<Vec<_>>(), "creation order");
+    assert_ne!(
+        sorted_ids, created_ids,
+        "the default run must be in another order"
+    );
+    // largest force and torque, for the tolerances
+    let scale = |k: std::ops::Range<usize>| {
+        created
+            .iter()
+            .skip(1)
+            .flat_map(|v| v[k.clone()].iter().map(|x| x.abs()))
+            .fold(0.0, f64::max)
+    };
+    let (fmax, tmax) = (scale(3..6), scale(6..9));
+    assert!(
+        fmax > 1e-3 && tmax > 0.0,
+        "the cluster is loaded: {fmax} N, {tmax} N m"
+    );
+    let worst = |k: std::ops::Range<usize>| {
+        (1..=n)
+            .flat_map(|id| k.clone().map(move |c| (id, c)))
+            .map(|(id, c)| (sorted[id][c] - created[id][c]).abs())
+            .fold(0.0, f64::max)
+    };
+    eprintln!(
+        "largest differences: x {:.3e} m, f {:.3e} N (of {fmax:.3e}), torque {:.3e} N m (of {tmax:.3e})",
+        worst(0..3),
+        worst(3..6),
+        worst(6..9)
+    );
+    // Round-off only: measured 1e-17 m, 3e-13 N and 4e-14 N m here (the torques vary most:
+    // CDT's direction ω_rel/|ω_rel| amplifies round-off where the relative spin is small); one
+    // array left in creation order (the densities) gave 1e-8 m, 1.4e-3 N and 2e-7 N m.
+    for id in 1..=n {
+        let (a, b) = (&sorted[id], &created[id]);
+        for k in 0..3 {
+            assert!(
+                (a[k] - b[k]).abs() <= 1e-13,
+                "id {id} x[{k}]: {} vs {}",
+                a[k],
+                b[k]
+            );
+        }
+        for k in 3..6 {
+            assert!(
+                (a[k] - b[k]).abs() <= 1e-8 * fmax,
+                "id {id} f[{k}]: {} vs {}",
+                a[k],
+                b[k]
+            );
+        }
+        for k in 6..9 {
+            assert!(
+                (a[k] - b[k]).abs() <= 1e-5 * tmax,
+                "id {id} t[{k}]: {} vs {}",
+                a[k],
+                b[k]
+            );
+        }
+    }
+}
