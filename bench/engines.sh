@@ -2,7 +2,7 @@
 # Times `mcdem run` against LIGGGHTS + the mcdem plugin on the same dense compaction deck and
 # prints ns per particle-step of each and their ratio (mcdem on 1 and on 2 threads, LIGGGHTS
 # serial; one core each for the serial runs, the engines run one after the other). mcdem also
-# runs with `--lanes off` (one contact at a time instead of four: same results, for the record).
+# runs with `--lanes off` (one contact at a time instead of eight: same results, for the record).
 #
 # The deck is tests/compaction/compaction.in (MCC-P, beta = 1.3, tangential history, rolling
 # friction cdt, two STL plates in one fix wall/gran, the top one pressing) on a dense packing

@@ -9,7 +9,7 @@
 //!   is per set of 64; the line printed after the group gives ns per contact).
 //! * `one contact repeated`: the same contact again and again (its tangential history carries
 //!   from one evaluation to the next, so this measures a chain of dependent evaluations).
-//! * `64 contacts, 4 at a time`: the same 64 contacts through the four-lane law
+//! * `64 contacts, 8 at a time`: the same 64 contacts through the lanes law
 //!   (`PairLaw::evaluate_lanes`, what `mcdem run` uses), portable and compiled for AVX2.
 //! * `constants per call`: as `one contact repeated`, computing R*, m*, k1, δ*_max each time (what
 //!   the LIGGGHTS plugin did before it kept R*, √R* and the slope of k2* in the contact history).
@@ -131,7 +131,7 @@ fn bench(c: &mut Criterion) {
     group.bench_function("64 contacts, one at a time (cached constants)", |b| {
         b.iter(|| scalar_set(&law, &set, &mut histories, &start))
     });
-    // The same 64 contacts four at a time (PairLaw::evaluate_lanes), every output consumed.
+    // The same 64 contacts LANES at a time (PairLaw::evaluate_lanes), every output consumed.
     let lanes: Vec<LaneInput> = set
         .chunks(LANES)
         .map(|chunk| {
@@ -171,12 +171,12 @@ fn bench(c: &mut Criterion) {
         set.len()
     );
     let mut scratch = start.clone();
-    group.bench_function("64 contacts, 4 at a time (portable lanes)", |b| {
+    group.bench_function("64 contacts, 8 at a time (portable lanes)", |b| {
         b.iter(|| lanes_portable(&law, &lanes, &set, &mut scratch))
     });
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
-        group.bench_function("64 contacts, 4 at a time (AVX2 lanes)", |b| {
+        group.bench_function("64 contacts, 8 at a time (AVX2 lanes)", |b| {
             // SAFETY: AVX2 is present (checked above).
             b.iter(|| unsafe { lanes_avx2(&law, &lanes, &set, &mut scratch) })
         });
@@ -205,7 +205,7 @@ fn bench(c: &mut Criterion) {
     #[cfg(not(target_arch = "x86_64"))]
     let avx2: Option<f64> = None;
     println!(
-        "ns per full contact evaluation (normal, multi-contact, damping, tangential history, CDT rolling), 64 different contacts: one at a time {one:.1}; four at a time {portable:.1} (portable), {} (AVX2)",
+        "ns per full contact evaluation (normal, multi-contact, damping, tangential history, CDT rolling), 64 different contacts: one at a time {one:.1}; {LANES} at a time {portable:.1} (portable), {} (AVX2)",
         avx2.map_or("n/a".to_string(), |t| format!("{t:.1}"))
     );
 

@@ -1,4 +1,4 @@
-//! The pair loop four contacts at a time (`Lanes::Portable`, `Lanes::Avx2`) against one at a
+//! The pair loop eight contacts at a time (`Lanes::Portable`, `Lanes::Avx2`) against one at a
 //! time (`Lanes::Off`): a settling, then compressed and released packing of two particle types
 //! with different laws (so batches also end where the law changes), with β > 0, gives the same
 //! positions, velocities, forces, torques, stress sums, gains and contact histories bit for bit, on one

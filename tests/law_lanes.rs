@@ -1,4 +1,4 @@
-//! The four-lane law (`PairLaw::evaluate_lanes`) against the scalar law: every lane it does not
+//! The lanes law (`PairLaw::evaluate_lanes`) against the scalar law: every lane it does not
 //! hand back to the scalar law must equal the scalar result bit for bit, and it must hand back
 //! exactly the contacts on the scalar law's rare paths (no contact, adhesive reset, errors).
 
@@ -265,13 +265,13 @@ fn laws_the_lanes_do_not_serve_hand_every_lane_back() {
     }
 }
 
-/// Four contacts driven through load / unload / reload / pull-off cycles at different phases,
+/// [`LANES`] contacts driven through load / unload / reload / pull-off cycles at different phases,
 /// each lane carrying its own history from step to step (the scalar law for the lanes handed
-/// back), against four scalar evolutions: equal bit for bit over the whole path.
+/// back), against one scalar evolution per lane: equal bit for bit over the whole path.
 #[test]
 fn lanes_follow_the_scalar_law_over_cycles() {
     let law = law(paper_coefficients(0.5, 1.3), Options::DEFAULT_CDT);
-    let radii = [R, 0.8 * R, 1.2 * R, 0.6 * R];
+    let radii: [f64; LANES] = std::array::from_fn(|l| R * [1.0, 0.8, 1.2, 0.6][l % 4]);
     let steps = 4000;
     let mut lane_hist = [ContactHistory::default(); LANES];
     let mut scalar_hist = lane_hist;

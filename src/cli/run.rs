@@ -15,7 +15,7 @@ pub struct RunArgs {
     /// Threads for the contact loop (results agree with 1 thread to round-off)
     #[arg(long, default_value_t = 1)]
     pub threads: usize,
-    /// Evaluate particle contacts four at a time (vector instructions; the results are the
+    /// Evaluate particle contacts eight at a time (vector instructions; the results are the
     /// same bit for bit): auto (AVX2 when the processor has it), avx2, portable, or off
     #[arg(long, default_value = "auto", value_parser = ["auto", "avx2", "portable", "off"])]
     pub lanes: String,

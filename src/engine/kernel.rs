@@ -4,7 +4,7 @@
 //! `H`: per-contact history storage, `T`: torques), so the combination a scene uses is built
 //! without the work of the others; [`super::KernelConfig`] picks the instance once per run.
 //! The law itself ([`PairLaw::evaluate_with_constants`], or [`PairLaw::evaluate_lanes`] for
-//! four contacts at a time, [`super::Lanes`]) is called for every contact: the engine adds no
+//! eight contacts at a time, [`super::Lanes`]) is called for every contact: the engine adds no
 //! physics of its own.
 //!
 //! Geometry, as LIGGGHTS `pair gran`: for the pair (i, j) with i < j (index order: the order
@@ -16,7 +16,7 @@ use std::ops::Range;
 
 use nalgebra::Vector3;
 
-use crate::law::lanes::{LaneContact, LaneInput, F4, LANES, V4};
+use crate::law::lanes::{LaneContact, LaneF64, LaneInput, LaneVec3, LANES};
 use crate::law::{
     ContactConstants, ContactHistory, ContactInput, ContactOutput, LawError, PairLaw, WallMode,
 };
@@ -292,11 +292,11 @@ fn scalar_lane(
 #[derive(Clone, Copy, Default)]
 struct LaneGeometry {
     /// d = x_i − x_j (minimum image), m.
-    d: V4,
+    d: LaneVec3,
     /// |d|², m².
-    distance_squared: F4,
+    distance_squared: LaneF64,
     /// R_i + R_j, m.
-    radius_sum: F4,
+    radius_sum: LaneF64,
 }
 
 /// The lanes of one batch: the first `filled` lanes of `batch` (the others are ignored),
@@ -319,7 +319,7 @@ fn flush_lanes_body<const MC: bool, const T: bool>(
     // The geometry of the scalar loop, lane by lane: |d|, e_n = d·(1/|d|), δ = R_i + R_j − |d|.
     let d = &geometry.d;
     let r = geometry.distance_squared.sqrt();
-    batch.normal = d.scale(F4::splat(1.0) / r);
+    batch.normal = d.scale(LaneF64::splat(1.0) / r);
     batch.overlap = geometry.radius_sum - r;
     let batch = &*batch;
     let out = law.evaluate_lanes(batch, fr.dt, fr.update_history);
@@ -327,14 +327,14 @@ fn flush_lanes_body<const MC: bool, const T: bool>(
     let bn = mc_factor(law);
     let (gain_i, gain_j) = if MC && bn > 0.0 {
         let delta = batch.overlap;
-        let a = F4::splat(std::f64::consts::PI) * batch.constants.effective_radius * delta;
-        let half = F4::splat(0.5);
+        let a = LaneF64::splat(std::f64::consts::PI) * batch.constants.effective_radius * delta;
+        let half = LaneF64::splat(0.5);
         (
-            F4::splat(bn) * a * (batch.radius_i - half * delta),
-            F4::splat(bn) * a * (batch.radius_j - half * delta),
+            LaneF64::splat(bn) * a * (batch.radius_i - half * delta),
+            LaneF64::splat(bn) * a * (batch.radius_j - half * delta),
         )
     } else {
-        (F4::default(), F4::default())
+        (LaneF64::default(), LaneF64::default())
     };
     for (l, s) in slots[..filled].iter().enumerate() {
         let (i, j) = (s.i, s.j);
@@ -378,7 +378,7 @@ fn flush_lanes_body<const MC: bool, const T: bool>(
     Ok(())
 }
 
-/// [`pair_rows_scalar`] with the contacts taken four at a time: the loop finds the touching
+/// [`pair_rows_scalar`] with the contacts taken [`LANES`] at a time: the loop finds the touching
 /// pairs and writes each one's data into the next lane of a [`LaneInput`]; [`flush_lanes`]
 /// evaluates a full batch with [`PairLaw::evaluate_lanes`] (a batch also ends where the law
 /// changes, and at the end of the rows). The forces, torques and stresses are added in the

@@ -38,7 +38,7 @@
 //!
 //! The kernel instance is chosen once per run for what the scene uses ([`KernelConfig`]), and
 //! when every particle law is the paper's law with the default options the pair loop evaluates
-//! four contacts at a time ([`Lanes`]; `crate::law::lanes`), adding their forces in the scalar
+//! eight contacts at a time ([`Lanes`]; `crate::law::lanes`), adding their forces in the scalar
 //! loop's order: results are the same bit for bit ([`Simulation::set_lanes`] to choose).
 //! Threads ([`Simulation::set_threads`]) change the order of the sums, hence agree to round-off.
 

@@ -38,21 +38,21 @@ pub struct KernelConfig {
     pub torques: bool,
     /// Gravity (fused into the force clear).
     pub gravity: bool,
-    /// How the pair loop evaluates its contacts (four at a time when every pair law allows it).
+    /// How the pair loop evaluates its contacts ([`crate::law::lanes::LANES`] at a time when every pair law allows it).
     pub lanes: Lanes,
 }
 
 /// How the pair loop evaluates particle–particle contacts: one at a time with the scalar law,
-/// or four at a time with [`crate::law::lanes`] (same results bit for bit), in portable code or
+/// or eight at a time with [`crate::law::lanes`] (same results bit for bit), in portable code or
 /// compiled for AVX2 (chosen at run time when the processor has it).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Lanes {
     /// One contact at a time.
     #[default]
     Off,
-    /// Four at a time, portable code (SSE2 on x86-64: two registers per lane group).
+    /// Eight at a time, portable code (SSE2 on x86-64: four registers per lane group).
     Portable,
-    /// Four at a time in AVX2 registers.
+    /// Eight at a time in AVX2 registers (two per lane group).
     Avx2,
 }
 
@@ -75,8 +75,8 @@ impl fmt::Display for Lanes {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(match self {
             Lanes::Off => "one contact at a time",
-            Lanes::Portable => "4 contacts at a time",
-            Lanes::Avx2 => "4 contacts at a time (AVX2)",
+            Lanes::Portable => "8 contacts at a time",
+            Lanes::Avx2 => "8 contacts at a time (AVX2)",
         })
     }
 }
@@ -386,7 +386,7 @@ impl Simulation {
         Ok(())
     }
 
-    /// Whether the pair loop may evaluate four contacts at a time ([`Lanes`]; results are the
+    /// Whether the pair loop may evaluate eight contacts at a time ([`Lanes`]; results are the
     /// same bit for bit, only the speed differs). Default [`LaneChoice::Auto`].
     pub fn set_lanes(&mut self, choice: LaneChoice) {
         self.lane_choice = choice;

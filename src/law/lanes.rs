@@ -1,11 +1,19 @@
-//! Four particle–particle contacts of one law evaluated together, for engines that can batch
-//! their contacts (the `mcdem run` pair loop).
+//! [`LANES`] (eight) particle–particle contacts of one law evaluated together, for engines that
+//! can batch their contacts (the `mcdem run` pair loop).
 //!
 //! This is [`PairLaw::evaluate_with_constants`] for the default options (with or without CDT
-//! rolling friction) written on `[f64; 4]` lanes: the same operations in the same order, so that
-//! the compiler can map each one to a vector instruction and every lane's result equals the
+//! rolling friction) written on `[f64; LANES]` lanes: the same operations in the same order, so
+//! that the compiler can map each one to vector instructions and every lane's result equals the
 //! scalar law's bit for bit (`tests/law_lanes.rs` checks it on random contacts). Branches become
 //! selections: both sides are computed and each lane keeps its own.
+//!
+//! Why eight: the law is a long chain of dependent operations (square roots and divisions among
+//! them), so one 256-bit vector of four contacts leaves the processor waiting on latency; eight
+//! lanes are two independent vectors per operation, which it overlaps. `cargo bench --bench
+//! contact` (AVX2): 16.9–18.5 ns per contact with four lanes, 13.2 with eight. In `mcdem run`
+//! the law is a smaller part and code layout alone moves the time by about 5 %: the
+//! `bench/engines.sh` deck took 0.455–0.474 s with four lanes and 0.437–0.461 s with eight over
+//! three builds; sixteen lanes run out of registers (0.567 s).
 //!
 //! Rare paths are not duplicated here: a lane that reaches the adhesive reset, has an overlap
 //! outside the law's range (or no overlap), or gives a non-finite result is marked in
@@ -21,29 +29,29 @@ use super::pair::{ContactConstants, PairKind, PairLaw};
 use super::params::{Options, Rolling};
 
 /// Number of contacts evaluated together.
-pub const LANES: usize = 4;
+pub const LANES: usize = 8;
 
-/// One `f64` per lane (aligned for one 256-bit load).
+/// One `f64` per lane (aligned for 256-bit loads).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-#[repr(C, align(32))]
-pub struct F4(pub [f64; LANES]);
+#[repr(C, align(64))]
+pub struct LaneF64(pub [f64; LANES]);
 
 /// One mask per lane: all bits set (true) or none, the form vector comparisons give, so that a
 /// selection is a bitwise blend.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-#[repr(C, align(32))]
-pub struct M4(pub [u64; LANES]);
+#[repr(C, align(64))]
+pub struct LaneMask(pub [u64; LANES]);
 
 const TRUE: u64 = u64::MAX;
 
 macro_rules! lanewise {
     ($trait:ident, $method:ident, $op:tt) => {
-        impl $trait for F4 {
-            type Output = F4;
+        impl $trait for LaneF64 {
+            type Output = LaneF64;
             #[inline(always)]
-            fn $method(self, o: F4) -> F4 {
+            fn $method(self, o: LaneF64) -> LaneF64 {
                 let (a, b) = (self.0, o.0);
-                F4(std::array::from_fn(|k| a[k] $op b[k]))
+                LaneF64(std::array::from_fn(|k| a[k] $op b[k]))
             }
         }
     };
@@ -56,42 +64,42 @@ lanewise!(Div, div, /);
 macro_rules! compare {
     ($method:ident, $op:tt) => {
         #[inline(always)]
-        pub fn $method(self, o: F4) -> M4 {
+        pub fn $method(self, o: LaneF64) -> LaneMask {
             let (a, b) = (self.0, o.0);
             let m = |x: bool| if x { TRUE } else { 0 };
-            M4(std::array::from_fn(|k| m(a[k] $op b[k])))
+            LaneMask(std::array::from_fn(|k| m(a[k] $op b[k])))
         }
     };
 }
 
-impl Neg for F4 {
-    type Output = F4;
+impl Neg for LaneF64 {
+    type Output = LaneF64;
     #[inline(always)]
-    fn neg(self) -> F4 {
+    fn neg(self) -> LaneF64 {
         let a = self.0;
-        F4(std::array::from_fn(|k| -a[k]))
+        LaneF64(std::array::from_fn(|k| -a[k]))
     }
 }
 
-impl F4 {
+impl LaneF64 {
     #[inline(always)]
-    pub fn splat(x: f64) -> F4 {
-        F4([x; LANES])
+    pub fn splat(x: f64) -> LaneF64 {
+        LaneF64([x; LANES])
     }
     #[inline(always)]
-    pub fn sqrt(self) -> F4 {
+    pub fn sqrt(self) -> LaneF64 {
         let a = self.0;
-        F4(std::array::from_fn(|k| a[k].sqrt()))
+        LaneF64(std::array::from_fn(|k| a[k].sqrt()))
     }
     #[inline(always)]
-    pub fn abs(self) -> F4 {
+    pub fn abs(self) -> LaneF64 {
         let a = self.0;
-        F4(std::array::from_fn(|k| a[k].abs()))
+        LaneF64(std::array::from_fn(|k| a[k].abs()))
     }
     /// Lanes that are neither NaN nor infinite.
     #[inline(always)]
-    pub fn finite(self) -> M4 {
-        self.abs().lt(F4::splat(f64::INFINITY))
+    pub fn finite(self) -> LaneMask {
+        self.abs().lt(LaneF64::splat(f64::INFINITY))
     }
     compare!(lt, <);
     compare!(le, <=);
@@ -101,7 +109,7 @@ impl F4 {
     compare!(ne, !=);
 }
 
-impl M4 {
+impl LaneMask {
     /// Whether lane `l` is set.
     #[inline(always)]
     pub fn lane(&self, l: usize) -> bool {
@@ -114,15 +122,15 @@ impl M4 {
     }
     /// `a` where the lane is set, else `b`.
     #[inline(always)]
-    pub fn select(self, a: F4, b: F4) -> F4 {
+    pub fn select(self, a: LaneF64, b: LaneF64) -> LaneF64 {
         let (m, a, b) = (self.0, a.0, b.0);
         let pick = |k: usize| f64::from_bits((m[k] & a[k].to_bits()) | (!m[k] & b[k].to_bits()));
-        F4(std::array::from_fn(pick))
+        LaneF64(std::array::from_fn(pick))
     }
-    /// [`M4::select`] for each component.
+    /// [`LaneMask::select`] for each component.
     #[inline(always)]
-    pub fn select3(self, a: V4, b: V4) -> V4 {
-        V4 {
+    pub fn select3(self, a: LaneVec3, b: LaneVec3) -> LaneVec3 {
+        LaneVec3 {
             x: self.select(a.x, b.x),
             y: self.select(a.y, b.y),
             z: self.select(a.z, b.z),
@@ -130,41 +138,41 @@ impl M4 {
     }
     /// `a` where the lane is set, else `b` (masks).
     #[inline(always)]
-    fn select_mask(self, a: M4, b: M4) -> M4 {
+    fn select_mask(self, a: LaneMask, b: LaneMask) -> LaneMask {
         let (m, a, b) = (self.0, a.0, b.0);
         let pick = |k: usize| (m[k] & a[k]) | (!m[k] & b[k]);
-        M4(std::array::from_fn(pick))
+        LaneMask(std::array::from_fn(pick))
     }
     #[inline(always)]
-    pub fn and(self, o: M4) -> M4 {
+    pub fn and(self, o: LaneMask) -> LaneMask {
         let (a, b) = (self.0, o.0);
-        M4(std::array::from_fn(|k| a[k] & b[k]))
+        LaneMask(std::array::from_fn(|k| a[k] & b[k]))
     }
     #[inline(always)]
-    pub fn or(self, o: M4) -> M4 {
+    pub fn or(self, o: LaneMask) -> LaneMask {
         let (a, b) = (self.0, o.0);
-        M4(std::array::from_fn(|k| a[k] | b[k]))
+        LaneMask(std::array::from_fn(|k| a[k] | b[k]))
     }
 }
 
-impl Not for M4 {
-    type Output = M4;
+impl Not for LaneMask {
+    type Output = LaneMask;
     #[inline(always)]
-    fn not(self) -> M4 {
+    fn not(self) -> LaneMask {
         let a = self.0;
-        M4(std::array::from_fn(|k| !a[k]))
+        LaneMask(std::array::from_fn(|k| !a[k]))
     }
 }
 
 /// One three-vector per lane (components as lanes).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct V4 {
-    pub x: F4,
-    pub y: F4,
-    pub z: F4,
+pub struct LaneVec3 {
+    pub x: LaneF64,
+    pub y: LaneF64,
+    pub z: LaneF64,
 }
 
-impl V4 {
+impl LaneVec3 {
     /// Lane `l` of the vector.
     #[inline(always)]
     pub fn lane(&self, l: usize) -> Vector3<f64> {
@@ -179,13 +187,13 @@ impl V4 {
     }
     /// a·b as nalgebra computes it for three-vectors: (a_x b_x + a_y b_y) + a_z b_z.
     #[inline(always)]
-    pub fn dot(&self, o: &V4) -> F4 {
+    pub fn dot(&self, o: &LaneVec3) -> LaneF64 {
         self.x * o.x + self.y * o.y + self.z * o.z
     }
     /// a × b as nalgebra computes it.
     #[inline(always)]
-    pub fn cross(&self, o: &V4) -> V4 {
-        V4 {
+    pub fn cross(&self, o: &LaneVec3) -> LaneVec3 {
+        LaneVec3 {
             x: self.y * o.z - self.z * o.y,
             y: self.z * o.x - self.x * o.z,
             z: self.x * o.y - self.y * o.x,
@@ -193,8 +201,8 @@ impl V4 {
     }
     /// Each component times `s`.
     #[inline(always)]
-    pub fn scale(&self, s: F4) -> V4 {
-        V4 {
+    pub fn scale(&self, s: LaneF64) -> LaneVec3 {
+        LaneVec3 {
             x: self.x * s,
             y: self.y * s,
             z: self.z * s,
@@ -202,8 +210,8 @@ impl V4 {
     }
     /// a + b.
     #[inline(always)]
-    pub fn plus(&self, o: &V4) -> V4 {
-        V4 {
+    pub fn plus(&self, o: &LaneVec3) -> LaneVec3 {
+        LaneVec3 {
             x: self.x + o.x,
             y: self.y + o.y,
             z: self.z + o.z,
@@ -211,8 +219,8 @@ impl V4 {
     }
     /// a − b.
     #[inline(always)]
-    pub fn minus(&self, o: &V4) -> V4 {
-        V4 {
+    pub fn minus(&self, o: &LaneVec3) -> LaneVec3 {
+        LaneVec3 {
             x: self.x - o.x,
             y: self.y - o.y,
             z: self.z - o.z,
@@ -223,39 +231,39 @@ impl V4 {
 /// The per-contact constants ([`ContactConstants`]) the lanes read, one contact per lane.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct LaneConstants {
-    pub effective_radius: F4,
-    pub sqrt_effective_radius: F4,
-    pub effective_mass: F4,
-    pub loading_stiffness: F4,
-    pub unloading_stiffness_max: F4,
-    pub adhesion_stiffness: F4,
-    pub saturation_overlap: F4,
-    pub saturation_power: F4,
-    pub unloading_slope: F4,
+    pub effective_radius: LaneF64,
+    pub sqrt_effective_radius: LaneF64,
+    pub effective_mass: LaneF64,
+    pub loading_stiffness: LaneF64,
+    pub unloading_stiffness_max: LaneF64,
+    pub adhesion_stiffness: LaneF64,
+    pub saturation_overlap: LaneF64,
+    pub saturation_power: LaneF64,
+    pub unloading_slope: LaneF64,
 }
 
-/// Four contacts' kinematics, constants and stored history (fields as in
+/// [`LANES`] contacts' kinematics, constants and stored history (fields as in
 /// [`super::ContactInput`], [`ContactConstants`] and [`ContactHistory`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct LaneInput {
     /// Unit normal from j towards i.
-    pub normal: V4,
+    pub normal: LaneVec3,
     /// Overlap δ, m.
-    pub overlap: F4,
-    pub radius_i: F4,
-    pub radius_j: F4,
+    pub overlap: LaneF64,
+    pub radius_i: LaneF64,
+    pub radius_j: LaneF64,
     /// v_i − v_j, m/s.
-    pub relative_velocity: V4,
-    pub omega_i: V4,
-    pub omega_j: V4,
+    pub relative_velocity: LaneVec3,
+    pub omega_i: LaneVec3,
+    pub omega_j: LaneVec3,
     /// tr σ of the previous step, Pa.
-    pub trace_i: F4,
-    pub trace_j: F4,
+    pub trace_i: LaneF64,
+    pub trace_j: LaneF64,
     pub constants: LaneConstants,
     /// Stored δ_max, m.
-    pub max_overlap: F4,
+    pub max_overlap: LaneF64,
     /// Stored tangential displacement ξ, m.
-    pub displacement: V4,
+    pub displacement: LaneVec3,
 }
 
 /// One contact's data, to be put in a lane with [`LaneInput::set`].
@@ -308,17 +316,17 @@ impl LaneInput {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct LaneOutput {
     /// Total force on i, N.
-    pub force_i: V4,
-    pub torque_i: V4,
-    pub torque_j: V4,
+    pub force_i: LaneVec3,
+    pub torque_i: LaneVec3,
+    pub torque_j: LaneVec3,
     /// l_i·F_n,el and l_j·F_n,el, N·m.
-    pub stress_i: F4,
-    pub stress_j: F4,
+    pub stress_i: LaneF64,
+    pub stress_j: LaneF64,
     /// The history after the evaluation (store it only when updating).
-    pub max_overlap: F4,
-    pub displacement: V4,
+    pub max_overlap: LaneF64,
+    pub displacement: LaneVec3,
     /// Lanes to evaluate with the scalar law instead (their outputs here are meaningless).
-    pub scalar: M4,
+    pub scalar: LaneMask,
 }
 
 impl LaneOutput {
@@ -343,7 +351,7 @@ impl PairLaw {
             && self.coefficients.unloading_stiffness > 1.0
     }
 
-    /// Four contacts of this law at once: for every lane not marked in
+    /// [`LANES`] contacts of this law at once: for every lane not marked in
     /// [`LaneOutput::scalar`], the result of [`PairLaw::evaluate_with_constants`] with time step
     /// `dt` and `update_history`, bit for bit. A law that [`PairLaw::supports_lanes`] denies
     /// marks every lane.
@@ -351,15 +359,15 @@ impl PairLaw {
     pub fn evaluate_lanes(&self, input: &LaneInput, dt: f64, update_history: bool) -> LaneOutput {
         if !self.supports_lanes() {
             return LaneOutput {
-                scalar: M4([TRUE; LANES]),
+                scalar: LaneMask([TRUE; LANES]),
                 ..LaneOutput::default()
             };
         }
         let cdt = self.options.rolling == Rolling::Cdt;
         let coef = &self.coefficients;
         let c = &input.constants;
-        let zero = F4::splat(0.0);
-        let half = F4::splat(0.5);
+        let zero = LaneF64::splat(0.0);
+        let half = LaneF64::splat(0.5);
         let delta = input.overlap;
         let (ri, rj) = (input.radius_i, input.radius_j);
         let n = &input.normal;
@@ -367,7 +375,7 @@ impl PairLaw {
 
         // Range: 0 < δ < 2·min(R_i, R_j) (a NaN overlap fails both).
         let smaller = ri.lt(rj).select(ri, rj);
-        let in_range = zero.lt(delta).and(delta.lt(F4::splat(2.0) * smaller));
+        let in_range = zero.lt(delta).and(delta.lt(LaneF64::splat(2.0) * smaller));
         let mut scalar = !in_range;
 
         // Hysteretic force (MODEL.md Eqs. 9–13), as `hysteretic_force_with_power`.
@@ -386,7 +394,7 @@ impl PairLaw {
         let saturated_ok = trial_saturated.ge(adhesive_limit);
         // plastic-flow regime (Eq. 10, growing k2*)
         let k2s = k1 + c.unloading_slope * max_overlap;
-        // On virgin loading δ_max = δ: reuse δⁿ; when all four lanes load, skip (δ_max)ⁿ.
+        // On virgin loading δ_max = δ: reuse δⁿ; when every lane loads, skip (δ_max)ⁿ.
         let virgin_lanes = max_overlap.eq(delta);
         let dmn = if virgin_lanes.all() {
             dn
@@ -401,23 +409,23 @@ impl PairLaw {
         // the adhesive branch resets δ_max: the scalar law's rare path
         scalar = scalar.or(!saturated.select_mask(saturated_ok, flow_ok));
         let hysteretic =
-            saturated.select(trial_saturated, flow_force) + F4::splat(coef.pull_off_force);
+            saturated.select(trial_saturated, flow_force) + LaneF64::splat(coef.pull_off_force);
 
         // Multi-contact term (Eq. 18, trace variant).
         let mc = if coef.multicontact_prefactor == 0.0 {
             zero
         } else {
-            F4::splat(self.multicontact_trace_prefactor)
+            LaneF64::splat(self.multicontact_trace_prefactor)
                 * (c.effective_radius * delta)
                 * (input.trace_i + input.trace_j)
         };
         let elastic = hysteretic + mc;
 
         // Damping (Eqs. 25–27), one square root for γ_n and γ_t.
-        let kt = F4::splat(8.0 * self.effective_shear_modulus) * sqrt_rd;
+        let kt = LaneF64::splat(8.0 * self.effective_shear_modulus) * sqrt_rd;
         let q = (c.effective_mass * sqrt_rd).sqrt();
-        let gammat = F4::splat(self.damping_tangential_prefactor) * q;
-        let gamman = F4::splat(self.damping_normal_prefactor) * q;
+        let gammat = LaneF64::splat(self.damping_tangential_prefactor) * q;
+        let gamman = LaneF64::splat(self.damping_normal_prefactor) * q;
         let vn = rel_v.dot(n);
         let damping = -gamman * vn;
         let normal_force = elastic + damping;
@@ -433,15 +441,15 @@ impl PairLaw {
         let vtr = rel_v.minus(&n.scale(vn)).plus(&n.cross(&spin));
         let mut xi = input.displacement;
         if update_history {
-            xi = xi.plus(&vtr.scale(F4::splat(dt)));
+            xi = xi.plus(&vtr.scale(LaneF64::splat(dt)));
             let along = xi.dot(n);
             xi = xi.minus(&n.scale(along));
         }
         let xi_mag = xi.dot(&xi).sqrt();
         let elastic_t = xi.scale(-kt);
         let shear = kt * xi_mag;
-        let inverse_shear = F4::splat(1.0) / shear;
-        let limit = F4::splat(coef.coefficient_friction) * normal_force.abs();
+        let inverse_shear = LaneF64::splat(1.0) / shear;
+        let limit = LaneF64::splat(coef.coefficient_friction) * normal_force.abs();
         let sliding = shear.gt(limit);
         // (sliding without displacement cannot happen for a finite force; left to the scalar law)
         scalar = scalar.or(sliding.and(xi_mag.eq(zero)));
@@ -462,12 +470,12 @@ impl PairLaw {
             let w = input.omega_i.minus(&input.omega_j);
             let w_mag = w.dot(&w).sqrt();
             let direction_scale =
-                (F4::splat(coef.coefficient_rolling_friction) * c.effective_radius) / w_mag;
+                (LaneF64::splat(coef.coefficient_rolling_friction) * c.effective_radius) / w_mag;
             let mut m = w.scale(direction_scale * cdt_force);
             let along = m.dot(n);
             m = m.minus(&n.scale(along));
             let rolling = w_mag.gt(zero);
-            let none = V4::default();
+            let none = LaneVec3::default();
             m = rolling.select3(m, none);
             torque_i = torque_i.minus(&m);
             torque_j = torque_j.plus(&m);

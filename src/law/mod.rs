@@ -7,7 +7,7 @@
 //! * [`damping`], [`tangential`], [`rolling`]: the LIGGGHTS-compatible dissipative parts;
 //! * [`stress`]: the per-contact contribution to the particle stress trace;
 //! * [`contact`]: one full contact evaluation in the order of MODEL.md §10;
-//! * [`lanes`]: the same evaluation for four contacts at once (vector instructions).
+//! * [`lanes`]: the same evaluation for eight contacts at once (vector instructions).
 
 pub mod contact;
 pub mod damping;

@@ -55,7 +55,7 @@ pub struct RunOptions {
     pub progress: Progress,
     /// Threads for the pair loop (1: none).
     pub threads: usize,
-    /// Whether the pair loop may evaluate four contacts at a time (same results, faster).
+    /// Whether the pair loop may evaluate eight contacts at a time (same results, faster).
     pub lanes: crate::engine::LaneChoice,
     /// No screen output (thermo, print, notes, summary) on stdout.
     pub quiet: bool,

@@ -57,7 +57,7 @@ thermo 20
 }
 
 /// With the paper's law and β > 0 the multi-contact gain follows every thermo line, and the
-/// pair loop takes four contacts at a time.
+/// pair loop takes eight contacts at a time.
 #[test]
 fn multicontact_runs_print_the_gain() {
     let dir = temp_dir("gain");
@@ -78,7 +78,7 @@ pair_style",
         screen.contains("k2/k1 120, kc/k1 0.5, phi_f 0.99, F0 0 N, beta 1.3; exponent=3/2"),
         "{screen}"
     );
-    assert!(screen.contains("mcdem kernel: multicontact on, contact history on, torques on, gravity on, pairs 4 contacts at a time"), "{screen}");
+    assert!(screen.contains("mcdem kernel: multicontact on, contact history on, torques on, gravity on, pairs 8 contacts at a time"), "{screen}");
     // thermo every 20 steps: steps 0, 20, 40
     assert_eq!(
         screen.matches("  multi-contact gain: max ").count(),
