@@ -12,7 +12,7 @@
 //! lanes are two independent vectors per operation, which it overlaps. `cargo bench --bench
 //! contact` (AVX2): 16.9–18.5 ns per contact with four lanes, 13.2 with eight. In `mcdem run`
 //! the law is a smaller part and code layout alone moves the time by about 5 %: the
-//! `bench/engines.sh` deck took 0.455–0.474 s with four lanes and 0.437–0.461 s with eight over
+//! `bench/engines.sh` deck took 0.454–0.474 s with four lanes and 0.436–0.464 s with eight over
 //! three builds; sixteen lanes run out of registers (0.567 s).
 //!
 //! Rare paths are not duplicated here: a lane that reaches the adhesive reset, has an overlap
