@@ -426,31 +426,18 @@ fn spatial_order_changes_the_order_not_the_results() {
     // Round-off only: measured 1e-17 m, 3e-13 N and 4e-14 N m here (the torques vary most:
     // CDT's direction ω_rel/|ω_rel| amplifies round-off where the relative spin is small); one
     // array left in creation order (the densities) gave 1e-8 m, 1.4e-3 N and 2e-7 N m.
+    let limits = [
+        ("x", 0..3, 1e-13),
+        ("f", 3..6, 1e-8 * fmax),
+        ("t", 6..9, 1e-5 * tmax),
+    ];
     for id in 1..=n {
         let (a, b) = (&sorted[id], &created[id]);
-        for k in 0..3 {
-            assert!(
-                (a[k] - b[k]).abs() <= 1e-13,
-                "id {id} x[{k}]: {} vs {}",
-                a[k],
-                b[k]
-            );
-        }
-        for k in 3..6 {
-            assert!(
-                (a[k] - b[k]).abs() <= 1e-8 * fmax,
-                "id {id} f[{k}]: {} vs {}",
-                a[k],
-                b[k]
-            );
-        }
-        for k in 6..9 {
-            assert!(
-                (a[k] - b[k]).abs() <= 1e-5 * tmax,
-                "id {id} t[{k}]: {} vs {}",
-                a[k],
-                b[k]
-            );
+        for (name, range, limit) in &limits {
+            for k in range.clone() {
+                let (x, y) = (a[k], b[k]);
+                assert!((x - y).abs() <= *limit, "id {id} {name}[{k}]: {x} vs {y}");
+            }
         }
     }
 }
