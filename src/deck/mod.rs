@@ -9,7 +9,7 @@
 //! * [`expr`]: equal-style formulas and [`EvalContext`];
 //! * [`vars`]: variables with LIGGGHTS' redefinition rules and `-var`;
 //! * [`command`]: the typed commands; [`parse`]: words → [`Command`];
-//! * [`data`]: `read_data` files; [`format`]: C `%g` number formatting;
+//! * [`data`]: `read_data` files; [`format`](mod@format): C `%g` number formatting;
 //! * [`interp`]: the [`Interpreter`].
 
 pub mod command;

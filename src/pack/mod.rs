@@ -1,5 +1,5 @@
 //! Packing generation: particle size distributions ([`psd`]), random insertion ([`insert`]),
-//! growth with relaxation in the engine ([`grow`]) and the output files ([`write`]).
+//! growth with relaxation in the engine ([`grow`]) and the output files ([`write`](mod@write)).
 
 pub mod grow;
 pub mod insert;
