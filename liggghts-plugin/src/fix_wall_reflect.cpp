@@ -213,9 +213,20 @@ struct ExposeMember {
 };
 template struct ExposeMember<FixMapTag, &Modify::fix_map>;
 
+/* `fix ID group dt/adapt/mcdem ...` is mcdem's adaptive time step (docs/model.md §12); LIGGGHTS
+ * keeps a fixed time step. The launcher knows the name only to refuse it with the reason, where
+ * stock LIGGGHTS says "Invalid fix style". */
+Fix *refuse_fix_dt_adapt(LAMMPS *lmp, int narg, char **arg) {
+    lmp->error->all(FLERR, "fix dt/adapt/mcdem: the adaptive time step is mcdem's (mcdem run); LIGGGHTS "
+                           "with the plugin keeps a fixed time step: run the deck with a fixed one "
+                           "(inputs/decks/compaction.in: adapt 0; docs/model.md section 12)");
+    return nullptr;
+}
+
 }  // namespace
 
 void mcdem_liggghts_install_fixes(LAMMPS *lmp) {
     FixMap *map = lmp->modify->*fix_map_member(FixMapTag());
     if (map->find("wall/reflect") == map->end()) (*map)["wall/reflect"] = &create_fix_wall_reflect;
+    if (map->find("dt/adapt/mcdem") == map->end()) (*map)["dt/adapt/mcdem"] = &refuse_fix_dt_adapt;
 }

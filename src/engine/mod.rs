@@ -78,5 +78,5 @@ pub use neighbor::NeighborSettings;
 pub use particles::{sphere_mass, ParticleSpec, Particles, GROUP_ALL};
 pub use simulation::{KernelConfig, LaneChoice, Lanes, PairContact, Simulation};
 pub use stress::{GainStats, StressExtras, GAIN_LIMIT};
-pub use timestep::{rayleigh_timestep, ContactStability, TimestepReport};
+pub use timestep::{rayleigh_timestep, AdaptiveTimestep, ContactStability, TimestepReport};
 pub use walls::{MeshHandle, PlaneHandle, PlaneWall};

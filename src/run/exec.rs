@@ -10,6 +10,7 @@
 //! * `fixes`: `fix` / `unfix` and the engine side of a fix; `reflect`: `fix wall/reflect`;
 //! * `engine`: the law table and the engine from the scene, the time-step check;
 //! * `run_cmd`: `run N` and the steps; `stability`: the time-step watch during a run;
+//!   `adapt`: the adaptive time step (`fix dt/adapt/mcdem`) and `fix halt`;
 //! * `output_cmds`: `dump`, `print`, thermo, `fix ave/time` averaging, `--compaction-csv`.
 //!
 //! Adding a command: its variant in `deck/command.rs`, its parser in `deck/parse/`, its arm in
@@ -28,6 +29,7 @@ use super::laws::Properties;
 use super::progress::Reporter;
 use super::{RunOptions, RunSummary};
 
+mod adapt;
 mod engine;
 mod fixes;
 mod output_cmds;

@@ -78,6 +78,12 @@ pub enum FixStyle {
         /// `average N`: the output `f_ID[k]` is face k's load averaged over the last N steps.
         average: usize,
     },
+    /// `dt/adapt/mcdem fraction F [every N] [margin M] [growth X] [rayleigh R] [min T] [max T]`
+    /// (mcdem only): the time step follows the stable estimate of the current contacts.
+    DtAdapt(DtAdapt),
+    /// `halt N v_name OP value [error hard|continue] [message yes|no]` (LAMMPS): stop the run
+    /// when the condition holds.
+    Halt(Halt),
     /// `property/atom NAME scalar|vector yes|no yes|no yes|no defaults...`: per-atom values.
     /// `mcdemStressTrace` is the MC-DEM stress trace of the LIGGGHTS plugin: column 1 is T_i of
     /// the previous step (Pa), column 2 the accumulator S_i (N·m).
@@ -105,6 +111,8 @@ impl FixStyle {
             FixStyle::Print(_) => "print",
             FixStyle::PropertyAtom { .. } => "property/atom",
             FixStyle::WallReflect { .. } => "wall/reflect",
+            FixStyle::DtAdapt(_) => "dt/adapt/mcdem",
+            FixStyle::Halt(_) => "halt",
         }
     }
 }
@@ -311,4 +319,92 @@ pub struct FixPrint {
     pub screen: bool,
     /// None: `# Fix print output for fix ID`; Some("none"): no title line.
     pub title: Option<String>,
+}
+
+/// `fix ID group dt/adapt/mcdem ...` (an mcdem fix; docs/model.md §12 "Adaptive time step"):
+/// every `every` steps Δt is re-estimated as min(F·(1 − margin)·2/ω_max, R·Δt_R, max), at least
+/// min, and moves there (up by at most `growth` per step, down at once).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DtAdapt {
+    /// F: C = Δt/(2/ω_max) promised never to exceed it, 0 < F < 1.
+    pub fraction: f64,
+    /// Steps between estimates (≥ 1); 0: only at the start of each run (a fixed fraction of
+    /// the stable estimate then).
+    pub every: u64,
+    /// The aim is F·(1 − margin), 0 ≤ margin < 1 [0.1].
+    pub margin: f64,
+    /// Largest relative increase per step, > 0 [0.01].
+    pub growth: f64,
+    /// Δt at most R × the smallest Rayleigh step, 0 < R ≤ 1 [0.2].
+    pub rayleigh: f64,
+    /// Lower bound of Δt, s.
+    pub min: Option<f64>,
+    /// Upper bound of Δt, s.
+    pub max: Option<f64>,
+}
+
+/// The comparison of `fix halt`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HaltOperator {
+    /// `<`
+    Less,
+    /// `<=`
+    LessEqual,
+    /// `>`
+    Greater,
+    /// `>=`
+    GreaterEqual,
+    /// `==`
+    Equal,
+    /// `!=`
+    NotEqual,
+    /// `|^`: exactly one of the two is non-zero.
+    Xor,
+}
+
+impl HaltOperator {
+    /// Whether `a OP b` holds.
+    pub fn holds(self, a: f64, b: f64) -> bool {
+        match self {
+            HaltOperator::Less => a < b,
+            HaltOperator::LessEqual => a <= b,
+            HaltOperator::Greater => a > b,
+            HaltOperator::GreaterEqual => a >= b,
+            HaltOperator::Equal => a == b,
+            HaltOperator::NotEqual => a != b,
+            HaltOperator::Xor => (a != 0.0) != (b != 0.0),
+        }
+    }
+
+    /// The operator as written in decks.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            HaltOperator::Less => "<",
+            HaltOperator::LessEqual => "<=",
+            HaltOperator::Greater => ">",
+            HaltOperator::GreaterEqual => ">=",
+            HaltOperator::Equal => "==",
+            HaltOperator::NotEqual => "!=",
+            HaltOperator::Xor => "|^",
+        }
+    }
+}
+
+/// `fix ID group halt N v_name OP value [error hard|continue] [message yes|no]` (LAMMPS
+/// semantics; `bondmax`, `tlimit`, `diskfree` and `error soft` are not supported).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Halt {
+    /// Check every N steps (≥ 1).
+    pub every: u64,
+    /// The equal-style variable compared.
+    pub variable: String,
+    /// The comparison.
+    pub operator: HaltOperator,
+    /// The value compared with.
+    pub value: f64,
+    /// `error hard` (default): the deck stops with an error; `error continue`: the run ends and
+    /// the deck goes on.
+    pub hard: bool,
+    /// `message yes` (default): say why the run stopped.
+    pub message: bool,
 }

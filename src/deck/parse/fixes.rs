@@ -197,6 +197,8 @@ pub(super) fn fix(a: &mut Args) -> Result<Command, String> {
         "ave/time" => ave_time(a)?,
         "print" => fix_print(a)?,
         "wall/reflect" => wall_reflect(a)?,
+        "dt/adapt/mcdem" => super::run_fixes::dt_adapt(a)?,
+        "halt" => super::run_fixes::halt(a)?,
         "property/atom" => {
             let name = a.word("the property name")?.to_string();
             let style = a.keyword("property/atom style", &["scalar", "vector"])?;

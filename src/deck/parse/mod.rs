@@ -19,6 +19,7 @@ mod control;
 mod fixes;
 mod model;
 mod output;
+mod run_fixes;
 mod setup;
 #[cfg(test)]
 mod tests;
@@ -102,7 +103,9 @@ pub const COMMANDS: &[&str] = &[
 /// Fix styles of the supported subset.
 pub const FIX_STYLES: &[&str] = &[
     "ave/time",
+    "dt/adapt/mcdem",
     "gravity",
+    "halt",
     "mesh/surface",
     "mesh/surface/stress",
     "move",

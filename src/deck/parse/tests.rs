@@ -850,3 +850,52 @@ fn read_data_reads_the_file() {
     assert!(e("read_data /nonexistent.data").contains("cannot read data file"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn dt_adapt_and_halt() {
+    assert_eq!(
+        fix("fix a all dt/adapt/mcdem fraction 0.15"),
+        FixStyle::DtAdapt(DtAdapt {
+            fraction: 0.15,
+            every: 10,
+            margin: 0.1,
+            growth: 0.01,
+            rayleigh: 0.2,
+            min: None,
+            max: None,
+        })
+    );
+    assert_eq!(
+        fix("fix a all dt/adapt/mcdem fraction 0.3 every 0 margin 0 growth 0.5 rayleigh 1 min 1e-10 max NULL"),
+        FixStyle::DtAdapt(DtAdapt {
+            fraction: 0.3,
+            every: 0,
+            margin: 0.0,
+            growth: 0.5,
+            rayleigh: 1.0,
+            min: Some(1e-10),
+            max: None,
+        })
+    );
+    assert!(e("fix a all dt/adapt/mcdem every 5").contains("needs 'fraction F'"));
+    assert!(e("fix a all dt/adapt/mcdem fraction 1").contains("allowed 0 < F < 1"));
+    assert!(e("fix a all dt/adapt/mcdem fraction 0.1 rayleigh 2").contains("0 < R <= 1"));
+    assert!(e("fix a all dt/adapt/mcdem fraction 0.1 min 2e-9 max 1e-9").contains("above max"));
+    assert!(e("fix a all dt/adapt/mcdem fraction 0.1 speed 2")
+        .contains("unknown dt/adapt/mcdem keyword 'speed'"));
+    assert_eq!(
+        fix("fix h all halt 10 v_t >= 1.5e-4 error continue message no"),
+        FixStyle::Halt(Halt {
+            every: 10,
+            variable: "t".into(),
+            operator: HaltOperator::GreaterEqual,
+            value: 1.5e-4,
+            hard: false,
+            message: false,
+        })
+    );
+    assert!(e("fix h all halt 1 tlimit > 5").contains("not supported (supported: v_name"));
+    assert!(e("fix h all halt 1 v_t => 5").contains("unknown halt operator '=>'"));
+    assert!(e("fix h all halt 1 v_t > 5 error soft").contains("'soft' is not supported"));
+    assert!(HaltOperator::Xor.holds(1.0, 0.0) && !HaltOperator::Xor.holds(2.0, 3.0));
+}

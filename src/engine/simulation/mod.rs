@@ -466,6 +466,38 @@ impl Simulation {
         Ok(())
     }
 
+    /// Change the time step between two steps without a new set-up (LAMMPS `fix dt/reset`
+    /// semantics): the next step uses `dt` for both half kicks, the drift and the wall motion,
+    /// so velocity Verlet stays consistent (docs/model.md §12 "Adaptive time step"). Refused in
+    /// the middle of a step, for a non-positive `dt` and with a `move linear` or `move rotate`
+    /// fix (as [`Simulation::set_timestep`]).
+    pub fn adapt_timestep(&mut self, dt: f64) -> Result<(), EngineError> {
+        if self.mid_step {
+            return Err(EngineError::Config(
+                "adapt_timestep: a step is under way (finish_step first)".into(),
+            ));
+        }
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(EngineError::Config(format!(
+                "the time step must be positive (got {dt} s)"
+            )));
+        }
+        if dt != self.dt
+            && self
+                .fixes
+                .iter()
+                .flatten()
+                .any(|f| matches!(f, Fix::MoveLinear(_) | Fix::MoveRotate(_)))
+        {
+            return Err(EngineError::Config(
+                "an adaptive time step is not allowed with a 'move linear' or 'move rotate' fix (their prescribed positions count elapsed steps)"
+                    .into(),
+            ));
+        }
+        self.dt = dt;
+        Ok(())
+    }
+
     /// Set the step counter (LIGGGHTS `reset_timestep`).
     pub fn set_current_step(&mut self, step: u64) {
         self.step = step;

@@ -236,6 +236,8 @@ impl Executor<'_> {
                 average,
             } => reflect::reflect_kind(&self.st, mask, faces, *lattice_units, *average)
                 .map_err(|m| err(s, m))?,
+            FixStyle::DtAdapt(d) => self.adapt_kind(d).map_err(|m| err(s, m))?,
+            FixStyle::Halt(h) => FixKind::Halt(h.clone()),
             FixStyle::Print(p) => {
                 let file = match &p.file {
                     Some(path) => {
@@ -457,7 +459,12 @@ impl State {
                     sim.set_track_stress(true);
                 }
             }
-            FixKind::Property(_) | FixKind::Mesh(_) | FixKind::AveTime(_) | FixKind::Print(_) => {}
+            FixKind::Property(_)
+            | FixKind::Mesh(_)
+            | FixKind::AveTime(_)
+            | FixKind::Print(_)
+            | FixKind::DtAdapt(_)
+            | FixKind::Halt(_) => {}
         }
         Ok(())
     }

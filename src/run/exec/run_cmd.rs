@@ -82,6 +82,7 @@ impl Executor<'_> {
             sim.setup().map_err(|e| err(s, e.to_string()))?;
         }
         self.gain_warning();
+        self.adapt_start(s)?;
         self.st.check_timestep(s)?;
         self.stability_start();
         self.check_reflect_variables(s)?;
@@ -113,7 +114,7 @@ impl Executor<'_> {
         if let Some(p) = self.progress.take() {
             p.finish();
         }
-        result?;
+        let n = result?;
         let elapsed = clock.elapsed();
         let natoms = self.st.parts().len();
         let builds = self.st.sim.as_ref().map_or(0, |x| x.neighbor_builds()) - builds0;
@@ -135,6 +136,7 @@ impl Executor<'_> {
                     self.say(&line);
                 }
             }
+            self.adapt_summary();
             self.say(&format!("Neighbor list builds = {builds}\n"));
             self.reflect_summary();
         }
@@ -147,7 +149,9 @@ impl Executor<'_> {
         Ok(())
     }
 
-    pub(super) fn steps(&mut self, s: &Statement, r: &Run, n: u64) -> Result<(), DeckError> {
+    /// The steps of a run: `n`, or fewer when a `fix halt` with `error continue` ends it (the
+    /// number done is returned).
+    pub(super) fn steps(&mut self, s: &Statement, r: &Run, n: u64) -> Result<u64, DeckError> {
         let every = self.st.thermo.every;
         let budget = self.st.opts.budget;
         for k in 1..=n {
@@ -169,14 +173,26 @@ impl Executor<'_> {
             self.advance(s)?;
             self.gain_warning();
             self.end_of_step(s, false)?;
+            let halted = self.halt_check(s)?;
             let step = self.st.step();
-            let output = k == n || (every > 0 && step % every == 0);
+            let output = k == n || halted.is_some() || (every > 0 && step % every == 0);
             if output {
                 self.thermo_line(s)?;
                 self.gain_line();
                 self.record_compaction(s)?;
             }
-            self.watch_stability(s, output)?;
+            let due = self.adapt_due(k);
+            let estimate = self.watch_stability(s, output || due)?;
+            self.adapt_after_step(s, estimate)?;
+            if let Some(m) = halted {
+                if !m.is_empty() {
+                    self.say(&m);
+                }
+                if let Some(p) = &mut self.progress {
+                    p.tick(k);
+                }
+                return Ok(k);
+            }
             if let Some(signal) = crate::run::signal::pending() {
                 return Err(err(
                     s,
@@ -198,7 +214,7 @@ impl Executor<'_> {
                 p.tick(k);
             }
         }
-        Ok(())
+        Ok(n)
     }
 
     /// Per-step outputs in LIGGGHTS' order: fixes (ave/time, print) in creation order, then

@@ -6,6 +6,7 @@
 
 use crate::deck::command::Statement;
 use crate::deck::DeckError;
+use crate::engine::ContactStability;
 use crate::law::timestep::{stability_message, stability_verdict, StabilityVerdict};
 
 use super::{err, Executor};
@@ -35,18 +36,23 @@ impl Executor<'_> {
     }
 
     /// After a step (`output`: a thermo output step): the law's verdict on C when the step
-    /// rebuilt the neighbour lists or wrote output.
-    pub(super) fn watch_stability(&mut self, s: &Statement, output: bool) -> Result<(), DeckError> {
+    /// rebuilt the neighbour lists or wrote output. Returns the estimate when it made one
+    /// (`Some(None)`: made, no contacts), for the adaptive time step to reuse.
+    pub(super) fn watch_stability(
+        &mut self,
+        s: &Statement,
+        output: bool,
+    ) -> Result<Option<Option<ContactStability>>, DeckError> {
         let Some(sim) = self.st.sim.as_ref() else {
-            return Ok(());
+            return Ok(None);
         };
         let builds = sim.neighbor_builds();
         if builds == self.st.stability.builds && !output {
-            return Ok(());
+            return Ok(None);
         }
         self.st.stability.builds = builds;
         let Some(c) = sim.contact_stability() else {
-            return Ok(());
+            return Ok(Some(None));
         };
         let dt = sim.timestep();
         let ratio = dt / c.two_over_omega;
@@ -64,13 +70,13 @@ impl Executor<'_> {
             )
         };
         match verdict {
-            StabilityVerdict::Ok => Ok(()),
-            StabilityVerdict::Warn if w.warned => Ok(()),
+            StabilityVerdict::Ok => Ok(Some(Some(c))),
+            StabilityVerdict::Warn if w.warned => Ok(Some(Some(c))),
             StabilityVerdict::Warn => {
                 let m = message();
                 self.st.stability.warned = true;
                 self.say(&format!("WARNING: {m}"));
-                Ok(())
+                Ok(Some(Some(c)))
             }
             StabilityVerdict::Stop => Err(err(s, message())),
         }

@@ -127,6 +127,10 @@ pub(crate) enum FixKind {
         name: String,
         defaults: Vec<f64>,
     },
+    /// `dt/adapt/mcdem` (exec/adapt.rs): the settings and what the runs did with them.
+    DtAdapt(super::adapt::AdaptState),
+    /// `halt` (exec/adapt.rs).
+    Halt(Halt),
     /// `wall/reflect` (exec/reflect.rs): faces, the variable of each variable face, the length
     /// unit the variables are in (m).
     WallReflect {

@@ -1,0 +1,144 @@
+//! Fixes that steer a run: `dt/adapt/mcdem` (the adaptive time step, an mcdem fix) and `halt`
+//! (LAMMPS).
+
+use super::*;
+
+/// `fix ID group dt/adapt/mcdem fraction F [every N] [margin M] [growth X] [rayleigh R]
+/// [min T|NULL] [max T|NULL]`.
+pub(super) fn dt_adapt(a: &mut Args) -> Result<FixStyle, String> {
+    let mut d = DtAdapt {
+        fraction: f64::NAN,
+        every: 10,
+        margin: 0.1,
+        growth: 0.01,
+        rayleigh: 0.2,
+        min: None,
+        max: None,
+    };
+    let bound = |a: &mut Args, what: &str| -> Result<Option<f64>, String> {
+        if a.peek() == Some("NULL") {
+            a.i += 1;
+            return Ok(None);
+        }
+        a.positive(what).map(Some)
+    };
+    const KEYS: &[&str] = &[
+        "fraction", "every", "margin", "growth", "rayleigh", "min", "max",
+    ];
+    while !a.done() {
+        match a.keyword("dt/adapt/mcdem keyword", KEYS)? {
+            "fraction" => {
+                d.fraction = a.f64("dt/adapt/mcdem fraction (the largest C = dt/(2/omega_max))")?;
+                if !(d.fraction > 0.0 && d.fraction < 1.0) {
+                    return Err(format!(
+                        "dt/adapt/mcdem fraction {}: allowed 0 < F < 1 (C >= 1 is unstable; docs/model.md §12 advises 0.1-0.2)",
+                        d.fraction
+                    ));
+                }
+            }
+            "every" => {
+                d.every = a.u64(
+                    "dt/adapt/mcdem every (steps between estimates; 0: at each run's start only)",
+                )?
+            }
+            "margin" => {
+                d.margin = a.f64("dt/adapt/mcdem margin")?;
+                if !(0.0..1.0).contains(&d.margin) {
+                    return Err(format!(
+                        "dt/adapt/mcdem margin {}: allowed 0 <= margin < 1 (the step aims at C = F*(1 - margin))",
+                        d.margin
+                    ));
+                }
+            }
+            "growth" => {
+                d.growth =
+                    a.positive("dt/adapt/mcdem growth (largest relative increase per step)")?;
+                if d.growth > 1.0 {
+                    return Err(format!(
+                        "dt/adapt/mcdem growth {}: allowed 0 < growth <= 1 (at most doubling per step)",
+                        d.growth
+                    ));
+                }
+            }
+            "rayleigh" => {
+                d.rayleigh = a.positive(
+                    "dt/adapt/mcdem rayleigh (the cap as a fraction of the Rayleigh step)",
+                )?;
+                if d.rayleigh > 1.0 {
+                    return Err(format!(
+                        "dt/adapt/mcdem rayleigh {}: allowed 0 < R <= 1 (a step above the Rayleigh step is refused)",
+                        d.rayleigh
+                    ));
+                }
+            }
+            "min" => d.min = bound(a, "dt/adapt/mcdem min (s, or NULL)")?,
+            _ => d.max = bound(a, "dt/adapt/mcdem max (s, or NULL)")?,
+        }
+    }
+    if d.fraction.is_nan() {
+        return Err(
+            "dt/adapt/mcdem needs 'fraction F' (the largest C = dt/(2/omega_max), e.g. 0.15)"
+                .into(),
+        );
+    }
+    if let (Some(lo), Some(hi)) = (d.min, d.max) {
+        if lo > hi {
+            return Err(format!("dt/adapt/mcdem min {lo} s is above max {hi} s"));
+        }
+    }
+    Ok(FixStyle::DtAdapt(d))
+}
+
+/// `fix ID group halt N v_name OP value [error hard|continue] [message yes|no]`.
+pub(super) fn halt(a: &mut Args) -> Result<FixStyle, String> {
+    let every = a.count("halt N (check every N steps)")? as u64;
+    let attribute = a.word("the halt attribute (v_name)")?;
+    let variable = match attribute.strip_prefix("v_") {
+        Some(v) if !v.is_empty() => v.to_string(),
+        _ => {
+            return Err(format!(
+                "halt attribute '{attribute}' is not supported (supported: v_name, an equal-style variable; not bondmax, tlimit or diskfree)"
+            ))
+        }
+    };
+    let operator = match a.word("the halt operator")? {
+        "<" => HaltOperator::Less,
+        "<=" => HaltOperator::LessEqual,
+        ">" => HaltOperator::Greater,
+        ">=" => HaltOperator::GreaterEqual,
+        "==" => HaltOperator::Equal,
+        "!=" => HaltOperator::NotEqual,
+        "|^" => HaltOperator::Xor,
+        w => {
+            return Err(format!(
+                "unknown halt operator '{w}' (supported: < <= > >= == != |^)"
+            ))
+        }
+    };
+    let value = a.f64("the halt value")?;
+    let mut h = Halt {
+        every,
+        variable,
+        operator,
+        value,
+        hard: true,
+        message: true,
+    };
+    while !a.done() {
+        match a.keyword("halt keyword", &["error", "message"])? {
+            "error" => {
+                h.hard = match a.word("halt error (hard or continue)")? {
+                    "hard" => true,
+                    "continue" => false,
+                    w => {
+                        return Err(format!(
+                            "halt error '{w}' is not supported (supported: hard, continue)"
+                        ))
+                    }
+                }
+            }
+            _ => h.message = a.yes_no("halt message")?,
+        }
+    }
+    Ok(FixStyle::Halt(h))
+}
