@@ -17,7 +17,7 @@
 
 use nalgebra::Vector3;
 
-use crate::law::gain::{gain_message, gain_ties, gain_verdict, particle_gain, GainVerdict};
+use crate::law::gain::{gain_message, gain_verdict, largest_gain, particle_gain, GainVerdict};
 use crate::law::stress::particle_volume;
 use crate::law::sweep::relax;
 use crate::law::{ContactHistory, Evaluation, LawError, NormalInput, PairLaw, TraceLink};
@@ -127,13 +127,8 @@ impl Sweeper {
             .zip(&p.radius)
             .map(|(&numerator, &r)| particle_gain(numerator, r))
             .collect();
-        let gmax = gains.iter().cloned().fold(0.0f64, f64::max);
+        let (gmax, id) = largest_gain(&gains, &p.id);
         if gain_verdict(gmax) == GainVerdict::Stop {
-            let id = (0..n)
-                .filter(|&i| gain_ties(gains[i], gmax))
-                .map(|i| p.id[i])
-                .min()
-                .unwrap_or(0);
             return Err(EngineError::Gain {
                 id,
                 step: scene.step,
@@ -194,19 +189,11 @@ impl Sweeper {
         }
     }
 
-    fn push(
-        &mut self,
-        law: &PairLaw,
-        i: usize,
-        j: Option<usize>,
-        link: TraceLink,
-        gain: (f64, f64),
-    ) {
-        if law.multicontact_gain_prefactor > 0.0 {
-            self.gain[i] += gain.0;
-            if let Some(j) = j {
-                self.gain[j] += gain.1;
-            }
+    fn push(&mut self, i: usize, j: Option<usize>, link: TraceLink, gain: (f64, f64)) {
+        // (zero numerators from a law without an active multi-contact term)
+        self.gain[i] += gain.0;
+        if let Some(j) = j {
+            self.gain[j] += gain.1;
         }
         self.links.push(Link {
             i: i as u32,
@@ -255,7 +242,7 @@ impl Sweeper {
                     .evaluate_normal(c, &input, stored)
                     .map_err(|e| law_error(scene, i, Partner::Particle(p.id[j]), delta, e))?;
                 let link = law.trace_link(c, &input, &out);
-                self.push(law, i, Some(j), link, (out.gain_i, out.gain_j));
+                self.push(i, Some(j), link, (out.gain_i, out.gain_j));
             }
         }
         Ok(())
@@ -294,14 +281,8 @@ impl Sweeper {
             .evaluate_normal(&c, &input, stored)
             .map_err(|e| law_error(scene, i, partner(), delta, e))?;
         let link = law.trace_link(&c, &input, &out);
-        let mirror = law.options.mc_wall == crate::law::WallMode::Mirror;
-        self.push(
-            law,
-            i,
-            None,
-            link,
-            (if mirror { out.gain_i } else { 0.0 }, 0.0),
-        );
+        // (the law's gain numerator is zero unless its wall contacts feed the gain)
+        self.push(i, None, link, (out.gain_i, 0.0));
         Ok(())
     }
 

@@ -19,7 +19,7 @@ use nalgebra::Vector3;
 use crate::law::lanes::{LaneContact, LaneF64, LaneInput, LaneVec3, LANES};
 use crate::law::multicontact::Stress;
 use crate::law::{
-    ContactConstants, ContactHistory, ContactInput, ContactOutput, LawError, PairLaw, WallMode,
+    ContactConstants, ContactHistory, ContactInput, ContactOutput, LawError, PairLaw,
 };
 
 use super::domain::Periodicity;
@@ -325,7 +325,6 @@ fn flush_lanes_body<const MC: bool, const T: bool>(
     batch.overlap = geometry.radius_sum - r;
     let batch = &*batch;
     let out = law.evaluate_lanes(batch, fr.dt, fr.update_history);
-    let bn = law.multicontact_gain_prefactor;
     for (l, s) in slots[..filled].iter().enumerate() {
         let (i, j) = (s.i, s.j);
         let (force_i, torque_i, torque_j, stress_i, stress_j, gain_i, gain_j);
@@ -357,10 +356,8 @@ fn flush_lanes_body<const MC: bool, const T: bool>(
         if MC {
             row.stress += stress_i;
             sums.stress[j] += stress_j;
-            if bn > 0.0 {
-                row.gain += gain_i;
-                sums.gain[j] += gain_j;
-            }
+            row.gain += gain_i;
+            sums.gain[j] += gain_j;
         }
         if fr.virial {
             add_virial(&mut sums.virial, &d.lane(l), &force_i);
@@ -635,10 +632,8 @@ fn pair_rows_scalar<const MC: bool, const H: bool, const T: bool>(
             if MC {
                 si += out.stress_i;
                 stress[j] += out.stress_j;
-                if law.multicontact_gain_prefactor > 0.0 {
-                    gi += out.gain_i;
-                    gain[j] += out.gain_j;
-                }
+                gi += out.gain_i;
+                gain[j] += out.gain_j;
             }
             if fr.virial {
                 add_virial(&mut virial, &d, &out.force_i);
@@ -706,9 +701,8 @@ fn wall_contact<const MC: bool, const T: bool>(
     }
     if MC {
         sums.stress[i] += out.stress_i;
-        if law.options.mc_wall == WallMode::Mirror {
-            sums.gain[i] += out.gain_i;
-        }
+        // (zero unless the law's wall contacts feed the gain: `PairLaw::multicontact_active`)
+        sums.gain[i] += out.gain_i;
         if !sums.extra.is_empty() {
             fr.extras.add(
                 &mut sums.extra[EXTRA * i..EXTRA * (i + 1)],

@@ -1,7 +1,7 @@
 //! The contact laws of a scene: one [`PairLaw`] per pair of atom types and one per particle
 //! type × wall type, plus the per-type materials used by the time-step estimates.
 
-use crate::law::{Material, PairKind, PairLaw, Rolling, Tangential};
+use crate::law::{Material, PairKind, PairLaw};
 
 use super::error::EngineError;
 
@@ -129,26 +129,15 @@ impl LawTable {
         groups
             .into_iter()
             .map(|(law, labels)| {
-                let c = &law.coefficients;
                 format!(
-                    "{} {}: E* {:.4e} Pa, e {}, mu {}, mu_r {}, k2/k1 {}, kc/k1 {}, phi_f {}, F0 {} N, beta {}; {} {}",
+                    "{} {}: {}",
                     if law.kind == PairKind::Wall {
                         "particle/wall types"
                     } else {
                         "particle types"
                     },
                     labels.join(" "),
-                    law.effective_youngs_modulus,
-                    c.coefficient_restitution,
-                    c.coefficient_friction,
-                    c.coefficient_rolling_friction,
-                    c.unloading_stiffness,
-                    c.adhesion_stiffness,
-                    c.plasticity_depth,
-                    c.pull_off_force,
-                    c.multicontact_prefactor,
-                    law.options.describe(),
-                    law.evaluation.describe()
+                    law.describe()
                 )
             })
             .collect()
@@ -163,15 +152,4 @@ impl LawTable {
     pub fn wall_laws(&self) -> impl Iterator<Item = &PairLaw> {
         self.wall.iter().flatten()
     }
-}
-
-/// Whether a law needs per-contact history: a hysteretic normal law (k2 > k1) or
-/// `tangential history`.
-pub(crate) fn needs_history(law: &PairLaw) -> bool {
-    law.coefficients.unloading_stiffness > 1.0 || law.options.tangential == Tangential::History
-}
-
-/// Whether a law produces torques (any tangential force or rolling resistance).
-pub(crate) fn makes_torque(law: &PairLaw) -> bool {
-    law.options.tangential != Tangential::Off || law.options.rolling == Rolling::Cdt
 }

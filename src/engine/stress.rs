@@ -8,7 +8,7 @@
 //! comes from the forces of step n − 1.
 
 use crate::law::gain::{
-    gain_message, gain_ties, gain_verdict, particle_gain, particle_gain_with_volume, GainVerdict,
+    gain_message, gain_verdict, largest_gain, particle_gain, particle_gain_with_volume, GainVerdict,
 };
 use crate::law::multicontact::Stress;
 use crate::law::stress::{particle_volume, stress_volume, tensor_contribution, volume_terms};
@@ -174,18 +174,11 @@ impl StressTrace {
             };
             self.gain[i] = g;
             total += g;
-            stats.max = stats.max.max(g);
         }
         if !radius.is_empty() {
             stats.mean = total / radius.len() as f64;
         }
-        if stats.max > 0.0 {
-            stats.max_id = (0..radius.len())
-                .filter(|&i| gain_ties(self.gain[i], stats.max))
-                .map(|i| id[i])
-                .min()
-                .unwrap_or(0);
-        }
+        (stats.max, stats.max_id) = largest_gain(&self.gain[..radius.len()], id);
         self.stats = stats;
         match gain_verdict(stats.max) {
             GainVerdict::Ok => Ok(()),

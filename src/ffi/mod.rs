@@ -642,7 +642,7 @@ pub unsafe extern "C" fn mcdem_gain_check(
     })
 }
 
-/// A contact's stiffness for the time step (`PairLaw::timestep_stiffness`).
+/// A contact's stiffness for the time step (`PairLaw::contact_stiffness`).
 ///
 /// # Safety
 /// `law` is NULL or a law from `mcdem_law_new`.
@@ -662,13 +662,7 @@ pub unsafe extern "C" fn mcdem_contact_stiffness(
     // SAFETY: a non-null law comes from mcdem_law_new.
     let law = unsafe { &*(law as *const PairLaw) };
     catch_unwind(AssertUnwindSafe(|| {
-        let radius_j = if law.kind == PairKind::Wall {
-            0.0
-        } else {
-            radius_j
-        };
-        let c = law.contact_constants(radius_i, radius_j, 1.0, 1.0);
-        law.timestep_stiffness(&c, overlap, delta_max, trace_i, trace_j)
+        law.contact_stiffness(radius_i, radius_j, overlap, delta_max, trace_i, trace_j)
     }))
     .unwrap_or(f64::NAN)
 }

@@ -6,7 +6,7 @@
 //! contacts (and wall contacts with `mc_wall mirror`), turns each sum into gᵢ with
 //! [`particle_gain`], takes the largest (the particle named is the lowest id among the gains
 //! that [`gain_ties`] with the largest, so that engines that round differently name the same
-//! particle) and asks [`gain_verdict`] what to do. `mcdem run` and the LIGGGHTS plugin (through
+//! particle: [`largest_gain`]) and asks [`gain_verdict`] what to do. `mcdem run` and the LIGGGHTS plugin (through
 //! `mcdem_particle_gain`, `mcdem_gain_ties` and `mcdem_gain_check` of the C ABI) call these same
 //! functions.
 
@@ -40,6 +40,25 @@ pub fn particle_gain_with_volume(gain_sum: f64, volume: f64) -> f64 {
 #[inline]
 pub fn gain_ties(gain: f64, max: f64) -> bool {
     gain >= max - GAIN_TIE * max.abs()
+}
+
+/// The largest of the particles' gains `gains` and the particle named for it: of the ids `ids`
+/// (one per gain) the lowest among the gains that [`gain_ties`] with the largest; (0, 0) when no
+/// gain is positive.
+pub fn largest_gain(gains: &[f64], ids: &[u64]) -> (f64, u64) {
+    // (never NaN: f64::max passes a NaN over)
+    let max = gains.iter().fold(0.0f64, |m, &g| m.max(g));
+    if max <= 0.0 {
+        return (max, 0);
+    }
+    let id = gains
+        .iter()
+        .zip(ids)
+        .filter(|(&g, _)| gain_ties(g, max))
+        .map(|(_, &id)| id)
+        .min()
+        .unwrap_or(0);
+    (max, id)
 }
 
 /// What an engine does with the largest gain of a force evaluation.
@@ -83,6 +102,13 @@ pub fn gain_message(verdict: GainVerdict, gain: f64, particle: u64, step: u64) -
     }
 }
 
+/// The line both engines print after a thermo output when a law has a multi-contact term: the
+/// largest gain `max` of the last force evaluation, the particle named for it ([`largest_gain`])
+/// and the mean gain over all particles.
+pub fn gain_report(max: f64, particle: u64, mean: f64) -> String {
+    format!("multi-contact gain: max {max:.4} (particle {particle}), mean {mean:.4} (limit {GAIN_LIMIT})")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -100,6 +126,10 @@ mod tests {
             "{m}"
         );
         assert!(gain_message(GainVerdict::Ok, 0.1, 3, 7).is_empty());
+        assert_eq!(
+            gain_report(0.23761, 17, 0.0755),
+            "multi-contact gain: max 0.2376 (particle 17), mean 0.0755 (limit 0.95)"
+        );
     }
 
     #[test]
@@ -110,6 +140,15 @@ mod tests {
         let numerator = 1.3 * 0.3 * std::f64::consts::PI * 0.5 * r * d * (r - d / 2.0);
         let g = particle_gain(12.0 * numerator, r);
         assert!((g - 0.111150).abs() < 1e-6, "{g}");
+    }
+
+    #[test]
+    fn largest_names_the_lowest_id_of_a_tie() {
+        let gains = [0.2, 0.5 * (1.0 - 1e-12), 0.1, 0.5];
+        assert_eq!(largest_gain(&gains, &[7, 9, 3, 4]), (0.5, 4));
+        assert_eq!(largest_gain(&gains, &[7, 2, 3, 4]), (0.5, 2));
+        assert_eq!(largest_gain(&[0.0, 0.0], &[1, 2]), (0.0, 0));
+        assert_eq!(largest_gain(&[], &[]), (0.0, 0));
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! The adhesive elastic–plastic hysteretic normal law (paper Eqs. 6–12, rebuilt in docs/model.md §4).
 
-use super::pair::ContactConstants;
+use super::pair::{ContactConstants, PairLaw};
 use super::params::{Exponent, K2Mode, ResetMode};
 
 /// Branch of the hysteretic law on which an evaluation landed (same codes as `mcdem_branch`).
@@ -87,6 +87,40 @@ pub fn plastic_overlap(exponent: Exponent, c: &ContactConstants, max_overlap: f6
     let k2s = unloading_coefficient(c, max_overlap);
     let reference = max_overlap.min(c.saturation_overlap);
     root_n(exponent, 1.0 - c.loading_stiffness / k2s) * reference
+}
+
+/// Energy a contact returns when unloaded from δ along its un/reloading branch
+/// F = k2*·(δⁿ − δ0ⁿ) down to δ0 (hysteretic force only, no multi-contact term), J:
+/// k2*·((δⁿ⁺¹ − δ0ⁿ⁺¹)/(n + 1) − δ0ⁿ·(δ − δ0)); zero at or below δ0.
+pub fn recoverable_energy(exponent: Exponent, k2s: f64, delta: f64, delta0: f64) -> f64 {
+    if delta <= delta0 {
+        return 0.0;
+    }
+    let n = match exponent {
+        Exponent::ThreeHalves => 1.5,
+        Exponent::Linear => 1.0,
+    };
+    k2s * ((delta.powf(n + 1.0) - delta0.powf(n + 1.0)) / (n + 1.0)
+        - delta0.powf(n) * (delta - delta0))
+}
+
+impl PairLaw {
+    /// [`recoverable_energy`] of a contact with constants `c` at overlap `overlap` and stored
+    /// δ_max `max_overlap` (m): along k2*(δ_max) down to δ0 (docs/model.md Eqs. 10–11), or the
+    /// elastic branch (k1, δ0 = 0) without plastic flow, J.
+    pub fn recoverable_energy(&self, c: &ContactConstants, overlap: f64, max_overlap: f64) -> f64 {
+        let max_overlap = max_overlap.max(overlap);
+        let exponent = self.options.exponent;
+        let (k2s, d0) = if c.plastic {
+            (
+                unloading_coefficient(c, max_overlap),
+                plastic_overlap(exponent, c, max_overlap),
+            )
+        } else {
+            (c.loading_stiffness, 0.0)
+        };
+        recoverable_energy(exponent, k2s, overlap, d0)
+    }
 }
 
 /// Pull-off point (Eq. 14): (δ_min, F_min) of the current un/reloading branch, for tests and
@@ -244,5 +278,24 @@ pub fn hysteretic_force_with_power(
         max_overlap: new_max,
         unloading_coefficient: k2s,
         branch,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn recoverable_energy_of_a_hertz_contact() {
+        // Elastic Hertz (δ0 = 0): E = k·δ^(5/2)/(5/2).
+        let e = recoverable_energy(Exponent::ThreeHalves, 3.0, 0.04, 0.0);
+        assert!((e - 3.0 * 0.04f64.powf(2.5) / 2.5).abs() < 1e-15);
+        assert_eq!(
+            recoverable_energy(Exponent::ThreeHalves, 3.0, 0.01, 0.02),
+            0.0
+        );
+        // Linear law: ½k(δ − δ0)².
+        let e = recoverable_energy(Exponent::Linear, 2.0, 0.5, 0.2);
+        assert!((e - 0.5 * 2.0 * 0.3 * 0.3).abs() < 1e-15);
     }
 }

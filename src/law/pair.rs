@@ -4,7 +4,10 @@
 use super::damping::{log_damping_factor, SQRT_FIVE_SIXTHS};
 use super::multicontact::combine_factor;
 use super::normal::pow_n;
-use super::params::{Exponent, K2Mode, Material, Options, PairCoefficients, ParamError};
+use super::params::{
+    Exponent, K2Mode, Material, Options, PairCoefficients, ParamError, Rolling, Tangential,
+    WallMode,
+};
 use super::sweep::Evaluation;
 
 /// Whether a pair law describes two particles or a particle against a wall.
@@ -131,6 +134,47 @@ impl PairLaw {
         evaluation.validate(&self.options)?;
         self.evaluation = evaluation;
         Ok(self)
+    }
+
+    /// Whether this law's contacts have a multi-contact term and feed the gain: β > 0, and for a
+    /// wall law `mc_wall mirror` (docs/model.md §5). An inactive law's contacts return zero
+    /// gain numerators.
+    #[inline]
+    pub fn multicontact_active(&self) -> bool {
+        self.coefficients.multicontact_prefactor > 0.0
+            && (self.kind == PairKind::Particle || self.options.mc_wall == WallMode::Mirror)
+    }
+
+    /// Whether the law's contacts keep a history: a hysteretic normal law (k2 > k1: δ_max) or
+    /// `tangential history` (the tangential displacement).
+    pub fn needs_history(&self) -> bool {
+        self.coefficients.unloading_stiffness > 1.0
+            || self.options.tangential == Tangential::History
+    }
+
+    /// Whether the law produces torques (any tangential force or rolling resistance).
+    pub fn makes_torque(&self) -> bool {
+        self.options.tangential != Tangential::Off || self.options.rolling == Rolling::Cdt
+    }
+
+    /// The law in one line, as `mcdem run` prints each distinct law: E*, the pair coefficients,
+    /// the options and the evaluation of the multi-contact term.
+    pub fn describe(&self) -> String {
+        let c = &self.coefficients;
+        format!(
+            "E* {:.4e} Pa, e {}, mu {}, mu_r {}, k2/k1 {}, kc/k1 {}, phi_f {}, F0 {} N, beta {}; {} {}",
+            self.effective_youngs_modulus,
+            c.coefficient_restitution,
+            c.coefficient_friction,
+            c.coefficient_rolling_friction,
+            c.unloading_stiffness,
+            c.adhesion_stiffness,
+            c.plasticity_depth,
+            c.pull_off_force,
+            c.multicontact_prefactor,
+            self.options.describe(),
+            self.evaluation.describe()
+        )
     }
 
     /// Per-contact constants for particle radii `radius_i`, `radius_j` (m) and masses (kg).
@@ -316,4 +360,21 @@ pub struct ContactConstants {
     pub unloading_slope: f64,
     /// k2 > k1: the law is hysteretic (otherwise purely elastic, no history).
     pub plastic: bool,
+}
+
+impl ContactConstants {
+    /// The constants of a list entry without a law (every value NaN, not plastic): a contact
+    /// there stops the run before they are read.
+    pub const UNDEFINED: ContactConstants = ContactConstants {
+        effective_radius: f64::NAN,
+        sqrt_effective_radius: f64::NAN,
+        saturation_power: f64::NAN,
+        effective_mass: f64::NAN,
+        loading_stiffness: f64::NAN,
+        unloading_stiffness_max: f64::NAN,
+        adhesion_stiffness: f64::NAN,
+        saturation_overlap: f64::NAN,
+        unloading_slope: f64::NAN,
+        plastic: false,
+    };
 }

@@ -2,7 +2,7 @@
 //! contact adds to ω²_max, the contact-stiffness ratio C = Δt/(2/ω_max), and the verdict both
 //! engines draw from it while a run goes on (warn, or stop with the step, the pair and the figure).
 //!
-//! An engine adds [`PairLaw::timestep_stiffness`] over the contacts of each particle, amplifies
+//! An engine adds [`PairLaw::contact_stiffness`] over the contacts of each particle, amplifies
 //! the sum by the particle's multi-contact feedback ([`particle_stiffness`]: Kᵢ), takes
 //! ω²_max = maxᵢ Kᵢ/mᵢ and C = [`stability_ratio`], and asks [`stability_verdict`].
 
@@ -49,6 +49,31 @@ impl PairLaw {
         };
         // β·ν·c·π/3 × R* × (T_i + T_j) = β·ν·c·π·R*·P
         base + self.multicontact_trace_prefactor * c.effective_radius * traces.max(0.0)
+    }
+}
+
+impl PairLaw {
+    /// [`PairLaw::timestep_stiffness`] of a contact given by its radii (`radius_j` is ignored
+    /// against a wall), overlap and δ_max, N/m: the per-contact constants are made here. Both
+    /// engines call this (`Simulation::contact_stability`, `mcdem_contact_stiffness` of the C
+    /// ABI), so a contact's k_c has one definition.
+    pub fn contact_stiffness(
+        &self,
+        radius_i: f64,
+        radius_j: f64,
+        overlap: f64,
+        max_overlap: f64,
+        trace_i: f64,
+        trace_j: f64,
+    ) -> f64 {
+        let radius_j = if self.kind == PairKind::Wall {
+            0.0
+        } else {
+            radius_j
+        };
+        // k_c reads no mass: any will do.
+        let c = self.contact_constants(radius_i, radius_j, 1.0, 1.0);
+        self.timestep_stiffness(&c, overlap, max_overlap, trace_i, trace_j)
     }
 }
 

@@ -32,8 +32,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use crate::engine::{Fix, MeshHandle, Simulation};
-use crate::law::normal::plastic_overlap;
-use crate::law::Exponent;
+use crate::law::stress::cap_volume;
 
 use super::output::LiveFile;
 
@@ -109,25 +108,6 @@ pub fn lens_volume(r1: f64, r2: f64, d: f64) -> f64 {
         * overlap
         * (d * d + 2.0 * d * r1 + 2.0 * d * r2 - 3.0 * r1 * r1 - 3.0 * r2 * r2 + 6.0 * r1 * r2)
         / (12.0 * d)
-}
-
-/// Volume of the cap of height h (0 ≤ h ≤ 2R) of a sphere of radius R.
-pub fn cap_volume(radius: f64, h: f64) -> f64 {
-    let h = h.clamp(0.0, 2.0 * radius);
-    PI * h * h * (3.0 * radius - h) / 3.0
-}
-
-/// Energy returned by a contact unloaded from δ along F = k2*(δⁿ − δ0ⁿ) down to δ0, J.
-pub fn recoverable_energy(exponent: Exponent, k2s: f64, delta: f64, delta0: f64) -> f64 {
-    if delta <= delta0 {
-        return 0.0;
-    }
-    let n = match exponent {
-        Exponent::ThreeHalves => 1.5,
-        Exponent::Linear => 1.0,
-    };
-    k2s * ((delta.powf(n + 1.0) - delta0.powf(n + 1.0)) / (n + 1.0)
-        - delta0.powf(n) * (delta - delta0))
 }
 
 impl CompactionLog {
@@ -238,17 +218,7 @@ impl CompactionLog {
             max_ratio = max_ratio.max(c.overlap / ri.min(rj));
             if let Some(law) = sim.laws().pair(p.atom_type[i], p.atom_type[j]) {
                 let k = law.contact_constants(ri, rj, p.mass[i], p.mass[j]);
-                let max_overlap = c.history.max_overlap.max(c.overlap);
-                let exponent = law.options.exponent;
-                let (k2s, d0) = if k.plastic {
-                    (
-                        crate::law::normal::unloading_coefficient(&k, max_overlap),
-                        plastic_overlap(exponent, &k, max_overlap),
-                    )
-                } else {
-                    (k.loading_stiffness, 0.0)
-                };
-                elastic += recoverable_energy(exponent, k2s, c.overlap, d0);
+                elastic += law.recoverable_energy(&k, c.overlap, c.history.max_overlap);
             }
         }
         for i in (0..n).filter(|&i| between(i)) {
@@ -344,19 +314,5 @@ mod tests {
         let caps = cap_volume(r1, r1 - x) + cap_volume(r2, r2 - (d - x));
         assert!((lens_volume(r1, r2, d) / caps - 1.0).abs() < 1e-12);
         assert!((cap_volume(r, 2.0 * r) / (4.0 / 3.0 * PI * r * r * r) - 1.0).abs() < 1e-12);
-    }
-
-    #[test]
-    fn recoverable_energy_of_a_hertz_contact() {
-        // Elastic Hertz (δ0 = 0): E = k·δ^(5/2)/(5/2).
-        let e = recoverable_energy(Exponent::ThreeHalves, 3.0, 0.04, 0.0);
-        assert!((e - 3.0 * 0.04f64.powf(2.5) / 2.5).abs() < 1e-15);
-        assert_eq!(
-            recoverable_energy(Exponent::ThreeHalves, 3.0, 0.01, 0.02),
-            0.0
-        );
-        // Linear law: ½k(δ − δ0)².
-        let e = recoverable_energy(Exponent::Linear, 2.0, 0.5, 0.2);
-        assert!((e - 0.5 * 2.0 * 0.3 * 0.3).abs() < 1e-15);
     }
 }

@@ -200,7 +200,7 @@ impl Simulation {
     }
 
     /// 2/ω_max from the current contacts (docs/model.md §12): ω²_max = max_i K_i/m_i with
-    /// K_i from the law: Σ_c k_c (`PairLaw::timestep_stiffness`) amplified by the particle's gain
+    /// K_i from the law: Σ_c k_c (`PairLaw::contact_stiffness`) amplified by the particle's gain
     /// (`law::timestep::particle_stiffness`). Multiply by C ≈ 0.1–0.2 for a stable step. None
     /// without contacts.
     pub fn contact_timestep(&self) -> Option<f64> {
@@ -250,9 +250,9 @@ impl Simulation {
                 let Some(law) = self.laws.pair(p.atom_type[i], p.atom_type[j]) else {
                     continue;
                 };
-                let c = law.contact_constants(p.radius[i], p.radius[j], p.mass[i], p.mass[j]);
-                let s = law.timestep_stiffness(
-                    &c,
+                let s = law.contact_stiffness(
+                    p.radius[i],
+                    p.radius[j],
                     delta,
                     list.history[e].max_overlap,
                     trace(i),
@@ -274,9 +274,8 @@ impl Simulation {
                 let Some(law) = self.laws.wall(p.atom_type[i], plane.wall.wall_type) else {
                     continue;
                 };
-                let c = law.contact_constants(p.radius[i], 0.0, p.mass[i], 0.0);
-                let s =
-                    law.timestep_stiffness(&c, delta, plane.history[i].max_overlap, trace(i), 0.0);
+                let max_overlap = plane.history[i].max_overlap;
+                let s = law.contact_stiffness(p.radius[i], 0.0, delta, max_overlap, trace(i), 0.0);
                 add(i, s, None);
                 any = true;
             }
@@ -293,9 +292,9 @@ impl Simulation {
                     let Some(law) = self.laws.wall(p.atom_type[i], mesh.wall_type) else {
                         continue;
                     };
-                    let c = law.contact_constants(p.radius[i], 0.0, p.mass[i], 0.0);
-                    let s = law.timestep_stiffness(
-                        &c,
+                    let s = law.contact_stiffness(
+                        p.radius[i],
+                        0.0,
                         contact.overlap,
                         mesh.history[e].max_overlap,
                         trace(i),

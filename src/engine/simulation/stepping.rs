@@ -9,11 +9,8 @@ use crate::engine::fixes::{
     move_linear_final, move_linear_initial, move_rotate_initial, nve_final, nve_initial,
     wall_reflect, Fix,
 };
-use crate::engine::laws::{makes_torque, needs_history};
 use crate::engine::stress::StressExtras;
-use crate::law::{
-    ContactConstants, Evaluation, PairKind, PairLaw, PressureMode, VolumeMode, WallMode,
-};
+use crate::law::{ContactConstants, Evaluation, PairLaw, PressureMode, VolumeMode};
 
 use super::{has_avx2, select_pass, KernelConfig, LaneChoice, Lanes, Simulation};
 
@@ -162,18 +159,7 @@ impl Simulation {
         let laws = &self.laws;
         let constants = |i: usize, j: usize| match laws.pair(p.atom_type[i], p.atom_type[j]) {
             Some(law) => law.contact_constants(p.radius[i], p.radius[j], p.mass[i], p.mass[j]),
-            None => ContactConstants {
-                effective_radius: f64::NAN,
-                sqrt_effective_radius: f64::NAN,
-                saturation_power: f64::NAN,
-                effective_mass: f64::NAN,
-                loading_stiffness: f64::NAN,
-                unloading_stiffness_max: f64::NAN,
-                adhesion_stiffness: f64::NAN,
-                saturation_overlap: f64::NAN,
-                unloading_slope: f64::NAN,
-                plastic: false,
-            },
+            None => ContactConstants::UNDEFINED,
         };
         self.neighbor.build(
             &self.domain,
@@ -261,10 +247,7 @@ impl Simulation {
     /// The one evaluation mode of the laws with a multi-contact term (they must agree: the
     /// sweeps solve for all particles at once); lagged when no law has one.
     pub(super) fn resolve_evaluation(&self) -> Result<Evaluation, EngineError> {
-        let active = |l: &&PairLaw| {
-            l.coefficients.multicontact_prefactor > 0.0
-                && (l.kind == PairKind::Particle || l.options.mc_wall == WallMode::Mirror)
-        };
+        let active = |l: &&PairLaw| l.multicontact_active();
         let mut laws = self
             .laws
             .pair_laws()
@@ -328,17 +311,9 @@ impl Simulation {
     pub(super) fn resolve_config(&self) -> KernelConfig {
         let laws = || self.laws.pair_laws().chain(self.laws.wall_laws());
         KernelConfig {
-            multicontact: self.track_stress
-                || self
-                    .laws
-                    .pair_laws()
-                    .any(|l| l.coefficients.multicontact_prefactor > 0.0)
-                || self.laws.wall_laws().any(|l| {
-                    l.coefficients.multicontact_prefactor > 0.0
-                        && l.options.mc_wall == WallMode::Mirror
-                }),
-            history: laws().any(needs_history),
-            torques: laws().any(makes_torque),
+            multicontact: self.track_stress || laws().any(PairLaw::multicontact_active),
+            history: laws().any(PairLaw::needs_history),
+            torques: laws().any(PairLaw::makes_torque),
             gravity: self.gravity.is_some(),
             lanes: self.resolve_lanes(),
         }
@@ -349,7 +324,7 @@ impl Simulation {
         // keep history.
         let served = !self.stress.extras.any()
             && self.laws.pair_laws().all(PairLaw::supports_lanes)
-            && self.laws.pair_laws().any(needs_history);
+            && self.laws.pair_laws().any(PairLaw::needs_history);
         match self.lane_choice {
             _ if !served => Lanes::Off,
             LaneChoice::Off => Lanes::Off,

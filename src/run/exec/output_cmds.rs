@@ -158,13 +158,8 @@ impl Executor<'_> {
             return;
         }
         let g = sim.gain_stats();
-        self.say(&format!(
-            "  multi-contact gain: max {:.4} (particle {}), mean {:.4} (limit {})",
-            g.max,
-            g.max_id,
-            g.mean,
-            crate::engine::GAIN_LIMIT
-        ));
+        let line = crate::law::gain::gain_report(g.max, g.max_id, g.mean);
+        self.say(&format!("  {line}"));
     }
 
     pub(super) fn thermo_line(&mut self, s: &Statement) -> Result<(), DeckError> {
