@@ -384,8 +384,6 @@ pub unsafe extern "C" fn mcdem_normal_evaluate(
             "mcdem_normal_evaluate: NULL argument",
         );
     }
-    let law = &*(law as *const PairLaw);
-    let h = &mut *history;
     let normal = NormalInput {
         overlap,
         radius_i,
@@ -396,55 +394,17 @@ pub unsafe extern "C" fn mcdem_normal_evaluate(
         stress: None,
         normal: Vector3::zeros(),
     };
-    let cached = RadiusConstants {
-        radius_sum: h.radius_sum,
-        radius_product: h.radius_product,
-        effective_radius: h.effective_radius,
-        sqrt_effective_radius: h.sqrt_effective_radius,
-        unloading_slope: h.unloading_slope,
-    };
-    // Everything happens inside the closure, which hands back only a status: its result is
-    // passed through memory by `catch_unwind`, and the law's output would be too.
-    let evaluated = catch_unwind(AssertUnwindSafe(|| {
-        match law.evaluate_normal_cached(&normal, mass_i, mass_j, h.delta_max, &cached) {
-            Ok((r, fresh)) => {
-                if update_history != 0 {
-                    h.delta_max = r.max_overlap;
-                    if let Some(f) = fresh {
-                        store_radius_constants(h, &f);
-                    }
-                }
-                *output = b::mcdem_normal_output {
-                    fn_: r.normal_force,
-                    fn_elastic: r.elastic_normal_force,
-                    kn: r.kn,
-                    kt: r.kt,
-                    gamman: r.gamman,
-                    gammat: r.gammat,
-                    stress_i: r.stress_i,
-                    stress_j: r.stress_j,
-                    gain_i: r.gain_i,
-                    gain_j: r.gain_j,
-                    branch: r.branch as i32,
-                };
-                b::mcdem_status::MCDEM_OK
-            }
-            Err(e) => fail(
-                message,
-                message_len,
-                b::mcdem_status::MCDEM_ERR_NUMERICAL,
-                &e.message,
-            ),
-        }
-    }));
-    evaluated.unwrap_or_else(|_| {
-        fail(
-            message,
-            message_len,
-            b::mcdem_status::MCDEM_ERR_INTERNAL,
-            "mcdem: internal error (panic in the contact law)",
-        )
-    })
+    normal_evaluate_checked::<false>(
+        &*(law as *const PairLaw),
+        &normal,
+        mass_i,
+        mass_j,
+        update_history,
+        &mut *history,
+        output,
+        message,
+        message_len,
+    )
 }
 
 /// Evaluate the normal part of one contact with the stress tensors (lateral pressure); see
@@ -488,7 +448,6 @@ pub unsafe extern "C" fn mcdem_normal_evaluate_tensor(
         );
     }
     let law = &*(law as *const PairLaw);
-    let h = &mut *history;
     let n = std::slice::from_raw_parts(normal, 3);
     let si: Stress = std::slice::from_raw_parts(stress_i, 6)
         .try_into()
@@ -500,6 +459,51 @@ pub unsafe extern "C" fn mcdem_normal_evaluate_tensor(
             .try_into()
             .expect("six components")
     };
+    let input = NormalInput {
+        overlap,
+        radius_i,
+        radius_j,
+        normal_velocity,
+        trace_i,
+        trace_j,
+        stress: Some((&si, &sj)),
+        normal: Vector3::new(n[0], n[1], n[2]),
+    };
+    normal_evaluate_checked::<true>(
+        law,
+        &input,
+        mass_i,
+        mass_j,
+        update_history,
+        &mut *history,
+        output,
+        message,
+        message_len,
+    )
+}
+
+/// The rest of [`mcdem_normal_evaluate`] and [`mcdem_normal_evaluate_tensor`] once their
+/// pointers are checked: the law's normal part with the contact's stored radius constants, the
+/// history advanced when `update_history`, the output written, and a status. `TENSOR` tells
+/// the callers apart: each gets its own instance (and its own closure), so that the law is
+/// inlined into each entry point and the input stays in registers (one shared instance was
+/// called out of line, through memory).
+///
+/// # Safety
+/// `output` must point to writable memory for one output; `message` as for the callers.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+unsafe fn normal_evaluate_checked<const TENSOR: bool>(
+    law: &PairLaw,
+    input: &NormalInput,
+    mass_i: f64,
+    mass_j: f64,
+    update_history: i32,
+    h: &mut b::mcdem_normal_history,
+    output: *mut b::mcdem_normal_output,
+    message: *mut c_char,
+    message_len: usize,
+) -> Status {
     let cached = RadiusConstants {
         radius_sum: h.radius_sum,
         radius_product: h.radius_product,
@@ -507,18 +511,10 @@ pub unsafe extern "C" fn mcdem_normal_evaluate_tensor(
         sqrt_effective_radius: h.sqrt_effective_radius,
         unloading_slope: h.unloading_slope,
     };
+    // Everything happens inside the closure, which hands back only a status: its result is
+    // passed through memory by `catch_unwind`, and the law's output would be too.
     let evaluated = catch_unwind(AssertUnwindSafe(|| {
-        let input = NormalInput {
-            overlap,
-            radius_i,
-            radius_j,
-            normal_velocity,
-            trace_i,
-            trace_j,
-            stress: Some((&si, &sj)),
-            normal: Vector3::new(n[0], n[1], n[2]),
-        };
-        match law.evaluate_normal_cached(&input, mass_i, mass_j, h.delta_max, &cached) {
+        match law.evaluate_normal_cached(input, mass_i, mass_j, h.delta_max, &cached) {
             Ok((r, fresh)) => {
                 if update_history != 0 {
                     h.delta_max = r.max_overlap;
