@@ -381,6 +381,14 @@ int32_t mcdem_gain_ties(double gain, double max);
 int32_t mcdem_gain_check(double gain, int64_t particle, int64_t step, char *message,
                          size_t message_len);
 
+/** The line mcdem run prints after every thermo output when a law has a multi-contact term,
+ *  "multi-contact gain: max G (particle ID), mean M (limit 0.95)": `max` the largest gain of the
+ *  force evaluation, `particle` the id named for it (mcdem_gain_ties), `mean` the mean gain over
+ *  all particles. Written into `message` (NUL-terminated, truncated to `message_len` bytes) when
+ *  message is not NULL. */
+void mcdem_gain_report(double max, int64_t particle, double mean, char *message,
+                       size_t message_len);
+
 /** Normal tangent stiffness of one contact for the time-step estimate (docs/model.md §12), N/m:
  *  max(n k2* delta^(n-1), 2 E* sqrt(R* delta)) plus the multi-contact term's beta nu c pi R* P.
  *  delta_max is the contact's maximum overlap (its history), trace_i / trace_j the particle

@@ -2,7 +2,8 @@
 //! short stroke: `mcdem run --compaction-csv` writes a consistent table (header, H0, the three
 //! strains, densities, the plate stresses agreeing with the deck's own fix print), and the run
 //! ends unloaded (sigma_top <= 0). When the LIGGGHTS launcher is built, the same deck runs
-//! there unchanged and its axial curve must match mcdem's (R² of paper Eq. 15 ≥ 0.999).
+//! there unchanged and its axial curve must match mcdem's (R² of paper Eq. 15 ≥ 0.999), and the
+//! multi-contact gain the plugin reports must be mcdem's.
 //!
 //! The launcher is `$MCDEM_LIGGGHTS`, else liggghts-plugin/build/liggghts-mcdem; that part is
 //! skipped when it is missing, unless MCDEM_REQUIRE_LIGGGHTS=1.
@@ -35,6 +36,23 @@ fn deck_args(cmd: &mut Command, out: &Path) {
     cmd.arg("-var").arg("out").arg(out);
 }
 
+/// The gain lines an engine printed (`law::gain::gain_report`): (max, particle, mean) each.
+fn gain_lines(screen: &str) -> Vec<(f64, u64, f64)> {
+    screen
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("multi-contact gain: max "))
+        .map(|rest| {
+            let w: Vec<&str> = rest.split_whitespace().collect();
+            // "G (particle ID), mean M (limit 0.95)"
+            (
+                w[0].parse().unwrap(),
+                w[2].trim_end_matches("),").parse().unwrap(),
+                w[4].parse().unwrap(),
+            )
+        })
+        .collect()
+}
+
 fn col(t: &Table, name: &str) -> Vec<f64> {
     let k = t.column(name, "table").unwrap();
     t.rows.iter().map(|r| r[k]).collect()
@@ -52,7 +70,8 @@ fn compaction_deck_in_both_engines() {
         .args(["--progress", "off", "--compaction-csv"])
         .arg(&csv);
     deck_args(&mut cmd, &dir.join("mcdem"));
-    let out = cmd.output().expect("run mcdem");
+    let out_mcdem = cmd.output().expect("run mcdem");
+    let out = &out_mcdem;
     assert!(
         out.status.success(),
         "mcdem run failed:\n{}{}",
@@ -117,6 +136,34 @@ fn compaction_deck_in_both_engines() {
         "liggghts-mcdem failed:\n{stdout}{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    // The plugin reports the gain as mcdem does: the same line at the set-up and at every
+    // thermo step of the loading run (1 + nload/every lines; the unloading may take a chunk more
+    // in one engine). Step 0 is the same packing in both: the same figures and particle.
+    let ours = gain_lines(&String::from_utf8_lossy(&out_mcdem.stdout));
+    let theirs = gain_lines(&stdout);
+    let loading = 1 + 6000 / 200;
+    assert!(
+        ours.len() >= loading && theirs.len() >= loading,
+        "gain lines: mcdem {}, LIGGGHTS {}\n{stdout}",
+        ours.len(),
+        theirs.len()
+    );
+    assert_eq!(ours[0], theirs[0], "the gain at the set-up");
+    assert!(
+        ours[0].0 > 0.0,
+        "the packing starts with contacts: {:?}",
+        ours[0]
+    );
+    let peak = ours[..loading].iter().map(|g| g.0).fold(0.0, f64::max);
+    for (k, (a, b)) in ours[..loading].iter().zip(&theirs[..loading]).enumerate() {
+        // printed to 4 decimals; the engines' overlaps part by round-off during the stroke
+        let tol = 1.5e-4 + 0.02 * peak;
+        assert!(
+            (a.0 - b.0).abs() <= tol && (a.2 - b.2).abs() <= tol,
+            "gain line {k}: mcdem {a:?}, LIGGGHTS {b:?} (tolerance {tol})"
+        );
+    }
+
     let lig = Table::load(&dir.join("liggghts.print.txt")).unwrap();
     let theirs = lig.curve("strain", "sigma_top_Pa", "liggghts").unwrap();
     let (loading, _) = compare_curves(&printed, &theirs, 100).unwrap();

@@ -21,4 +21,8 @@
  *  pressure lateral): 14 columns, see normal_model_mcdem.h. */
 #define MCDEM_EXTRA_FIX_NAME "mcdemStressExtra"
 
+/** Name of the optional fix property/atom (scalar) that receives each particle's multi-contact
+ *  gain g_i when a deck defines it. */
+#define MCDEM_GAIN_FIX_NAME "mcdemGain"
+
 #endif /* MCDEM_MODEL_ID_H */

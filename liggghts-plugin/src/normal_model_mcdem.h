@@ -26,6 +26,12 @@
  *     (mcdem_gain_ties), then mcdem_gain_check: a warning once, or error->all with the law's
  *     message. Wall contacts (whose share is non-zero only with mc_wall mirror) are evaluated
  *     after the pair pass, in post_force, and are not part of the plugin's check.
+ *   - The gain report, as mcdem run prints it: at every set-up pass and at the steps that print
+ *     thermo, the line of mcdem_gain_report (the largest g_i, the particle named for it, the
+ *     mean over all atoms) on the screen and in the log, just before LIGGGHTS' thermo line of
+ *     that step. A deck that defines `fix mcdemGain all property/atom mcdemGain scalar no no no
+ *     0.` also gets g_i per atom there (owned atoms, every pair pass): `dump ... f_mcdemGain`,
+ *     `compute reduce max f_mcdemGain`.
  *   - The time-step stability watch (docs/model.md §12), as mcdem run makes it: in the pair
  *     passes of the set-up, of steps that rebuilt the neighbour lists and of thermo output steps,
  *     each contact's mcdem_contact_stiffness is summed per owned particle, K_i =
@@ -247,6 +253,13 @@ inline FixPropertyAtom *find_or_create_stress_fix(Modify *modify, const char *ca
     const char *args[] = {MCDEM_STRESS_FIX_NAME, "all", "property/atom", MCDEM_STRESS_FIX_NAME,
                           "vector", "yes", "yes", "no", "0.", "0."};
     return modify->add_fix_property_atom(10, const_cast<char **>(args), caller);
+}
+
+/** The mcdemGain fix property/atom (scalar, g_i of the last pair pass) if the deck defines it,
+ *  else NULL: `fix mcdemGain all property/atom mcdemGain scalar no no no 0.` */
+inline FixPropertyAtom *find_gain_fix(Modify *modify, const char *caller) {
+    return static_cast<FixPropertyAtom *>(modify->find_fix_property(
+        MCDEM_GAIN_FIX_NAME, "property/atom", "scalar", 0, 0, caller, false));
 }
 
 /** Columns of the mcdemStressExtra fix (see the file comment). */
@@ -697,6 +710,7 @@ private:
         const int *tag = atom->tag;
         gain.assign(nlocal, 0.0);
         double local_max = 0.0;
+        double local_total = 0.0;
         for (int i = 0; i < nlocal; ++i) {
             if (extra_fix_ && stress_volume_ != MCDEM_VOLUME_SPHERE) {
                 // the variant's volume from this pass's sums (particle contacts: the walls'
@@ -708,15 +722,35 @@ private:
                 gain[i] = mcdem_particle_gain(gain_sum_[i], radius[i]);
             }
             if (gain[i] > local_max) local_max = gain[i];
+            local_total += gain[i];
         }
+        // per atom, for decks that define it (dump f_mcdemGain, compute reduce)
+        FixPropertyAtom *gain_fix = mcdem_liggghts::find_gain_fix(modify, caller());
+        if (gain_fix)
+            for (int i = 0; i < nlocal; ++i) gain_fix->vector_atom[i] = gain[i];
         double max = 0.0;
         MPI_Allreduce(&local_max, &max, 1, MPI_DOUBLE, MPI_MAX, world);
-        if (!(max > 0.0)) return;
         int local_id = INT_MAX;
-        for (int i = 0; i < nlocal; ++i)
-            if (mcdem_gain_ties(gain[i], max) && tag[i] < local_id) local_id = tag[i];
+        if (max > 0.0)
+            for (int i = 0; i < nlocal; ++i)
+                if (mcdem_gain_ties(gain[i], max) && tag[i] < local_id) local_id = tag[i];
         int id = INT_MAX;
         MPI_Allreduce(&local_id, &id, 1, MPI_INT, MPI_MIN, world);
+        if (!(max > 0.0)) id = 0;
+        // the report line of mcdem run, at the steps that print thermo (and every set-up)
+        if (update->setupflag || output->next_thermo == update->ntimestep) {
+            double total = 0.0;
+            MPI_Allreduce(&local_total, &total, 1, MPI_DOUBLE, MPI_SUM, world);
+            const double mean = atom->natoms > 0 ? total / (double)atom->natoms : 0.0;
+            char line[mcdem_liggghts::MESSAGE_LEN];
+            line[0] = '\0';
+            mcdem_gain_report(max, id, mean, line, sizeof line);
+            if (comm->me == 0) {
+                if (screen) std::fprintf(screen, "  %s\n", line);
+                if (logfile) std::fprintf(logfile, "  %s\n", line);
+            }
+        }
+        if (!(max > 0.0)) return;
         char message[mcdem_liggghts::MESSAGE_LEN];
         message[0] = '\0';
         const int verdict = mcdem_gain_check(max, id, update->ntimestep, message, sizeof message);

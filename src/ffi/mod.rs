@@ -638,6 +638,25 @@ pub unsafe extern "C" fn mcdem_gain_check(
     })
 }
 
+/// The report line of the gain (`law::gain::gain_report`).
+///
+/// # Safety
+/// `message` is NULL or points to `message_len` writable bytes.
+#[no_mangle]
+pub unsafe extern "C" fn mcdem_gain_report(
+    max: f64,
+    particle: i64,
+    mean: f64,
+    message: *mut c_char,
+    message_len: usize,
+) {
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        let particle = u64::try_from(particle).unwrap_or(0);
+        let text = crate::law::gain::gain_report(max, particle, mean);
+        write_message(message, message_len, &text);
+    }));
+}
+
 /// A contact's stiffness for the time step (`PairLaw::contact_stiffness`).
 ///
 /// # Safety

@@ -348,6 +348,11 @@ impl EvalContext for State {
             };
             return Ok(v.get(i).copied().unwrap_or(0.0));
         }
+        if name == "mcdemGain" {
+            // g_i of the last force evaluation, as the LIGGGHTS plugin writes it there
+            let Some(sim) = &self.sim else { return Ok(0.0) };
+            return Ok(sim.particle_gain().get(i).copied().unwrap_or(0.0));
+        }
         Ok(defaults[column - 1])
     }
 

@@ -86,7 +86,8 @@ pub enum FixStyle {
     Halt(Halt),
     /// `property/atom NAME scalar|vector yes|no yes|no yes|no defaults...`: per-atom values.
     /// `mcdemStressTrace` is the MC-DEM stress trace of the LIGGGHTS plugin: column 1 is T_i of
-    /// the previous step (Pa), column 2 the accumulator S_i (N·m).
+    /// the previous step (Pa), column 2 the accumulator S_i (N·m); `mcdemGain` (scalar) the
+    /// multi-contact gain g_i of the last force evaluation.
     PropertyAtom {
         /// NAME, the property's name (`mcdemStressTrace` for the MC-DEM stress trace).
         name: String,

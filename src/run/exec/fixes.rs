@@ -222,8 +222,8 @@ impl Executor<'_> {
                 })
             }
             FixStyle::PropertyAtom { name, defaults } => {
-                if name != "mcdemStressTrace" {
-                    self.note("property-atom", "fix property/atom: the values stay at their defaults (no mcdem model writes them), except mcdemStressTrace, the MC-DEM stress trace");
+                if name != "mcdemStressTrace" && name != "mcdemGain" {
+                    self.note("property-atom", "fix property/atom: the values stay at their defaults (no mcdem model writes them), except mcdemStressTrace, the MC-DEM stress trace, and mcdemGain, the multi-contact gain");
                 }
                 FixKind::PropertyAtom {
                     name: name.clone(),
