@@ -313,6 +313,11 @@ impl EvalContext for State {
                     _ => Ok(0.0),
                 }
             }
+            // f_ID[I] of a one-column fix property/atom: the value of atom I (LAMMPS' rule for
+            // a per-atom vector)
+            FixKind::PropertyAtom { defaults, .. } if defaults.len() == 1 && index.is_some() => {
+                self.fix_atom(id, index.unwrap_or(0) as u64, 1)
+            }
             _ => Err(format!("fix {} {id} produces no global value", f.style)),
         }
     }
