@@ -18,31 +18,14 @@
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
-repo=$(dirname "$here")
-deckdir=$repo/tests/compaction
+. "$here/lib.sh"
 steps=${STEPS:-4000}
 repeat=${REPEAT:-2}
-beta=${BETA:-1.3}
-fraction=${FRACTION:-0.70}
 work=${BENCH_OUT:-${TMPDIR:-/tmp}/mcdem-bench-engines}
-if [ -n "${MCDEM:-}" ]; then
-    mcdem=$MCDEM
-else
-    cargo build --release --quiet --manifest-path "$repo/Cargo.toml"
-    mcdem=${CARGO_TARGET_DIR:-$repo/target}/release/mcdem
-fi
-liggghts=${LIGGGHTS:-$repo/liggghts-plugin/build/liggghts-mcdem}
-[ -x "$liggghts" ] || { echo "no LIGGGHTS launcher at $liggghts (make -C liggghts-plugin)" >&2; exit 1; }
-
-mkdir -p "$work"
-"$mcdem" pack --material "$repo/inputs/materials/mcc-p.toml" --edge 0.8e-3 --lower 4.4386e-5 \
-    --upper 0.25e-3 --fraction "$fraction" --seed 1 --out-dir "$work" --name dense > "$work/pack.txt"
-atoms=$(sed -n 's/^particles = //p' "$work/dense.summary.txt")
-coordination=$(sed -n 's/^mean_coordination = //p' "$work/dense.summary.txt")
-
-# A small strain over the timed steps keeps the packing dense and moving.
-vars=(-var deckdir "$deckdir" -var packing "$work/dense" -var beta "$beta" -var strain 0.01
-      -var nload "$steps" -var nunload 0 -var segments 2 -var every 1000)
+bench_mcdem
+bench_liggghts
+bench_pack "$work"
+bench_vars "$work/dense" "$steps"
 
 # bench LABEL COMMAND...: runs COMMAND REPEAT times in $work/LABEL and prints the fastest
 # "Loop time" of the second run (the timed segment), in seconds
@@ -53,7 +36,7 @@ bench() {
     mkdir -p "$dir"
     for k in $(seq "$repeat"); do
         (cd "$dir" && "$@" > screen.txt 2>&1) || { echo "$label failed: see $dir/screen.txt" >&2; return 1; }
-        t=$(grep '^Loop time' "$dir/screen.txt" | sed -n 2p | awk '{print $4}')
+        t=$(bench_loop "$dir/screen.txt")
         [ -n "$t" ] || { echo "$label: no timed run in $dir/screen.txt" >&2; return 1; }
         if [ -z "$best" ] || awk -v a="$t" -v b="$best" 'BEGIN { exit !(a < b) }'; then best=$t; fi
     done
@@ -62,7 +45,7 @@ bench() {
 
 timed=$((steps / 2))
 echo "dense compaction: $atoms MCC-P spheres (solid fraction $fraction, mean coordination $coordination), beta $beta, $timed timed steps, best of $repeat"
-echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "load average before: $(bench_load)"
 t_lig=$(bench liggghts "$liggghts" -in "$deckdir/compaction.in" -log log.liggghts "${vars[@]}")
 t_m0=$(bench mcdem-1-scalar "$mcdem" run "$deckdir/compaction.in" --progress off --threads 1 --lanes off "${vars[@]}")
 t_m1=$(bench mcdem-1 "$mcdem" run "$deckdir/compaction.in" --progress off --threads 1 "${vars[@]}")
@@ -77,4 +60,4 @@ awk -v tl="$t_lig" -v t0="$t_m0" -v t1="$t_m1" -v t2="$t_m2" -v n="$atoms" -v s=
     printf "%-44s %10.3f %18.1f %14.2f\n", "mcdem run, 2 threads (wall time)", t2, t2 / ps * 1e9, tl / t2
     printf "(mcdem pairs: %s)\n", lanes
 }'
-echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "load average after: $(bench_load)"

@@ -15,27 +15,13 @@
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
-repo=$(dirname "$here")
-deckdir=$repo/tests/compaction
+. "$here/lib.sh"
 steps=${STEPS:-4000}
 rounds=${ROUNDS:-5}
-beta=${BETA:-1.3}
-fraction=${FRACTION:-0.70}
 work=${BENCH_OUT:-${TMPDIR:-/tmp}/mcdem-bench-models}
-if [ -n "${MCDEM:-}" ]; then
-    mcdem=$MCDEM
-else
-    cargo build --release --quiet --manifest-path "$repo/Cargo.toml"
-    mcdem=${CARGO_TARGET_DIR:-$repo/target}/release/mcdem
-fi
-
-mkdir -p "$work"
-"$mcdem" pack --material "$repo/inputs/materials/mcc-p.toml" --edge 0.8e-3 --lower 4.4386e-5 \
-    --upper 0.25e-3 --fraction "$fraction" --seed 1 --out-dir "$work" --name dense > "$work/pack.txt"
-atoms=$(sed -n 's/^particles = //p' "$work/dense.summary.txt")
-
-vars=(-var deckdir "$deckdir" -var packing "$work/dense" -var beta "$beta" -var strain 0.01
-      -var nload "$steps" -var nunload 0 -var segments 2 -var every 1000)
+bench_mcdem
+bench_pack "$work"
+bench_vars "$work/dense" "$steps"
 
 # one LABEL MODEL LANES: one run in $work/LABEL; appends "loop cpu" to $work/LABEL.times
 one() {
@@ -44,7 +30,7 @@ one() {
     (cd "$dir" && /usr/bin/time -f '%U %S' -o time.txt "$mcdem" run "$deckdir/compaction.in" \
         --progress off --threads 1 --lanes "$lanes" -var model "$model" "${vars[@]}" \
         > screen.txt 2>&1) || { echo "$label failed: see $dir/screen.txt" >&2; exit 1; }
-    t=$(grep '^Loop time' "$dir/screen.txt" | sed -n 2p | awk '{print $4}')
+    t=$(bench_loop "$dir/screen.txt")
     [ -n "$t" ] || { echo "$label: no timed run in $dir/screen.txt" >&2; exit 1; }
     echo "$t $(awk '{print $1 + $2}' "$dir/time.txt")" >> "$work/$label.times"
 }
@@ -53,29 +39,23 @@ labels=(mcdem hertz hertz-scalar)
 for l in "${labels[@]}"; do rm -f "$work/$l.times"; done
 timed=$((steps / 2))
 echo "bench deck: $atoms MCC-P spheres (solid fraction $fraction), beta $beta for model mcdem, $timed timed steps of $steps, 1 thread, $rounds alternating rounds"
-echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "load average before: $(bench_load)"
 for r in $(seq "$rounds"); do
     one mcdem mcdem auto
     one hertz hertz auto
     one hertz-scalar hertz off
 done
-echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "load average after: $(bench_load)"
 for l in "${labels[@]}"; do
     echo "$l: $(grep -m1 '^mcdem kernel:' "$work/$l/screen.txt" | sed 's/.*, pairs //')"
 done
 
-# stats FILE COLUMN: best and median
-stats() {
-    sort -g -k"$2","$2" "$1" | awk -v c="$2" '{ v[NR] = $c } END {
-        m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2
-        printf "%s %s\n", v[1], m }'
-}
-read -r lm_b lm_m < <(stats "$work/mcdem.times" 1)
-read -r cm_b cm_m < <(stats "$work/mcdem.times" 2)
+read -r lm_b lm_m < <(bench_stats "$work/mcdem.times" 1)
+read -r cm_b cm_m < <(bench_stats "$work/mcdem.times" 2)
 printf "%-34s %9s %9s %10s %10s %9s %9s\n" "run" "loop best" "median" "ns/p-step" "CPU best" "median" "ratio"
 for l in "${labels[@]}"; do
-    read -r lb lm < <(stats "$work/$l.times" 1)
-    read -r cb cm < <(stats "$work/$l.times" 2)
+    read -r lb lm < <(bench_stats "$work/$l.times" 1)
+    read -r cb cm < <(bench_stats "$work/$l.times" 2)
     awk -v l="$l" -v lb="$lb" -v lm="$lm" -v cb="$cb" -v cm="$cm" -v n="$atoms" -v s="$timed" \
         -v rb="$lm_b" -v rm="$lm_m" -v qb="$cm_b" -v qm="$cm_m" 'BEGIN {
         printf "%-34s %9.3f %9.3f %10.1f %10.2f %9.2f %4.2f/%4.2f\n", l, lb, lm, lm / (n * s) * 1e9, cb, cm, lm / rm, cm / qm }'

@@ -1,0 +1,107 @@
+#!/usr/bin/env bash
+# The N-scaling table: ns per particle-step of `mcdem run` (1 and 2 threads) and of LIGGGHTS +
+# the mcdem plugin (1 and 2 MPI ranks) on bench/engines.sh's deck (tests/compaction/compaction.in,
+# MCC-P at solid fraction 0.70, beta 1.3, tangential history, rolling friction cdt, two STL
+# plates) on packings of three sizes (box edges 0.8, 1.6 and 2.6 mm: about 1 500, 12 000 and
+# 50 000 spheres), and the ratios.
+#
+# Per size, the four runs alternate (mcdem 1 thread, LIGGGHTS 1 rank, mcdem 2 threads,
+# LIGGGHTS 2 ranks, then again) ROUNDS times, so that a change of the machine's load hits all of
+# them. Each run is STEPS steps of loading in two segments; the second (STEPS/2 steps) is timed
+# from the engine's "Loop time" line (wall), and the whole process's CPU time (user + system,
+# both segments and the set-up; for 2 ranks the sum over the ranks) is taken too. The table
+# gives best and median of each; the ratios are medians of the ratios within each round
+# (pairwise). On a loaded machine read the CPU times for one core against one core; the
+# speed-up of a second thread or rank can only be read from wall times, and under load it is a
+# lower bound (the second core is then not free).
+#
+#   bench/scale.sh                                 # ROUNDS=3, STEPS=2000 (1000 timed)
+#   ROUNDS=5 EDGES="0.8e-3 1.6e-3" bench/scale.sh   # other sizes
+#   MCDEM=/path/to/mcdem LIGGGHTS=/path/to/liggghts-mcdem bench/scale.sh
+#   MCDEM_ARGS="--lanes off" bench/scale.sh         # more options to `mcdem run`
+#
+# The load average is printed before and after each size.
+set -euo pipefail
+
+here=$(cd "$(dirname "$0")" && pwd)
+. "$here/lib.sh"
+steps=${STEPS:-2000}
+rounds=${ROUNDS:-3}
+edges=${EDGES:-0.8e-3 1.6e-3 2.6e-3}
+read -r -a margs <<< "${MCDEM_ARGS:-}"
+work=${BENCH_OUT:-${TMPDIR:-/tmp}/mcdem-bench-scale}
+bench_mcdem
+bench_liggghts
+mkdir -p "$work"
+timed=$((steps / 2))
+labels=(mcdem-1 liggghts-1 mcdem-2 liggghts-2)
+
+# one DIR LABEL ROUND: one run in DIR/LABEL; appends "ROUND LABEL loop cpu" to DIR/times.txt
+one() {
+    local dir=$1/$2 t cmd
+    case $2 in
+        mcdem-*) cmd=("$mcdem" run "$deckdir/compaction.in" --progress off --threads "${2#mcdem-}" "${margs[@]}") ;;
+        liggghts-1) cmd=("$liggghts" -in "$deckdir/compaction.in" -log log.liggghts) ;;
+        liggghts-2) cmd=(mpirun --allow-run-as-root -np 2 "$liggghts" -in "$deckdir/compaction.in" -log log.liggghts) ;;
+    esac
+    mkdir -p "$dir"
+    (cd "$dir" && /usr/bin/time -f '%U %S' -o time.txt "${cmd[@]}" "${vars[@]}" > screen.txt 2>&1) ||
+        { echo "$2 failed: see $dir/screen.txt" >&2; exit 1; }
+    t=$(bench_loop "$dir/screen.txt")
+    [ -n "$t" ] || { echo "$2: no timed run in $dir/screen.txt" >&2; exit 1; }
+    echo "$3 $2 $t $(awk '{print $1 + $2}' "$dir/time.txt")" >> "$1/times.txt"
+}
+
+summary=$work/summary.txt
+: > "$summary"
+echo "bench/scale.sh: $timed timed steps of $steps, $rounds alternating rounds; mcdem $(basename "$mcdem") ${MCDEM_ARGS:-}"
+for edge in $edges; do
+    dir=$work/edge-$edge
+    bench_pack "$dir" "$edge"
+    bench_vars "$dir/dense" "$steps"
+    rm -f "$dir/times.txt"
+    echo
+    echo "== $atoms spheres (box edge $edge m, solid fraction $fraction, mean coordination $coordination), load average before: $(bench_load)"
+    for r in $(seq "$rounds"); do
+        for l in "${labels[@]}"; do one "$dir" "$l" "$r"; done
+    done
+    echo "load average after: $(bench_load); mcdem $(grep -m1 '^mcdem kernel:' "$dir/mcdem-1/screen.txt" | sed 's/.*, pairs //')"
+    printf "%-22s %9s %9s %10s %9s %9s\n" "run" "loop best" "median" "ns/p-step" "CPU best" "median"
+    for l in "${labels[@]}"; do
+        grep " $l " "$dir/times.txt" > "$dir/$l.times"
+        read -r lb lm < <(bench_stats "$dir/$l.times" 3)
+        read -r cb cm < <(bench_stats "$dir/$l.times" 4)
+        awk -v l="$l" -v lb="$lb" -v lm="$lm" -v cb="$cb" -v cm="$cm" -v n="$atoms" -v s="$timed" 'BEGIN {
+            printf "%-22s %9.3f %9.3f %10.1f %9.2f %9.2f\n", l, lb, lm, lm / (n * s) * 1e9, cb, cm }'
+    done
+    # pairwise ratios per round, then their median
+    awk -v n="$atoms" -v s="$timed" '
+        { loop[$1, $2] = $3; cpu[$1, $2] = $4; if ($1 > rounds) rounds = $1 }
+        function median(a, k,   i, j, t) {
+            for (i = 1; i <= k; i++) for (j = i + 1; j <= k; j++) if (a[j] < a[i]) { t = a[i]; a[i] = a[j]; a[j] = t }
+            return (k % 2) ? a[(k + 1) / 2] : (a[k / 2] + a[k / 2 + 1]) / 2
+        }
+        END {
+            for (r = 1; r <= rounds; r++) {
+                a[r] = loop[r, "liggghts-1"] / loop[r, "mcdem-1"]
+                b[r] = cpu[r, "liggghts-1"] / cpu[r, "mcdem-1"]
+                c[r] = loop[r, "mcdem-1"] / loop[r, "mcdem-2"]
+                d[r] = loop[r, "liggghts-1"] / loop[r, "liggghts-2"]
+                e[r] = loop[r, "liggghts-2"] / loop[r, "mcdem-2"]
+                m1[r] = loop[r, "mcdem-1"] / (n * s) * 1e9
+                l1[r] = loop[r, "liggghts-1"] / (n * s) * 1e9
+            }
+            A = median(a, rounds); B = median(b, rounds); C = median(c, rounds)
+            D = median(d, rounds); E = median(e, rounds)
+            printf "LIGGGHTS 1 rank / mcdem 1 thread: %.2f (loop), %.2f (CPU of the whole run)\n", A, B
+            printf "LIGGGHTS 2 ranks / mcdem 2 threads: %.2f (loop)\n", E
+            printf "speed-up of the second core (loop, a lower bound under load): mcdem %.2f, LIGGGHTS %.2f\n", C, D
+            printf "%s %.1f %.1f %.3f %.3f %.3f %.3f %.3f\n", n, median(m1, rounds), median(l1, rounds), A, B, C, D, E > "/dev/stderr"
+        }' "$dir/times.txt" 2>> "$summary"
+done
+
+echo
+echo "== summary (medians of $rounds rounds; ns per particle-step from the loop time)"
+printf "%8s %10s %10s %11s %10s %10s %10s %10s\n" "spheres" "mcdem 1t" "LIG 1r" "LIG/mcdem" "(CPU)" "mcdem 2/1" "LIG 2/1" "2r/2t"
+awk '{ printf "%8d %10.1f %10.1f %11.2f %10.2f %10.2f %10.2f %10.2f\n", $1, $2, $3, $4, $5, $6, $7, $8 }' "$summary"
+awk 'NR == 1 { a = $4; b = $5 } END { if (NR > 1) printf "LIGGGHTS/mcdem at %d spheres over that at %d: %.2f (loop), %.2f (CPU)\n", $1, f, $4 / a, $5 / b } NR == 1 { f = $1 }' "$summary"
