@@ -19,6 +19,12 @@
 #   ROUNDS=5 EDGES="0.8e-3 1.6e-3" bench/scale.sh   # other sizes
 #   MCDEM=/path/to/mcdem LIGGGHTS=/path/to/liggghts-mcdem bench/scale.sh
 #   MCDEM_ARGS="--lanes off" bench/scale.sh         # more options to `mcdem run`
+#   LABELS="mcdem-1 mcdem-1-once" bench/scale.sh    # other runs (below), in this order
+#
+# Runs (LABELS): mcdem-1, mcdem-2 (threads), liggghts-1, liggghts-2 (MPI ranks), and mcdem-1-once:
+# 1 thread with the particles put in spatial order at the first run only (`atom_modify sort
+# 1000000000 0.0`; the others re-sort every 1000 steps, LIGGGHTS' default). The ratio lines
+# need the four default runs.
 #
 # The load average is printed before and after each size.
 set -euo pipefail
@@ -34,12 +40,16 @@ bench_mcdem
 bench_liggghts
 mkdir -p "$work"
 timed=$((steps / 2))
-labels=(mcdem-1 liggghts-1 mcdem-2 liggghts-2)
+read -r -a labels <<< "${LABELS:-mcdem-1 liggghts-1 mcdem-2 liggghts-2}"
+# the deck with the sorting interval of mcdem-1-once
+sed 's/^atom_modify map array$/atom_modify map array sort 1000000000 0.0/' "$deckdir/compaction.in" > "$work/once.in"
+grep -q '^atom_modify map array sort 1000000000' "$work/once.in" || { echo "no atom_modify line in compaction.in" >&2; exit 1; }
 
 # one DIR LABEL ROUND: one run in DIR/LABEL; appends "ROUND LABEL loop cpu" to DIR/times.txt
 one() {
     local dir=$1/$2 t cmd
     case $2 in
+        mcdem-1-once) cmd=("$mcdem" run "$work/once.in" --progress off --threads 1 "${margs[@]}") ;;
         mcdem-*) cmd=("$mcdem" run "$deckdir/compaction.in" --progress off --threads "${2#mcdem-}" "${margs[@]}") ;;
         liggghts-1) cmd=("$liggghts" -in "$deckdir/compaction.in" -log log.liggghts) ;;
         liggghts-2) cmd=(mpirun --allow-run-as-root -np 2 "$liggghts" -in "$deckdir/compaction.in" -log log.liggghts) ;;
@@ -74,7 +84,17 @@ for edge in $edges; do
         awk -v l="$l" -v lb="$lb" -v lm="$lm" -v cb="$cb" -v cm="$cm" -v n="$atoms" -v s="$timed" 'BEGIN {
             printf "%-22s %9.3f %9.3f %10.1f %9.2f %9.2f\n", l, lb, lm, lm / (n * s) * 1e9, cb, cm }'
     done
+    if grep -q ' mcdem-1-once ' "$dir/times.txt" && grep -q ' mcdem-1 ' "$dir/times.txt"; then
+        awk '{ loop[$1, $2] = $3; cpu[$1, $2] = $4; if ($1 > n) n = $1 }
+            function median(a, k,   i, j, t) {
+                for (i = 1; i <= k; i++) for (j = i + 1; j <= k; j++) if (a[j] < a[i]) { t = a[i]; a[i] = a[j]; a[j] = t }
+                return (k % 2) ? a[(k + 1) / 2] : (a[k / 2] + a[k / 2 + 1]) / 2
+            }
+            END { for (r = 1; r <= n; r++) { a[r] = loop[r, "mcdem-1-once"] / loop[r, "mcdem-1"]; b[r] = cpu[r, "mcdem-1-once"] / cpu[r, "mcdem-1"] }
+                printf "sorted once / re-sorted every 1000 steps (median of the rounds): %.3f (loop), %.3f (CPU)\n", median(a, n), median(b, n) }' "$dir/times.txt"
+    fi
     # pairwise ratios per round, then their median
+    [ "${labels[*]}" = "mcdem-1 liggghts-1 mcdem-2 liggghts-2" ] || continue
     awk -v n="$atoms" -v s="$timed" '
         { loop[$1, $2] = $3; cpu[$1, $2] = $4; if ($1 > rounds) rounds = $1 }
         function median(a, k,   i, j, t) {
@@ -103,5 +123,6 @@ done
 echo
 echo "== summary (medians of $rounds rounds; ns per particle-step from the loop time)"
 printf "%8s %10s %10s %11s %10s %10s %10s %10s\n" "spheres" "mcdem 1t" "LIG 1r" "LIG/mcdem" "(CPU)" "mcdem 2/1" "LIG 2/1" "2r/2t"
+[ -s "$summary" ] || exit 0
 awk '{ printf "%8d %10.1f %10.1f %11.2f %10.2f %10.2f %10.2f %10.2f\n", $1, $2, $3, $4, $5, $6, $7, $8 }' "$summary"
 awk 'NR == 1 { a = $4; b = $5 } END { if (NR > 1) printf "LIGGGHTS/mcdem at %d spheres over that at %d: %.2f (loop), %.2f (CPU)\n", $1, f, $4 / a, $5 / b } NR == 1 { f = $1 }' "$summary"

@@ -76,7 +76,9 @@ pub use laws::LawTable;
 pub use mesh::TriMesh;
 pub use neighbor::NeighborSettings;
 pub use particles::{sphere_mass, ParticleSpec, Particles, GROUP_ALL};
-pub use simulation::{KernelConfig, LaneChoice, Lanes, PairContact, Simulation};
+pub use simulation::{
+    KernelConfig, LaneChoice, Lanes, PairContact, PassProfile, Simulation, SortSettings,
+};
 pub use stress::{GainStats, StressExtras, GAIN_LIMIT};
 pub use timestep::{rayleigh_timestep, AdaptiveTimestep, ContactStability, TimestepReport};
 pub use walls::{MeshHandle, PlaneHandle, PlaneWall};

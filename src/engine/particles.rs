@@ -131,6 +131,27 @@ impl Particles {
         Ok(k)
     }
 
+    /// Put the particles in a new order: the particle at index `order[k]` moves to index k
+    /// (`order` a permutation of 0..len).
+    pub(crate) fn permute(&mut self, order: &[usize]) {
+        fn apply<T: Copy>(v: &mut Vec<T>, order: &[usize]) {
+            *v = order.iter().map(|&i| v[i]).collect();
+        }
+        apply(&mut self.id, order);
+        apply(&mut self.atom_type, order);
+        apply(&mut self.group, order);
+        apply(&mut self.radius, order);
+        apply(&mut self.mass, order);
+        apply(&mut self.position, order);
+        apply(&mut self.velocity, order);
+        apply(&mut self.omega, order);
+        apply(&mut self.force, order);
+        apply(&mut self.torque, order);
+        for (k, &id) in self.id.iter().enumerate() {
+            self.index.insert(id, k);
+        }
+    }
+
     /// Index of the particle with id `id`.
     pub fn index_of(&self, id: u64) -> Option<usize> {
         self.index.get(&id).copied()

@@ -9,9 +9,14 @@
 //! (`SPIN_LIMIT`) after each job and only then park, so consecutive steps reach them in well
 //! under a microsecond; an idle team parks and costs nothing.
 //!
-//! [`Team::run`] hands every member (the calling thread is member 0) the same closure with its
-//! member index and returns when all have finished, so the closure may borrow the caller's data
-//! (as with scoped threads). A panic in a worker is re-raised in the caller.
+//! [`Team::run`] runs the same closure once for every part index 0..members and returns when all
+//! parts are done, so the closure may borrow the caller's data (as with scoped threads). The
+//! members *claim* the parts (an atomic counter), the calling thread included: on a machine
+//! whose cores are busy with other processes a worker may not get a core for milliseconds, and
+//! the caller then does that worker's part itself instead of waiting for it (a worker that
+//! arrives after the round is over does nothing). Which thread ran a part does not change what
+//! the part computes, so results stay the same bit for bit. A panic in a part is re-raised in the
+//! caller.
 
 use std::cell::UnsafeCell;
 use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
@@ -29,20 +34,50 @@ type JobPtr = *const (dyn Fn(usize) + Sync);
 struct Shared {
     /// Round counter: the caller increments it to publish a job.
     round: AtomicU64,
-    /// Workers that finished the current round.
-    finished: AtomicUsize,
+    /// The last round the caller has closed (no worker may start on it any more).
+    closed: AtomicU64,
+    /// The next part to claim in the current round.
+    next: AtomicUsize,
+    /// Parts finished in the current round.
+    done: AtomicUsize,
+    /// Parts of the current round.
+    parts: AtomicUsize,
+    /// Workers inside the current round (between claiming and reporting).
+    active: AtomicUsize,
     /// The current round's job (valid while the caller waits in `run`).
     job: UnsafeCell<Option<JobPtr>>,
-    /// The first panic payload of a worker in this round.
+    /// The first panic payload of a part in this round.
     panic: Mutex<Option<Box<dyn std::any::Any + Send>>>,
     quit: AtomicBool,
+    /// Nanoseconds the caller has waited for the workers after it found no part left to claim.
+    waited: AtomicU64,
 }
 
 // SAFETY: `job` is written only by the caller before it publishes a round (Release on `round`)
-// and read by workers after they observe the round (Acquire); the pointee is `Sync` and outlives
-// the round because the caller waits for every worker before returning from `run`.
+// and read by workers after they observe the round (Acquire) and have registered in `active`
+// while the round was not closed; the caller closes the round and waits for `active` to drop to
+// zero before it returns from `run` (SeqCst on both sides: either the worker sees the round
+// closed, or the caller sees the worker active). The pointee is `Sync`.
 unsafe impl Sync for Shared {}
 unsafe impl Send for Shared {}
+
+impl Shared {
+    /// Claim and run parts of the current round until none is left.
+    fn claim(&self, job: &(dyn Fn(usize) + Sync)) {
+        let parts = self.parts.load(Ordering::Acquire);
+        loop {
+            let k = self.next.fetch_add(1, Ordering::AcqRel);
+            if k >= parts {
+                return;
+            }
+            if let Err(payload) = catch_unwind(AssertUnwindSafe(|| job(k))) {
+                let mut slot = self.panic.lock().expect("team panic slot");
+                slot.get_or_insert(payload);
+            }
+            self.done.fetch_add(1, Ordering::AcqRel);
+        }
+    }
+}
 
 /// `members − 1` spinning worker threads plus the calling thread.
 pub(crate) struct Team {
@@ -55,17 +90,22 @@ impl Team {
     pub(crate) fn new(members: usize) -> std::io::Result<Team> {
         let shared = Arc::new(Shared {
             round: AtomicU64::new(0),
-            finished: AtomicUsize::new(0),
+            closed: AtomicU64::new(0),
+            next: AtomicUsize::new(0),
+            done: AtomicUsize::new(0),
+            parts: AtomicUsize::new(0),
+            active: AtomicUsize::new(0),
             job: UnsafeCell::new(None),
             panic: Mutex::new(None),
             quit: AtomicBool::new(false),
+            waited: AtomicU64::new(0),
         });
         let mut workers = Vec::with_capacity(members.saturating_sub(1));
         for index in 1..members.max(2) {
             let shared = Arc::clone(&shared);
             let handle = thread::Builder::new()
                 .name(format!("mcdem-worker-{index}"))
-                .spawn(move || worker(&shared, index))?;
+                .spawn(move || worker(&shared))?;
             workers.push(handle);
         }
         Ok(Team { shared, workers })
@@ -76,38 +116,66 @@ impl Team {
         self.workers.len() + 1
     }
 
-    /// Run `job(k)` for every member k (k = 0 on the calling thread) and wait for all.
+    /// The time the calling thread has spent waiting for the workers, after it found no part
+    /// left to claim, over all rounds so far.
+    pub(crate) fn waited(&self) -> Duration {
+        Duration::from_nanos(self.shared.waited.load(Ordering::Relaxed))
+    }
+
+    /// Run `job(k)` once for every part k in 0..members (each on whichever member claims it,
+    /// the calling thread included) and wait for all.
     pub(crate) fn run<F: Fn(usize) + Sync>(&self, job: F) {
         let shared = &*self.shared;
         let erased: &(dyn Fn(usize) + Sync) = &job;
         // SAFETY: only the lifetime is erased; `Waiter` below keeps `job` alive (this frame
-        // does not return or unwind) until every worker has finished with it.
+        // does not return or unwind) until no worker can use it any more.
         let erased: JobPtr = unsafe { std::mem::transmute(erased) };
         unsafe { *shared.job.get() = Some(erased) };
-        shared.finished.store(0, Ordering::Relaxed);
-        shared.round.fetch_add(1, Ordering::Release);
+        let parts = self.members();
+        shared.parts.store(parts, Ordering::Relaxed);
+        shared.next.store(0, Ordering::Relaxed);
+        shared.done.store(0, Ordering::Relaxed);
+        let round = shared.round.fetch_add(1, Ordering::Release) + 1;
         for w in &self.workers {
             w.thread().unpark();
         }
-        // Waits for the workers when dropped, also if `job(0)` panics here.
-        struct Waiter<'a>(&'a Shared, usize);
+        // Waits for the parts and closes the round when dropped, also if `claim` panics here.
+        struct Waiter<'a> {
+            shared: &'a Shared,
+            parts: usize,
+            round: u64,
+        }
         impl Drop for Waiter<'_> {
             fn drop(&mut self) {
+                let s = self.shared;
+                let started = Instant::now();
                 let mut spins = 0u32;
-                while self.0.finished.load(Ordering::Acquire) < self.1 {
-                    spins = spins.wrapping_add(1);
-                    if spins % 1024 == 0 {
-                        thread::yield_now();
-                    } else {
-                        std::hint::spin_loop();
+                let mut wait = |until: &dyn Fn() -> bool| {
+                    while !until() {
+                        spins = spins.wrapping_add(1);
+                        if spins % 1024 == 0 {
+                            thread::yield_now();
+                        } else {
+                            std::hint::spin_loop();
+                        }
                     }
-                }
+                };
+                // (parts claimed by a worker that is running them)
+                wait(&|| s.done.load(Ordering::Acquire) >= self.parts);
+                s.closed.store(self.round, Ordering::SeqCst);
+                wait(&|| s.active.load(Ordering::SeqCst) == 0);
                 // SAFETY: no worker reads `job` any more.
-                unsafe { *self.0.job.get() = None };
+                unsafe { *s.job.get() = None };
+                let waited = started.elapsed().as_nanos() as u64;
+                s.waited.fetch_add(waited, Ordering::Relaxed);
             }
         }
-        let waiter = Waiter(shared, self.workers.len());
-        job(0);
+        let waiter = Waiter {
+            shared,
+            parts,
+            round,
+        };
+        shared.claim(&job);
         drop(waiter);
         let payload = shared.panic.lock().expect("team panic slot").take();
         if let Some(payload) = payload {
@@ -127,7 +195,7 @@ impl Drop for Team {
     }
 }
 
-fn worker(shared: &Shared, index: usize) {
+fn worker(shared: &Shared) {
     let mut seen = 0u64;
     loop {
         // Wait for the next round: spin, then park (an unpark or the timeout re-checks).
@@ -149,14 +217,14 @@ fn worker(shared: &Shared, index: usize) {
         if shared.quit.load(Ordering::Acquire) {
             return;
         }
-        // SAFETY: published before `round` (Acquire above); valid until we report `finished`.
-        let job = unsafe { (*shared.job.get()).expect("a job is published with each round") };
-        let result = catch_unwind(AssertUnwindSafe(|| unsafe { (*job)(index) }));
-        if let Err(payload) = result {
-            let mut slot = shared.panic.lock().expect("team panic slot");
-            slot.get_or_insert(payload);
+        shared.active.fetch_add(1, Ordering::SeqCst);
+        if shared.closed.load(Ordering::SeqCst) < round {
+            // SAFETY: published before `round` (Acquire above); the round is not closed and we
+            // are registered in `active`, so the caller keeps the job alive until we leave.
+            let job = unsafe { (*shared.job.get()).expect("a job is published with each round") };
+            shared.claim(unsafe { &*job });
         }
-        shared.finished.fetch_add(1, Ordering::Release);
+        shared.active.fetch_sub(1, Ordering::SeqCst);
     }
 }
 

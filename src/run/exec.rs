@@ -287,6 +287,9 @@ impl<'w> Executor<'w> {
             Command::AtomModify { sort } => {
                 if let Some(sort) = sort {
                     self.st.sort = *sort;
+                    if let Some(sim) = &mut self.st.sim {
+                        sim.set_sort(engine::engine_sort(sort));
+                    }
                 }
             }
             Command::Newton(_) => {}

@@ -25,7 +25,10 @@ use super::walls::{MeshHandle, MeshState, PlaneHandle, PlaneState, PlaneWall};
 
 mod pass;
 mod queries;
+mod sort;
 mod stepping;
+
+pub use sort::SortSettings;
 
 use pass::select_pass;
 
@@ -111,6 +114,24 @@ impl fmt::Display for KernelConfig {
     }
 }
 
+/// Where the force evaluations' time went, summed over the evaluations so far (wall-clock
+/// timers, a few per evaluation): for finding the serial share of a threaded run.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PassProfile {
+    /// Whole force evaluations (pairs, walls, stress trace, and the clear of the forces).
+    pub passes: std::time::Duration,
+    /// The pair loop, on every thread of the team (the calling thread's wait for the others
+    /// included; the reduction not).
+    pub pairs: std::time::Duration,
+    /// The calling thread waiting for the other threads after its own share (in the pair loop,
+    /// and in the reduction).
+    pub waited: std::time::Duration,
+    /// Adding the other threads' sums to the main arrays (zero on one thread).
+    pub reduction: std::time::Duration,
+    /// Plane and mesh walls (on the calling thread).
+    pub walls: std::time::Duration,
+}
+
 /// One touching particle pair, for diagnostics and output.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PairContact {
@@ -178,6 +199,16 @@ pub struct Simulation {
     /// The laws' evaluation of the multi-contact term in time (set by [`Simulation::setup`]).
     evaluation: Evaluation,
     sweeper: Sweeper,
+    /// `atom_modify sort` ([`Simulation::set_sort`]).
+    sort: SortSettings,
+    /// The first step on which the next re-sort is due.
+    next_sort: u64,
+    /// Re-sorts so far.
+    sorts: u64,
+    /// The composed order of the re-sorts since the caller last took it.
+    reorder: Option<Vec<usize>>,
+    /// Timers of the force evaluations ([`Simulation::pass_profile`]).
+    profile: PassProfile,
 }
 
 impl Simulation {
@@ -227,6 +258,11 @@ impl Simulation {
             mid_step: false,
             evaluation: Evaluation::DEFAULT,
             sweeper: Sweeper::default(),
+            sort: SortSettings::default(),
+            next_sort: u64::MAX,
+            sorts: 0,
+            reorder: None,
+            profile: PassProfile::default(),
         })
     }
 

@@ -2,6 +2,7 @@
 //! loop on the team's threads with per-thread buffers added in member order.
 
 use std::sync::Mutex;
+use std::time::{Duration, Instant};
 
 use nalgebra::Vector3;
 
@@ -21,6 +22,7 @@ pub(super) fn force_pass<const MC: bool, const H: bool, const T: bool, const G: 
     update_history: bool,
 ) -> Result<(), EngineError> {
     let step = sim.step;
+    let started = Instant::now();
     if MC {
         sim.stress.begin_pass(step, &sim.particles.radius);
         if sim.evaluation.mode == EvalMode::Consistent {
@@ -105,10 +107,17 @@ pub(super) fn force_pass<const MC: bool, const H: bool, const T: bool, const G: 
         virial: [0.0; 6],
     };
     let pairs = &mut sim.neighbor.pairs;
+    let pairs_started = Instant::now();
+    let mut reduction = Duration::ZERO;
     match &sim.team {
-        Some(team) if n > 0 => {
-            parallel_pairs::<MC, H, T>(&frame, pairs, &mut sums, team, &mut sim.buffers)?
-        }
+        Some(team) if n > 0 => parallel_pairs::<MC, H, T>(
+            &frame,
+            pairs,
+            &mut sums,
+            team,
+            &mut sim.buffers,
+            &mut reduction,
+        )?,
         _ => {
             if n > 0 {
                 pair_rows::<MC, H, T>(
@@ -124,12 +133,18 @@ pub(super) fn force_pass<const MC: bool, const H: bool, const T: bool, const G: 
             }
         }
     }
+    let walls_started = Instant::now();
     for (h, plane) in sim.planes.iter_mut().enumerate() {
         plane_contacts::<MC, H, T>(&frame, h, plane, &mut sums)?;
     }
     for (h, mesh) in sim.meshes.iter_mut().enumerate() {
         mesh_contacts::<MC, H, T>(&frame, h, mesh, &mut sums)?;
     }
+    let walls_ended = Instant::now();
+    let profile = &mut sim.profile;
+    profile.pairs += walls_started - pairs_started - reduction;
+    profile.reduction += reduction;
+    profile.walls += walls_ended - walls_started;
     sim.contacts = sums.contacts;
     sim.virial = sums.virial;
     if MC {
@@ -139,6 +154,7 @@ pub(super) fn force_pass<const MC: bool, const H: bool, const T: bool, const G: 
             sim.stress.warning = None;
         }
     }
+    sim.profile.passes += started.elapsed();
     Ok(())
 }
 
@@ -152,6 +168,7 @@ pub(super) fn parallel_pairs<const MC: bool, const H: bool, const T: bool>(
     main: &mut Sums,
     team: &Team,
     buffers: &mut Vec<ThreadBuffer>,
+    reduction: &mut Duration,
 ) -> Result<(), EngineError> {
     let threads = team.members();
     let n = fr.position.len();
@@ -275,6 +292,7 @@ pub(super) fn parallel_pairs<const MC: bool, const H: bool, const T: bool>(
     }
 
     // Add the buffers to the main arrays, each member over its own range of particles.
+    let reduction_started = Instant::now();
     let chunk = n.div_ceil(threads);
     /// One member's range of the main force, torque, stress and gain arrays.
     type Range<'a> = (
@@ -343,6 +361,7 @@ pub(super) fn parallel_pairs<const MC: bool, const H: bool, const T: bool>(
             }
         }
     }
+    *reduction += reduction_started.elapsed();
     Ok(())
 }
 

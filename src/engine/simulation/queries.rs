@@ -14,7 +14,7 @@ use crate::law::stress::particle_volume;
 use crate::law::timestep::{particle_stiffness, stability_ratio};
 use crate::law::Evaluation;
 
-use super::{KernelConfig, PairContact, Simulation};
+use super::{KernelConfig, PairContact, PassProfile, Simulation};
 
 impl Simulation {
     /// The box.
@@ -50,6 +50,17 @@ impl Simulation {
     /// Threads used by the pair loop.
     pub fn threads(&self) -> usize {
         self.threads
+    }
+
+    /// Where the force evaluations' time went so far ([`PassProfile`]).
+    pub fn pass_profile(&self) -> PassProfile {
+        PassProfile {
+            waited: self
+                .team
+                .as_ref()
+                .map_or_else(Default::default, |t| t.waited()),
+            ..self.profile
+        }
     }
 
     /// Number of neighbour-list builds so far.

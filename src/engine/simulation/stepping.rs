@@ -102,6 +102,9 @@ impl Simulation {
             }
         }
         if self.needs_rebuild()? {
+            if self.sort_due() {
+                self.sort_particles();
+            }
             self.rebuild(true);
         }
         (self.pass)(self, true)?;

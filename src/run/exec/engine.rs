@@ -5,7 +5,7 @@
 use crate::deck::command::*;
 use crate::deck::DeckError;
 use crate::engine::order::spatial_order;
-use crate::engine::{Domain, LawTable, NeighborSettings, ParticleSpec, Simulation};
+use crate::engine::{Domain, LawTable, NeighborSettings, ParticleSpec, Simulation, SortSettings};
 use crate::law::PairKind;
 
 use crate::run::laws;
@@ -141,9 +141,12 @@ impl State {
         sim.set_threads(self.opts.threads)
             .map_err(|e| e.to_string())?;
         sim.set_lanes(self.opts.lanes);
+        // and again every `sort.every` steps, at a neighbour rebuild (the engine re-sorts; the
+        // per-particle arrays kept here follow it: `follow_reorder`)
+        sim.set_sort(engine_sort(&self.sort));
         let p = std::mem::take(&mut self.particles);
         // Particles close in space close in memory (as LIGGGHTS' default `atom_modify sort 1000
-        // 0.0`, once): faster pair loops; the same results to round-off.
+        // 0.0`, at the first run): faster pair loops; the same results to round-off.
         let order: Vec<usize> = if self.sort.every > 0 {
             let bin = if self.sort.binsize > 0.0 {
                 self.sort.binsize
@@ -246,6 +249,23 @@ impl State {
         self.fixes
             .iter()
             .position(|f| f.id == id && matches!(f.kind, FixKind::Mesh(_)))
+    }
+}
+
+/// The engine's re-sorting settings for `atom_modify sort N binsize`.
+pub(super) fn engine_sort(sort: &AtomSort) -> SortSettings {
+    SortSettings {
+        every: sort.every,
+        bin: sort.binsize,
+    }
+}
+
+impl State {
+    /// Apply the engine's re-sorts since the last call to the per-particle arrays kept here.
+    pub(super) fn follow_reorder(&mut self) {
+        if let Some(order) = self.sim.as_mut().and_then(|s| s.take_reorder()) {
+            self.density = order.iter().map(|&i| self.density[i]).collect();
+        }
     }
 }
 

@@ -103,7 +103,9 @@ impl Executor<'_> {
         });
         let sim = self.st.sim.as_mut().expect("built");
         if !variable_faces {
-            return sim.step().map_err(|e| err(s, e.to_string()));
+            let r = sim.step().map_err(|e| err(s, e.to_string()));
+            self.st.follow_reorder();
+            return r;
         }
         sim.begin_step().map_err(|e| err(s, e.to_string()))?;
         let mut settings = Vec::new();
@@ -141,7 +143,9 @@ impl Executor<'_> {
             sim.set_reflect_position(h, k, x)
                 .map_err(|e| err(s, e.to_string()))?;
         }
-        sim.finish_step().map_err(|e| err(s, e.to_string()))
+        let r = sim.finish_step().map_err(|e| err(s, e.to_string()));
+        self.st.follow_reorder();
+        r
     }
 
     /// After a run: reflections and their momentum per face so far (the load the faces carry,

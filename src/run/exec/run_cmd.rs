@@ -76,6 +76,8 @@ impl Executor<'_> {
             clock,
         });
         let builds0 = self.st.sim.as_ref().map_or(0, |x| x.neighbor_builds());
+        let sorts0 = self.st.sim.as_ref().map_or(0, |x| x.sorts());
+        let profile0 = self.st.sim.as_ref().map(|x| x.pass_profile());
         let sweeps0 = self.st.sim.as_ref().map(|x| x.sweep_stats());
         {
             let sim = self.st.sim.as_mut().expect("built above");
@@ -137,6 +139,16 @@ impl Executor<'_> {
                 }
             }
             self.adapt_summary();
+            if let Some(sim) = self.st.sim.as_ref().filter(|x| x.threads() > 1) {
+                let line =
+                    thread_profile(&profile0.unwrap_or_default(), &sim.pass_profile(), elapsed);
+                self.say(&line);
+            }
+            let sorts = self.st.sim.as_ref().map_or(0, |x| x.sorts()) - sorts0;
+            if sorts > 0 {
+                // (at neighbour rebuilds on or after every `atom_modify sort` interval)
+                self.say(&format!("Spatial re-sorts = {sorts}"));
+            }
             self.say(&format!("Neighbor list builds = {builds}\n"));
             self.reflect_summary();
         }
@@ -294,4 +306,34 @@ impl Executor<'_> {
         }
         Ok(())
     }
+}
+
+/// The line of a threaded run saying where its loop time went (the difference of two profiles).
+fn thread_profile(
+    a: &crate::engine::PassProfile,
+    b: &crate::engine::PassProfile,
+    elapsed: std::time::Duration,
+) -> String {
+    let s = |x: std::time::Duration, y: std::time::Duration| x.saturating_sub(y).as_secs_f64();
+    let loop_time = elapsed.as_secs_f64();
+    let passes = s(b.passes, a.passes);
+    let pairs = s(b.pairs, a.pairs);
+    let reduction = s(b.reduction, a.reduction);
+    let walls = s(b.walls, a.walls);
+    let pct = |x: f64| {
+        if loop_time > 0.0 {
+            100.0 * x / loop_time
+        } else {
+            0.0
+        }
+    };
+    format!(
+        "Threads: pair loop {:.1} % of the loop time (the first thread waiting for the others {:.1} %), reduction {:.1} %, walls {:.1} %, the rest of the force evaluations {:.1} %, outside them (integration, neighbour lists, output) {:.1} %",
+        pct(pairs),
+        pct(s(b.waited, a.waited)),
+        pct(reduction),
+        pct(walls),
+        pct(passes - pairs - reduction - walls),
+        pct(loop_time - passes)
+    )
 }
