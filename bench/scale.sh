@@ -26,6 +26,8 @@
 # 1000000000 0.0`; the others re-sort every 1000 steps, LIGGGHTS' default). The ratio lines
 # need the four default runs.
 #
+# The ranks yield their core while they wait for messages (`--mca mpi_yield_when_idle 1`, as
+# tests/regression.rs): busy-polling ranks on a loaded machine took 6x longer (1463 spheres).
 # The load average is printed before and after each size.
 set -euo pipefail
 
@@ -52,7 +54,7 @@ one() {
         mcdem-1-once) cmd=("$mcdem" run "$work/once.in" --progress off --threads 1 "${margs[@]}") ;;
         mcdem-*) cmd=("$mcdem" run "$deckdir/compaction.in" --progress off --threads "${2#mcdem-}" "${margs[@]}") ;;
         liggghts-1) cmd=("$liggghts" -in "$deckdir/compaction.in" -log log.liggghts) ;;
-        liggghts-2) cmd=(mpirun --allow-run-as-root -np 2 "$liggghts" -in "$deckdir/compaction.in" -log log.liggghts) ;;
+        liggghts-2) cmd=(mpirun --allow-run-as-root --mca mpi_yield_when_idle 1 -np 2 "$liggghts" -in "$deckdir/compaction.in" -log log.liggghts) ;;
     esac
     mkdir -p "$dir"
     (cd "$dir" && /usr/bin/time -f '%U %S' -o time.txt "${cmd[@]}" "${vars[@]}" > screen.txt 2>&1) ||
@@ -94,28 +96,30 @@ for edge in $edges; do
                 printf "sorted once / re-sorted every 1000 steps (median of the rounds): %.3f (loop), %.3f (CPU)\n", median(a, n), median(b, n) }' "$dir/times.txt"
     fi
     # pairwise ratios per round, then their median
-    [ "${labels[*]}" = "mcdem-1 liggghts-1 mcdem-2 liggghts-2" ] || continue
+    grep -q ' mcdem-1 ' "$dir/times.txt" && grep -q ' liggghts-1 ' "$dir/times.txt" || continue
     awk -v n="$atoms" -v s="$timed" '
         { loop[$1, $2] = $3; cpu[$1, $2] = $4; if ($1 > rounds) rounds = $1 }
         function median(a, k,   i, j, t) {
             for (i = 1; i <= k; i++) for (j = i + 1; j <= k; j++) if (a[j] < a[i]) { t = a[i]; a[i] = a[j]; a[j] = t }
             return (k % 2) ? a[(k + 1) / 2] : (a[k / 2] + a[k / 2 + 1]) / 2
         }
+        function q(a, b) { return (a == "" || b == "" || b == 0) ? 0 : a / b }
+        function show(x) { return x > 0 ? sprintf("%.2f", x) : "-" }
         END {
             for (r = 1; r <= rounds; r++) {
-                a[r] = loop[r, "liggghts-1"] / loop[r, "mcdem-1"]
-                b[r] = cpu[r, "liggghts-1"] / cpu[r, "mcdem-1"]
-                c[r] = loop[r, "mcdem-1"] / loop[r, "mcdem-2"]
-                d[r] = loop[r, "liggghts-1"] / loop[r, "liggghts-2"]
-                e[r] = loop[r, "liggghts-2"] / loop[r, "mcdem-2"]
+                a[r] = q(loop[r, "liggghts-1"], loop[r, "mcdem-1"])
+                b[r] = q(cpu[r, "liggghts-1"], cpu[r, "mcdem-1"])
+                c[r] = q(loop[r, "mcdem-1"], loop[r, "mcdem-2"])
+                d[r] = q(loop[r, "liggghts-1"], loop[r, "liggghts-2"])
+                e[r] = q(loop[r, "liggghts-2"], loop[r, "mcdem-2"])
                 m1[r] = loop[r, "mcdem-1"] / (n * s) * 1e9
                 l1[r] = loop[r, "liggghts-1"] / (n * s) * 1e9
             }
             A = median(a, rounds); B = median(b, rounds); C = median(c, rounds)
             D = median(d, rounds); E = median(e, rounds)
-            printf "LIGGGHTS 1 rank / mcdem 1 thread: %.2f (loop), %.2f (CPU of the whole run)\n", A, B
-            printf "LIGGGHTS 2 ranks / mcdem 2 threads: %.2f (loop)\n", E
-            printf "speed-up of the second core (loop, a lower bound under load): mcdem %.2f, LIGGGHTS %.2f\n", C, D
+            printf "LIGGGHTS 1 rank / mcdem 1 thread: %s (loop), %s (CPU of the whole run)\n", show(A), show(B)
+            printf "LIGGGHTS 2 ranks / mcdem 2 threads: %s (loop)\n", show(E)
+            printf "speed-up of the second core (loop, a lower bound under load): mcdem %s, LIGGGHTS %s\n", show(C), show(D)
             printf "%s %.1f %.1f %.3f %.3f %.3f %.3f %.3f\n", n, median(m1, rounds), median(l1, rounds), A, B, C, D, E > "/dev/stderr"
         }' "$dir/times.txt" 2>> "$summary"
 done
