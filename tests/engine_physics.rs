@@ -451,3 +451,69 @@ fn kernel_combination_follows_the_laws() {
     sim.setup().unwrap();
     assert!(sim.kernel_config().multicontact);
 }
+
+/// A `zcylinder` primitive wall (LIGGGHTS primitive_wall_definitions: the gap is |ρ − radius|,
+/// both sides repel): a sphere pressed by δ against the mantle from inside and from outside
+/// feels the Hertz force 4/3·E*·√(Rδ)·δ along the radius (the wall is flat to the law, as in
+/// LIGGGHTS), and the wall force is its opposite.
+#[test]
+fn zcylinder_wall_presses_with_the_hertz_force() {
+    use mcdem::engine::CylinderWall;
+    let (rc, delta) = (0.6e-3, 1e-6);
+    let (p, w) = (particle_material(), wall_material());
+    let e_star = 1.0
+        / ((1.0 - p.poissons_ratio.powi(2)) / p.youngs_modulus
+            + (1.0 - w.poissons_ratio.powi(2)) / w.youngs_modulus);
+    let hertz = 4.0 / 3.0 * e_star * (R * delta).sqrt() * delta;
+    for (rho, outward) in [(rc - R + delta, 1.0), (rc + R - delta, -1.0)] {
+        let mut sim = simulation(
+            domain([-1e-3, -1e-3, -1e-3], [1e-3, 1e-3, 1e-3], [false; 3]),
+            hertz_laws(0.5, 0.5, 0.5, 0.5),
+            1e-8,
+            1e-5,
+        );
+        // off the x axis, so the normal has two components: centre (0.1 mm, 0.2 mm)
+        let dir = Vector3::new(0.6, 0.8, 0.0);
+        let x = Vector3::new(1e-4, 2e-4, 0.0) + dir * rho;
+        sim.add_particle(&sphere(1, R, [x.x, x.y, 0.3e-3], [0.0; 3]))
+            .unwrap();
+        let h = sim
+            .add_cylinder(CylinderWall {
+                axis: 2,
+                radius: rc,
+                center: [1e-4, 2e-4],
+                wall_type: 2,
+                group: GROUP_ALL,
+            })
+            .unwrap();
+        sim.setup().unwrap();
+        let f = sim.particles.force[0];
+        let expected = -dir * outward * hertz;
+        assert!(
+            (f - expected).norm() < 1e-9 * hertz,
+            "rho {rho:e}: force {f:?}, Hertz {expected:?}"
+        );
+        assert!((sim.plane_force(h) + f).norm() < 1e-12 * hertz);
+        assert_eq!(sim.plane_contact_count(h), 1);
+    }
+    // on the axis, far from the mantle: no contact
+    let mut sim = simulation(
+        domain([-1e-3, -1e-3, -1e-3], [1e-3, 1e-3, 1e-3], [false; 3]),
+        hertz_laws(0.5, 0.5, 0.5, 0.5),
+        1e-8,
+        1e-5,
+    );
+    sim.add_particle(&sphere(1, R, [0.0; 3], [0.0; 3])).unwrap();
+    let h = sim
+        .add_cylinder(CylinderWall {
+            axis: 2,
+            radius: rc,
+            center: [0.0, 0.0],
+            wall_type: 2,
+            group: GROUP_ALL,
+        })
+        .unwrap();
+    sim.setup().unwrap();
+    assert_eq!(sim.plane_contact_count(h), 0);
+    assert_eq!(sim.particles.force[0], Vector3::zeros());
+}

@@ -289,16 +289,11 @@ impl Sweeper {
     fn collect_planes(&mut self, scene: &Scene, trace: &[f64]) -> Result<(), EngineError> {
         let p = scene.particles;
         for (handle, wall) in scene.planes.iter().enumerate() {
-            let axis = wall.wall.axis;
             for &q in &wall.candidates {
                 let i = q as usize;
-                let dist = p.position[i][axis] - wall.wall.position;
+                let (normal, gap) = wall.normal_gap(&p.position[i]);
                 let ri = p.radius[i];
-                let (sign, delta) = if dist > 0.0 {
-                    (1.0, ri - dist)
-                } else {
-                    (-1.0, ri + dist)
-                };
+                let delta = ri - gap;
                 if !(delta > 0.0) {
                     continue;
                 }
@@ -307,8 +302,7 @@ impl Sweeper {
                     .laws
                     .wall(ti, wall.wall.wall_type)
                     .ok_or_else(|| missing("particle–wall", ti, wall.wall.wall_type))?;
-                let mut normal = Vector3::zeros();
-                normal[axis] = sign;
+
                 self.wall_link(
                     scene,
                     law,

@@ -729,8 +729,6 @@ pub(crate) fn plane_contacts<const MC: bool, const H: bool, const T: bool>(
     wall: &mut PlaneState,
     sums: &mut Sums,
 ) -> Result<(), EngineError> {
-    let axis = wall.wall.axis;
-    let pos = wall.wall.position;
     let wtype = wall.wall.wall_type;
     let zero = Vector3::zeros();
     let mut scratch: ContactHistory;
@@ -738,13 +736,9 @@ pub(crate) fn plane_contacts<const MC: bool, const H: bool, const T: bool>(
     let mut contacts = 0;
     for &p in &wall.candidates {
         let i = p as usize;
-        let dist = fr.position[i][axis] - pos;
+        let (normal, gap) = wall.normal_gap(&fr.position[i]);
         let ri = fr.radius[i];
-        let (sign, delta) = if dist > 0.0 {
-            (1.0, ri - dist)
-        } else {
-            (-1.0, ri + dist)
-        };
+        let delta = ri - gap;
         let hist: &mut ContactHistory = if H {
             &mut wall.history[i]
         } else {
@@ -762,8 +756,6 @@ pub(crate) fn plane_contacts<const MC: bool, const H: bool, const T: bool>(
             .laws
             .wall(ti, wtype)
             .ok_or_else(|| missing_wall_law(ti, wtype))?;
-        let mut normal = Vector3::zeros();
-        normal[axis] = sign;
         let f = wall_contact::<MC, T>(fr, i, law, normal, delta, &zero, hist, sums, || {
             Partner::Plane(handle)
         })?;

@@ -81,4 +81,4 @@ pub use simulation::{
 };
 pub use stress::{GainStats, StressExtras, GAIN_LIMIT};
 pub use timestep::{rayleigh_timestep, AdaptiveTimestep, ContactStability, TimestepReport};
-pub use walls::{MeshHandle, PlaneHandle, PlaneWall};
+pub use walls::{CylinderWall, MeshHandle, PlaneHandle, PlaneWall};

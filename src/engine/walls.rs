@@ -28,6 +28,50 @@ pub struct PlaneWall {
     pub group: u32,
 }
 
+/// A primitive cylinder wall (LIGGGHTS `fix wall/gran … primitive type T xcylinder|ycylinder|
+/// zcylinder RADIUS C1 C2`): the mantle of an infinite cylinder. As in LIGGGHTS, particles on
+/// either side are repelled (inside a die and around a rod alike); the gap is |ρ − RADIUS| with
+/// ρ the centre's distance from the axis. Added with [`super::Simulation::add_cylinder`]; its
+/// handle is a [`PlaneHandle`] (forces and contacts are queried as for planes).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CylinderWall {
+    /// The axis: 0, 1, 2 for x, y, z.
+    pub axis: usize,
+    /// The radius of the mantle, m (> 0).
+    pub radius: f64,
+    /// C1, C2: the axis' coordinates in dimensions (axis+1)%3 and (axis+2)%3 (LIGGGHTS' order:
+    /// y z for x, z x for y, x y for z), m.
+    pub center: [f64; 2],
+    /// Wall (atom) type, selects the particle–wall law.
+    pub wall_type: u32,
+    /// Only particles in this group bitmask see the wall.
+    pub group: u32,
+}
+
+impl CylinderWall {
+    /// The unit normal from the mantle to a centre at `x` and the centre's distance from the
+    /// mantle (≥ 0). On the axis itself the normal is taken along dimension (axis+1)%3.
+    pub fn normal_gap(&self, x: &Vector3<f64>) -> (Vector3<f64>, f64) {
+        let (a, b) = ((self.axis + 1) % 3, (self.axis + 2) % 3);
+        let mut d = Vector3::zeros();
+        d[a] = x[a] - self.center[0];
+        d[b] = x[b] - self.center[1];
+        let rho = d.norm();
+        let radial = if rho > 0.0 {
+            d / rho
+        } else {
+            let mut e = Vector3::zeros();
+            e[a] = 1.0;
+            e
+        };
+        if rho > self.radius {
+            (radial, rho - self.radius)
+        } else {
+            (-radial, self.radius - rho)
+        }
+    }
+}
+
 /// Handle of a plane wall in a [`super::Simulation`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct PlaneHandle(pub usize);
@@ -39,7 +83,10 @@ pub struct MeshHandle(pub usize);
 /// Runtime state of a plane wall.
 #[derive(Clone, Debug)]
 pub(crate) struct PlaneState {
+    /// For a cylinder: its axis, type and group (position unused).
     pub(crate) wall: PlaneWall,
+    /// `Some` for a cylinder wall, whose shape this is.
+    pub(crate) cylinder: Option<CylinderWall>,
     /// Particles within R + skin of the plane at the last build.
     pub(crate) candidates: Vec<u32>,
     /// Contact history per particle index.
@@ -54,10 +101,38 @@ impl PlaneState {
     pub(crate) fn new(wall: PlaneWall) -> PlaneState {
         PlaneState {
             wall,
+            cylinder: None,
             candidates: Vec::new(),
             history: Vec::new(),
             force: Vector3::zeros(),
             contacts: 0,
+        }
+    }
+
+    /// A cylinder wall's state.
+    pub(crate) fn new_cylinder(c: CylinderWall) -> PlaneState {
+        let mut s = PlaneState::new(PlaneWall {
+            axis: c.axis,
+            position: 0.0,
+            wall_type: c.wall_type,
+            group: c.group,
+        });
+        s.cylinder = Some(c);
+        s
+    }
+
+    /// The unit normal from the wall to a centre at `x` and the centre's distance from the
+    /// wall (≥ 0): the overlap of a sphere of radius R is R minus that distance.
+    #[inline]
+    pub(crate) fn normal_gap(&self, x: &Vector3<f64>) -> (Vector3<f64>, f64) {
+        match &self.cylinder {
+            Some(c) => c.normal_gap(x),
+            None => {
+                let dist = x[self.wall.axis] - self.wall.position;
+                let mut n = Vector3::zeros();
+                n[self.wall.axis] = if dist > 0.0 { 1.0 } else { -1.0 };
+                (n, dist.abs())
+            }
         }
     }
 
@@ -71,9 +146,8 @@ impl PlaneState {
         self.history
             .resize(position.len(), ContactHistory::default());
         self.candidates.clear();
-        let (axis, pos) = (self.wall.axis, self.wall.position);
         for i in 0..position.len() {
-            if group[i] & self.wall.group != 0 && (position[i][axis] - pos).abs() < radius[i] + skin
+            if group[i] & self.wall.group != 0 && self.normal_gap(&position[i]).1 < radius[i] + skin
             {
                 self.candidates.push(i as u32);
             } else {

@@ -32,6 +32,7 @@ use super::{RunOptions, RunSummary};
 mod adapt;
 mod engine;
 mod fixes;
+mod insert;
 mod output_cmds;
 mod reflect;
 mod run_cmd;

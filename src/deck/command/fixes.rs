@@ -94,6 +94,13 @@ pub enum FixStyle {
         /// The initial value of each column for every atom.
         defaults: Vec<f64>,
     },
+    // ---- filling (command/insert.rs) ----
+    /// `particletemplate/sphere ...`
+    ParticleTemplate(ParticleTemplate),
+    /// `particledistribution/discrete ...`
+    ParticleDistribution(ParticleDistribution),
+    /// `insert/pack ...`
+    InsertPack(InsertPack),
 }
 
 impl FixStyle {
@@ -114,6 +121,10 @@ impl FixStyle {
             FixStyle::WallReflect { .. } => "wall/reflect",
             FixStyle::DtAdapt(_) => "dt/adapt/mcdem",
             FixStyle::Halt(_) => "halt",
+            FixStyle::ParticleTemplate(_) => "particletemplate/sphere",
+            FixStyle::ParticleDistribution(d) if d.mass_based => "particledistribution/discrete",
+            FixStyle::ParticleDistribution(_) => "particledistribution/discrete/numberbased",
+            FixStyle::InsertPack(_) => "insert/pack",
         }
     }
 }
@@ -185,6 +196,18 @@ pub enum WallGeometry {
         axis: usize,
         /// The plane's coordinate on that axis, m.
         position: f64,
+    },
+    /// `primitive type N xcylinder|ycylinder|zcylinder RADIUS C1 C2`: C1, C2 are the axis'
+    /// coordinates in dimensions (axis+1)%3 and (axis+2)%3 (LIGGGHTS' order: y z, z x, x y).
+    Cylinder {
+        /// `type N`: the wall's atom type.
+        atom_type: usize,
+        /// 0, 1, 2 for `xcylinder`, `ycylinder`, `zcylinder`.
+        axis: usize,
+        /// RADIUS, m (> 0).
+        radius: f64,
+        /// C1, C2, m.
+        center: [f64; 2],
     },
     /// `mesh n_meshes K meshes ID1 ... IDK`
     Meshes(Vec<String>),

@@ -12,9 +12,11 @@ use super::data::DataFile;
 use super::vars::VariableDef;
 
 mod fixes;
+mod insert;
 mod output;
 
 pub use fixes::*;
+pub use insert::*;
 pub use output::*;
 
 /// A command with the place it came from.
@@ -222,9 +224,12 @@ pub enum BoundaryKind {
     ShrinkMin,
 }
 
-/// `region ID block xlo xhi ylo yhi zlo zhi [units box|lattice] [side in|out]`. A bound may be
-/// `INF` (−∞ as a lower bound, +∞ as an upper one) or `EDGE` (the box face when the region is
-/// defined); both need the box to exist, as in LIGGGHTS.
+/// `region ID block xlo xhi ylo yhi zlo zhi [units box|lattice] [side in|out]` or
+/// `region ID cylinder x|y|z c1 c2 radius lo hi [...]`. A bound may be `INF` (−∞ as a lower
+/// bound, +∞ as an upper one) or `EDGE` (the box face when the region is defined); both need the
+/// box to exist, as in LIGGGHTS. A cylinder keeps its axial bounds in `lo`/`hi` along its axis
+/// and its bounding square (centre ± radius) in the other two dimensions, so `lo`/`hi` are the
+/// bounding box of either style.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Region {
     /// The region's ID.
@@ -240,6 +245,104 @@ pub struct Region {
     /// `units lattice`: the bounds are in lattice spacings (LIGGGHTS 3.8's default is box units,
     /// unlike LAMMPS').
     pub lattice_units: bool,
+    /// `cylinder`: the axis, centre and radius; `None` for a block.
+    pub cylinder: Option<RegionCylinder>,
+}
+
+/// The round part of a `region ... cylinder dim c1 c2 radius lo hi`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RegionCylinder {
+    /// 0, 1, 2 for an axis along x, y, z.
+    pub axis: usize,
+    /// c1, c2: the axis' coordinates in the other two dimensions in increasing order (y z for
+    /// `x`, x z for `y`, x y for `z`), m (or lattice spacings).
+    pub center: [f64; 2],
+    /// The radius, m (or lattice spacings), > 0.
+    pub radius: f64,
+}
+
+impl RegionCylinder {
+    /// The two dimensions across the axis, in increasing order.
+    pub fn across(&self) -> [usize; 2] {
+        match self.axis {
+            0 => [1, 2],
+            1 => [0, 2],
+            _ => [0, 1],
+        }
+    }
+}
+
+impl Region {
+    /// Whether `x` (m) is inside the block or cylinder, bounds included, before `side out`.
+    pub fn contains_shape(&self, x: &[f64; 3]) -> bool {
+        self.distance_inside(x) >= 0.0
+    }
+
+    /// Whether `x` is in the region (`side out` applied).
+    pub fn contains(&self, x: &[f64; 3]) -> bool {
+        self.contains_shape(x) != self.outside
+    }
+
+    /// How far `x` is inside the shape (≥ 0 inside): the smallest distance to a face of the
+    /// block, or to the cylinder's mantle or end caps; negative outside (a lower bound on the
+    /// distance). A sphere of radius r is wholly inside the shape when this is ≥ r.
+    pub fn distance_inside(&self, x: &[f64; 3]) -> f64 {
+        let axial = |k: usize| (x[k] - self.lo[k]).min(self.hi[k] - x[k]);
+        match &self.cylinder {
+            None => (0..3).map(axial).fold(f64::INFINITY, f64::min),
+            Some(c) => {
+                let [a, b] = c.across();
+                let rho = ((x[a] - c.center[0]).powi(2) + (x[b] - c.center[1]).powi(2)).sqrt();
+                (c.radius - rho).min(axial(c.axis))
+            }
+        }
+    }
+
+    /// How far `x` is outside the shape (≥ 0 outside, negative inside): a sphere of radius r is
+    /// wholly outside when this is ≥ r (for `side out` regions with `all_in yes`).
+    pub fn distance_outside(&self, x: &[f64; 3]) -> f64 {
+        let gap = |k: usize| (self.lo[k] - x[k]).max(x[k] - self.hi[k]);
+        match &self.cylinder {
+            None => {
+                let g: Vec<f64> = (0..3).map(gap).collect();
+                if g.iter().all(|&v| v <= 0.0) {
+                    g.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+                } else {
+                    g.iter().map(|v| v.max(0.0).powi(2)).sum::<f64>().sqrt()
+                }
+            }
+            Some(c) => {
+                let [a, b] = c.across();
+                let rho = ((x[a] - c.center[0]).powi(2) + (x[b] - c.center[1]).powi(2)).sqrt();
+                let (radial, axial) = (rho - c.radius, gap(c.axis));
+                if radial <= 0.0 && axial <= 0.0 {
+                    radial.max(axial)
+                } else {
+                    (radial.max(0.0).powi(2) + axial.max(0.0).powi(2)).sqrt()
+                }
+            }
+        }
+    }
+
+    /// Whether a sphere of radius `r` centred at `x` lies wholly in the region (LIGGGHTS
+    /// `all_in yes`).
+    pub fn contains_sphere(&self, x: &[f64; 3], r: f64) -> bool {
+        if self.outside {
+            self.distance_outside(x) >= r
+        } else {
+            self.distance_inside(x) >= r
+        }
+    }
+
+    /// The shape's volume (m³) when it is finite, before `side out`.
+    pub fn shape_volume(&self) -> f64 {
+        match &self.cylinder {
+            None => (0..3).map(|k| self.hi[k] - self.lo[k]).product(),
+            Some(c) => {
+                std::f64::consts::PI * c.radius * c.radius * (self.hi[c.axis] - self.lo[c.axis])
+            }
+        }
+    }
 }
 
 /// Where commands are echoed (`echo` command, `-echo` option); LIGGGHTS' default is `log`.

@@ -217,6 +217,13 @@ pub(super) fn fix(a: &mut Args) -> Result<Command, String> {
             }
             FixStyle::PropertyAtom { name, defaults }
         }
+        // ---- filling (parse/insert.rs) ----
+        "particletemplate/sphere" => particle_template(a)?,
+        "particledistribution/discrete" | "particledistribution/discrete/massbased" => {
+            particle_distribution(a, true)?
+        }
+        "particledistribution/discrete/numberbased" => particle_distribution(a, false)?,
+        "insert/pack" => insert_pack(a)?,
         w => return Err(unknown("fix style", w, FIX_STYLES)),
     };
     Ok(Command::Fix(Fix { id, group, style }))
@@ -302,23 +309,37 @@ pub(super) fn wall_gran(a: &mut Args) -> Result<FixStyle, String> {
                 }
                 let atom_type = a.count("the wall's atom type")?;
                 let shape = a.word("the primitive shape")?;
-                let axis = match shape {
-                    "xplane" => 0,
-                    "yplane" => 1,
-                    "zplane" => 2,
-                    w => {
-                        return Err(unknown(
-                            "primitive wall",
-                            w,
-                            &["xplane", "yplane", "zplane"],
-                        ))
-                    }
+                const SHAPES: &[&str] = &[
+                    "xplane",
+                    "yplane",
+                    "zplane",
+                    "xcylinder",
+                    "ycylinder",
+                    "zcylinder",
+                ];
+                let Some(k) = SHAPES.iter().position(|s| *s == shape) else {
+                    return Err(unknown("primitive wall", shape, SHAPES));
                 };
-                let position = a.f64(&format!("the {shape} position (m)"))?;
-                WallGeometry::Plane {
-                    atom_type,
-                    axis,
-                    position,
+                let axis = k % 3;
+                if k < 3 {
+                    let position = a.f64(&format!("the {shape} position (m)"))?;
+                    WallGeometry::Plane {
+                        atom_type,
+                        axis,
+                        position,
+                    }
+                } else {
+                    let radius = a.positive(&format!("the {shape} radius (m)"))?;
+                    let center = [
+                        a.f64(&format!("the {shape} axis' first coordinate (m)"))?,
+                        a.f64(&format!("the {shape} axis' second coordinate (m)"))?,
+                    ];
+                    WallGeometry::Cylinder {
+                        atom_type,
+                        axis,
+                        radius,
+                        center,
+                    }
                 }
             }
             Some("mesh") => {
@@ -365,7 +386,7 @@ pub(super) fn wall_gran(a: &mut Args) -> Result<FixStyle, String> {
         return Err(format!("wall/gran keyword '{w}' is not supported"));
     }
     let place = match geometry {
-        WallGeometry::Plane { .. } => "primitive",
+        WallGeometry::Plane { .. } | WallGeometry::Cylinder { .. } => "primitive",
         WallGeometry::Meshes(_) => "mesh",
     };
     model_settings(a, &mut model, place)?;

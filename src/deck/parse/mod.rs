@@ -17,6 +17,7 @@ use super::vars::{parse_number, VariableDef};
 mod args;
 mod control;
 mod fixes;
+mod insert;
 mod model;
 mod output;
 mod run_fixes;
@@ -27,6 +28,7 @@ mod tests;
 use args::*;
 use control::*;
 use fixes::*;
+use insert::*;
 use model::*;
 use output::*;
 use setup::*;
@@ -106,11 +108,16 @@ pub const FIX_STYLES: &[&str] = &[
     "dt/adapt/mcdem",
     "gravity",
     "halt",
+    "insert/pack",
     "mesh/surface",
     "mesh/surface/stress",
     "move",
     "move/mesh",
     "nve/sphere",
+    "particledistribution/discrete",
+    "particledistribution/discrete/massbased",
+    "particledistribution/discrete/numberbased",
+    "particletemplate/sphere",
     "print",
     "property/atom",
     "property/global",

@@ -164,13 +164,10 @@ pub(super) fn log_command(a: &mut Args) -> Result<Command, String> {
 pub(super) fn region(a: &mut Args) -> Result<Command, String> {
     let id = a.id("the region ID")?;
     let style = a.word("the region style")?;
-    if style != "block" {
-        return Err(unknown("region style", style, &["block"]));
-    }
     let mut lo = [0.0; 3];
     let mut hi = [0.0; 3];
     let mut edge = [[false; 2]; 3];
-    for (d, n) in ["x", "y", "z"].iter().enumerate() {
+    let mut bounds = |a: &mut Args, d: usize, n: &str| -> Result<(), String> {
         let l = bound(a, &format!("{n}lo"), false)?;
         let h = bound(a, &format!("{n}hi"), true)?;
         for (k, (b, v)) in [(l, &mut lo[d]), (h, &mut hi[d])].into_iter().enumerate() {
@@ -185,7 +182,41 @@ pub(super) fn region(a: &mut Args) -> Result<Command, String> {
                 hi[d], lo[d]
             ));
         }
-    }
+        Ok(())
+    };
+    let cylinder = match style {
+        "block" => {
+            for (d, n) in ["x", "y", "z"].iter().enumerate() {
+                bounds(a, d, n)?;
+            }
+            None
+        }
+        "cylinder" => {
+            // LAMMPS region_cylinder: dim c1 c2 radius lo hi.
+            let axis = match a.keyword("the cylinder axis", &["x", "y", "z"])? {
+                "x" => 0,
+                "y" => 1,
+                _ => 2,
+            };
+            let center = [
+                a.f64("c1 (the axis' first coordinate)")?,
+                a.f64("c2 (the axis' second coordinate)")?,
+            ];
+            let radius = a.positive("the cylinder radius")?;
+            bounds(a, axis, "")?;
+            let c = RegionCylinder {
+                axis,
+                center,
+                radius,
+            };
+            for (k, d) in c.across().into_iter().enumerate() {
+                lo[d] = center[k] - radius;
+                hi[d] = center[k] + radius;
+            }
+            Some(c)
+        }
+        _ => return Err(unknown("region style", style, &["block", "cylinder"])),
+    };
     let mut outside = false;
     let mut lattice_units = false;
     while !a.done() {
@@ -201,6 +232,7 @@ pub(super) fn region(a: &mut Args) -> Result<Command, String> {
         edge,
         outside,
         lattice_units,
+        cylinder,
     }))
 }
 

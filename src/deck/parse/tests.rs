@@ -89,6 +89,40 @@ fn boundary() {
 }
 
 #[test]
+fn region_cylinder() {
+    // LIGGGHTS' cohesion example: dim c1 c2 radius lo hi
+    let Command::Region(r) = p("region bc cylinder z 0.01 0.01 0.025 0.05 0.0603 units box") else {
+        panic!()
+    };
+    let c = r.cylinder.unwrap();
+    assert_eq!((c.axis, c.center, c.radius), (2, [0.01, 0.01], 0.025));
+    let bbox = [-0.015, -0.015, 0.05, 0.035, 0.035, 0.0603];
+    for (v, w) in r.lo.iter().chain(&r.hi).zip(bbox) {
+        assert!((v - w).abs() < 1e-15, "{:?} {:?}", r.lo, r.hi);
+    }
+    assert!(r.contains(&[0.01, 0.034, 0.055]));
+    assert!(!r.contains(&[0.03, 0.03, 0.055])); // in the bounding box, off the disk
+    assert!(!r.contains(&[0.01, 0.01, 0.07]));
+    assert!((r.distance_inside(&[0.01, 0.02, 0.055]) - 0.005).abs() < 1e-15); // 5 mm to the cap
+    assert!(r.contains_sphere(&[0.01, 0.02, 0.055], 0.0049));
+    assert!(!r.contains_sphere(&[0.01, 0.02, 0.055], 0.0051));
+    assert!((r.shape_volume() - std::f64::consts::PI * 0.025f64.powi(2) * 0.0103).abs() < 1e-15);
+    // c1 c2 are y z for an x axis; the bounds may be INF or EDGE
+    let Command::Region(r) = p("region c cylinder x 1 2 0.5 INF EDGE side out") else {
+        panic!()
+    };
+    assert_eq!((r.lo[1], r.hi[1], r.lo[2], r.hi[2]), (0.5, 1.5, 1.5, 2.5));
+    assert_eq!((r.lo[0], r.edge[0]), (f64::NEG_INFINITY, [false, true]));
+    assert!(r.outside && !r.contains(&[-5.0, 1.0, 2.0]) && r.contains(&[-5.0, 1.0, 3.0]));
+    assert!(
+        r.contains_sphere(&[-5.0, 1.0, 3.0], 0.49) && !r.contains_sphere(&[-5.0, 1.0, 3.0], 0.51)
+    );
+    assert!(e("region c cylinder w 0 0 1 0 1").contains("cylinder axis"));
+    assert!(e("region c cylinder z 0 0 -1 0 1").contains("radius"));
+    assert!(e("region c cylinder z 0 0 1 1 0").contains("hi (0) must be greater than lo (1)"));
+}
+
+#[test]
 fn region_and_box() {
     assert_eq!(
         p("region box block -5e-4 5e-4 -3e-4 3e-4 -3e-4 3e-4 units box"),
@@ -99,6 +133,7 @@ fn region_and_box() {
             edge: [[false; 2]; 3],
             outside: false,
             lattice_units: false,
+            cylinder: None,
         })
     );
     match p("region r block INF INF 0 1 0 1 side out") {
@@ -121,9 +156,8 @@ fn region_and_box() {
     }
     assert!(e("region r block -INF 0 0 1 0 1").contains("'-INF' is not a bound"));
     assert!(e("region r block 0 1 0 1 1 0").contains("zhi (0) must be greater than zlo (1)"));
-    assert!(
-        e("region r sphere 0 0 0 1").contains("unknown region style 'sphere' (supported: block)")
-    );
+    assert!(e("region r sphere 0 0 0 1")
+        .contains("unknown region style 'sphere' (supported: block cylinder)"));
     match p("region r block 0 1 0 1 0 1 units lattice") {
         Command::Region(r) => assert!(r.lattice_units),
         c => panic!("{c:?}"),
@@ -503,9 +537,27 @@ fn wall_gran() {
             .contains("'tangential' after primitive")
     );
     assert!(e("fix w all wall/gran model hertz tangential history limitForce on primitive type 1 zplane 0").contains("unknown keyword 'limitForce'"));
+    // LIGGGHTS' order of the centre: y z for xcylinder, z x for ycylinder, x y for zcylinder
+    match fix(
+        "fix c all wall/gran model hertz tangential history primitive type 1 ycylinder 0.05 1 2",
+    ) {
+        FixStyle::WallGran(w) => assert_eq!(
+            w.geometry,
+            WallGeometry::Cylinder {
+                atom_type: 1,
+                axis: 1,
+                radius: 0.05,
+                center: [1.0, 2.0]
+            }
+        ),
+        f => panic!("{f:?}"),
+    }
     assert!(
-        e("fix w all wall/gran model hertz primitive type 1 zcylinder 1 0 0")
-            .contains("unknown primitive wall 'zcylinder' (supported: xplane yplane zplane)")
+        e("fix c all wall/gran model hertz primitive type 1 zcylinder -1 0 0").contains("radius")
+    );
+    assert!(
+        e("fix w all wall/gran model hertz primitive type 1 zcone 1 0 0")
+            .contains("unknown primitive wall 'zcone' (supported: xplane yplane zplane xcylinder ycylinder zcylinder)")
     );
     assert!(
         e("fix w all wall/gran model hertz mesh n_meshes 2 meshes a")

@@ -21,7 +21,7 @@ use super::neighbor::{NeighborList, NeighborSettings};
 use super::particles::{ParticleSpec, Particles};
 use super::stress::StressTrace;
 use super::team::Team;
-use super::walls::{MeshHandle, MeshState, PlaneHandle, PlaneState, PlaneWall};
+use super::walls::{CylinderWall, MeshHandle, MeshState, PlaneHandle, PlaneState, PlaneWall};
 
 mod pass;
 mod queries;
@@ -284,6 +284,23 @@ impl Simulation {
         }
         self.prepared = false;
         self.planes.push(PlaneState::new(wall));
+        Ok(PlaneHandle(self.planes.len() - 1))
+    }
+
+    /// Add a primitive cylinder wall; its handle is a [`PlaneHandle`] (force and contact
+    /// queries as for planes).
+    pub fn add_cylinder(&mut self, wall: CylinderWall) -> Result<PlaneHandle, EngineError> {
+        if wall.axis > 2
+            || !(wall.radius > 0.0 && wall.radius.is_finite())
+            || !wall.center.iter().all(|c| c.is_finite())
+        {
+            return Err(EngineError::Config(format!(
+                "cylinder wall: axis must be 0, 1 or 2, the radius positive and the centre finite (got {}, {}, {:?})",
+                wall.axis, wall.radius, wall.center
+            )));
+        }
+        self.prepared = false;
+        self.planes.push(PlaneState::new_cylinder(wall));
         Ok(PlaneHandle(self.planes.len() - 1))
     }
 

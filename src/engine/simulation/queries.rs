@@ -277,8 +277,7 @@ impl Simulation {
         for plane in &self.planes {
             for &q in &plane.candidates {
                 let i = q as usize;
-                let delta =
-                    p.radius[i] - (p.position[i][plane.wall.axis] - plane.wall.position).abs();
+                let delta = p.radius[i] - plane.normal_gap(&p.position[i]).1;
                 if !(delta > 0.0) {
                     continue;
                 }

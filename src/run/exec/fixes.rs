@@ -7,7 +7,7 @@ use nalgebra::{Rotation3, Unit, Vector3};
 
 use crate::deck::command::*;
 use crate::deck::DeckError;
-use crate::engine::{Gravity, PlaneWall, TriMesh};
+use crate::engine::{CylinderWall, Gravity, PlaneWall, TriMesh};
 
 use crate::run::laws;
 use crate::run::output::LiveFile;
@@ -97,6 +97,33 @@ impl Executor<'_> {
                                 wall_type: *atom_type as u32,
                                 group: mask,
                             },
+                            cylinder: None,
+                            model: w.model.clone(),
+                            handle: None,
+                        }
+                    }
+                    WallGeometry::Cylinder {
+                        atom_type,
+                        axis,
+                        radius,
+                        center,
+                    } => {
+                        self.st.check_type(*atom_type).map_err(|m| err(s, m))?;
+                        let c = CylinderWall {
+                            axis: *axis,
+                            radius: *radius,
+                            center: *center,
+                            wall_type: *atom_type as u32,
+                            group: mask,
+                        };
+                        FixKind::Plane {
+                            wall: PlaneWall {
+                                axis: *axis,
+                                position: 0.0,
+                                wall_type: c.wall_type,
+                                group: mask,
+                            },
+                            cylinder: Some(c),
                             model: w.model.clone(),
                             handle: None,
                         }
@@ -238,6 +265,12 @@ impl Executor<'_> {
                 .map_err(|m| err(s, m))?,
             FixStyle::DtAdapt(d) => self.adapt_kind(d).map_err(|m| err(s, m))?,
             FixStyle::Halt(h) => FixKind::Halt(h.clone()),
+            // ---- filling (exec/insert.rs) ----
+            FixStyle::ParticleTemplate(_)
+            | FixStyle::ParticleDistribution(_)
+            | FixStyle::InsertPack(_) => {
+                FixKind::Fill(Box::new(self.st.fill_kind(f, mask).map_err(|m| err(s, m))?))
+            }
             FixStyle::Print(p) => {
                 let file = match &p.file {
                     Some(path) => {
@@ -427,8 +460,19 @@ impl State {
                         .map_err(|e| e.to_string())?,
                 )
             }
-            FixKind::Plane { wall, handle, .. } => {
-                *handle = Some(sim.add_plane(*wall).map_err(|e| e.to_string())?)
+            FixKind::Plane {
+                wall,
+                cylinder,
+                handle,
+                ..
+            } => {
+                *handle = Some(
+                    match cylinder {
+                        Some(c) => sim.add_cylinder(*c),
+                        None => sim.add_plane(*wall),
+                    }
+                    .map_err(|e| e.to_string())?,
+                )
             }
             FixKind::MoveMesh {
                 velocity, handle, ..
@@ -465,6 +509,7 @@ impl State {
             | FixKind::Print(_)
             | FixKind::DtAdapt(_)
             | FixKind::Halt(_) => {}
+            FixKind::Fill(_) => {}
         }
         Ok(())
     }

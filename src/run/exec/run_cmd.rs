@@ -182,6 +182,7 @@ impl Executor<'_> {
                     ));
                 }
             }
+            self.fill_before_step(s)?;
             self.advance(s)?;
             self.gain_warning();
             self.end_of_step(s, false)?;

@@ -406,8 +406,7 @@ impl State {
 }
 
 pub(super) fn in_region(r: &Region, x: &Vector3<f64>) -> bool {
-    let inside = (0..3).all(|k| x[k] >= r.lo[k] && x[k] <= r.hi[k]);
-    inside != r.outside
+    r.contains(&[x.x, x.y, x.z])
 }
 
 impl Executor<'_> {
@@ -443,6 +442,10 @@ impl Executor<'_> {
         let a = self.st.length_unit(r.lattice_units);
         for v in r.lo.iter_mut().chain(r.hi.iter_mut()) {
             *v *= a;
+        }
+        if let Some(c) = &mut r.cylinder {
+            c.center = c.center.map(|v| v * a);
+            c.radius *= a;
         }
         r.lattice_units = false;
         let open = r.lo.iter().chain(r.hi.iter()).any(|v| v.is_infinite());

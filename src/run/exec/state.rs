@@ -104,8 +104,11 @@ pub(crate) enum FixKind {
         period: f64,
         handle: Option<FixHandle>,
     },
+    /// A primitive wall: a plane, or a cylinder (`cylinder`; `wall` then holds its type and
+    /// group).
     Plane {
         wall: PlaneWall,
+        cylinder: Option<crate::engine::CylinderWall>,
         model: GranularModel,
         handle: Option<PlaneHandle>,
     },
@@ -141,6 +144,9 @@ pub(crate) enum FixKind {
         average: usize,
         handle: Option<FixHandle>,
     },
+    /// `particletemplate/sphere`, `particledistribution/discrete`, `insert/pack`
+    /// (exec/insert.rs).
+    Fill(Box<super::insert::Fill>),
 }
 
 /// A `fix` of the deck.
