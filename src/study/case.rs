@@ -14,6 +14,11 @@ pub struct Setting {
     pub name: String,
     /// `(name, value)`, sorted by name.
     pub vars: Vec<(String, String)>,
+    /// With `[ensemble]`: run only the first this many members for this setting (`members`,
+    /// 1 to K; `None`: all K). An expensive setting (a fine reference) can so have fewer members
+    /// than the cheap ones; a single member's standard error is the pooled spread of the
+    /// settings with more ([`crate::study::ensemble::pool`]).
+    pub members: Option<usize>,
 }
 
 /// A parsed and checked case.
@@ -114,6 +119,8 @@ struct RawSetting {
     name: String,
     #[serde(default)]
     vars: BTreeMap<String, toml::Value>,
+    #[serde(default)]
+    members: Option<i64>,
 }
 
 /// A TOML value as a deck variable's text (strings as written, numbers in their shortest form:
@@ -164,9 +171,29 @@ impl Case {
         }
         let mut settings = Vec::new();
         for s in &raw.setting {
+            let members = match s.members {
+                None => None,
+                Some(m) => {
+                    let k = raw.ensemble.as_ref().map_or(0, |e| e.values.len() as i64);
+                    if k == 0 {
+                        return Err(at(format!(
+                            "setting '{}': members = {m} needs an [ensemble] table",
+                            s.name
+                        )));
+                    }
+                    if !(1..=k).contains(&m) {
+                        return Err(at(format!(
+                            "setting '{}': members = {m}: allowed 1 to {k} (the ensemble's values)",
+                            s.name
+                        )));
+                    }
+                    Some(m as usize)
+                }
+            };
             settings.push(Setting {
                 name: s.name.clone(),
                 vars: texts(&s.vars, &format!("setting '{}' vars", s.name)).map_err(at)?,
+                members,
             });
         }
         // The grid: every combination, named k=v,k=v.
@@ -192,7 +219,11 @@ impl Case {
                     .map(|(k, v)| format!("{k}={v}"))
                     .collect::<Vec<_>>()
                     .join(",");
-                settings.push(Setting { name, vars });
+                settings.push(Setting {
+                    name,
+                    vars,
+                    members: None,
+                });
             }
         }
         for (k, s) in settings.iter().enumerate() {
@@ -386,5 +417,19 @@ nload = [75000, 37500]
         let e = c.ensemble.unwrap();
         assert_eq!(e.var, "escale");
         assert_eq!(e.values, ["1", "1.000000000001"]);
+        assert_eq!(c.settings[0].members, None);
+        let t = t.replace(
+            "vars = { dt = \"0.5e-9\", nload = 300000 }",
+            "vars = { dt = \"0.5e-9\", nload = 300000 }\nmembers = 2",
+        );
+        let c = Case::parse(&t, Path::new("c.toml")).unwrap();
+        assert_eq!(c.settings[0].members, Some(2));
+        let e = |t: &str| Case::parse(t, Path::new("c.toml")).unwrap_err();
+        assert!(e(&t.replace("members = 2", "members = 3")).contains("allowed 1 to 2"));
+        let no_ensemble = CASE.replace(
+            "vars = { dt = \"0.5e-9\", nload = 300000 }",
+            "vars = { dt = \"0.5e-9\", nload = 300000 }\nmembers = 2",
+        );
+        assert!(e(&no_ensemble).contains("needs an [ensemble] table"));
     }
 }

@@ -44,6 +44,40 @@ pub struct Stats {
     pub peaks: Vec<f64>,
     /// Each member's last strain (where unloading ended).
     pub residuals: Vec<f64>,
+    /// The standard error of the mean peak stress (NaN for one member until [`pool`] fills it).
+    pub peak_se: f64,
+    /// The standard errors of a single-member setting were estimated by [`pool`].
+    pub pooled: bool,
+}
+
+/// Give every single-member setting the spread the others show: at each grid point and for the
+/// peak, the pooled variance Σ(K_i − 1)·s_i² / Σ(K_i − 1) over the settings with two or more
+/// members (assumes the members' spread does not depend on the setting). Settings with one
+/// member get se = √(pooled variance); nothing changes when no setting has two members.
+pub fn pool(all: &mut [Stats]) {
+    let dof: f64 = all
+        .iter()
+        .filter(|s| s.peaks.len() >= 2)
+        .map(|s| s.peaks.len() as f64 - 1.0)
+        .sum();
+    if dof == 0.0 {
+        return;
+    }
+    let var = |s: &Stats, se: f64| se * se * s.peaks.len() as f64 * (s.peaks.len() as f64 - 1.0);
+    let n = all.iter().map(|s| s.x.len()).min().unwrap_or(0);
+    let mut grid = vec![0.0; n];
+    let mut peak = 0.0;
+    for s in all.iter().filter(|s| s.peaks.len() >= 2) {
+        for (g, &se) in grid.iter_mut().zip(&s.se) {
+            *g += var(s, se);
+        }
+        peak += var(s, s.peak_se);
+    }
+    for s in all.iter_mut().filter(|s| s.peaks.len() == 1) {
+        s.se = grid.iter().map(|g| (g / dof).sqrt()).collect();
+        s.peak_se = (peak / dof).sqrt();
+        s.pooled = true;
+    }
 }
 
 /// The statistics of `members` on the grid `x` (inside every member's loading branch).
@@ -61,15 +95,18 @@ pub fn stats(members: &[Curve], x: &[f64]) -> Result<Stats, String> {
         mean.push(m);
         se.push(s);
     }
+    let peaks: Vec<f64> = members
+        .iter()
+        .map(|c| c.y.iter().fold(f64::NEG_INFINITY, |m, &v| m.max(v)))
+        .collect();
     Ok(Stats {
         x: x.to_vec(),
         mean,
         se,
-        peaks: members
-            .iter()
-            .map(|c| c.y.iter().fold(f64::NEG_INFINITY, |m, &v| m.max(v)))
-            .collect(),
+        peaks: peaks.clone(),
         residuals: members.iter().map(|c| c.x[c.x.len() - 1]).collect(),
+        peak_se: mean_se(&peaks).1,
+        pooled: false,
     })
 }
 
@@ -140,8 +177,8 @@ pub fn versus(a: &Stats, b: &Stats, from: f64) -> Versus {
         max_z = max_z.max(z(d, a.se[k], b.se[k]));
         max_rel_se = max_rel_se.max((a.se[k].powi(2) + b.se[k].powi(2)).sqrt() / den);
     }
-    let (pa, sa) = mean_se(&a.peaks);
-    let (pb, sb) = mean_se(&b.peaks);
+    let (pa, sa) = (mean_se(&a.peaks).0, a.peak_se);
+    let (pb, sb) = (mean_se(&b.peaks).0, b.peak_se);
     let (ra, rsa) = mean_se(&a.residuals);
     let (rb, rsb) = mean_se(&b.residuals);
     Versus {
@@ -184,6 +221,7 @@ pub fn member(s: &Setting, e: &Ensemble, k: usize) -> Setting {
     Setting {
         name: format!("{}@m{}", s.name, k + 1),
         vars,
+        members: None,
     }
 }
 
@@ -215,16 +253,19 @@ pub fn study(
     out: &Path,
     load_before: f64,
 ) -> Result<Vec<Row>, String> {
-    let total = case.settings.len() * e.values.len();
+    let count = |s: &Setting| s.members.unwrap_or(e.values.len());
+    let total: usize = case.settings.iter().map(count).sum();
     let mut all: Vec<Vec<Outcome>> = Vec::new();
+    let mut started = 0;
     for s in &case.settings {
         let mut members = Vec::new();
-        for k in 0..e.values.len() {
+        for k in 0..count(s) {
             let m = member(s, e, k);
             let o = run_setting(case, exe, &m, runs);
+            started += 1;
             println!(
                 "study {}/{}: {:<32} {}",
-                all.len() * e.values.len() + k + 1,
+                started,
                 total,
                 m.name,
                 match (&o.error, o.reused) {
@@ -262,6 +303,12 @@ pub fn study(
             None
         };
         done.push(Done { outcomes, stats });
+    }
+    let mut pooled: Vec<Stats> = done.iter().filter_map(|d| d.stats.clone()).collect();
+    pool(&mut pooled);
+    let mut it = pooled.into_iter();
+    for d in done.iter_mut().filter(|d| d.stats.is_some()) {
+        d.stats = it.next();
     }
     let index = |name: &str| case.settings.iter().position(|s| s.name == name).unwrap();
     let reference = done[index(&case.reference)]
@@ -305,6 +352,7 @@ pub fn study(
             peak_rel_err: v.as_ref().map_or(f64::NAN, |v| v.peak_rel_err),
             residual_strain_err: v.as_ref().map_or(f64::NAN, |v| v.residual.0),
             c_max,
+            checks: super::speed_error::Checks::worst(d.outcomes.iter().map(|o| o.checks)),
             front: false,
             note,
         });
@@ -355,7 +403,7 @@ fn f(x: f64) -> String {
 }
 
 fn write_ensemble_csv(
-    _case: &Case,
+    case: &Case,
     e: &Ensemble,
     rows: &[Row],
     vs: &[Option<Versus>],
@@ -364,7 +412,7 @@ fn write_ensemble_csv(
     let mut w = csv::Writer::from_path(path).map_err(|err| format!("{}: {err}", path.display()))?;
     w.write_record(ENSEMBLE_COLUMNS)
         .map_err(|err| err.to_string())?;
-    for (r, v) in rows.iter().zip(vs) {
+    for ((r, v), s) in rows.iter().zip(vs).zip(&case.settings) {
         let n = f64::NAN;
         let v = v.clone().unwrap_or(Versus {
             peak: (n, n),
@@ -379,7 +427,7 @@ fn write_ensemble_csv(
         });
         w.write_record([
             r.setting.clone(),
-            e.values.len().to_string(),
+            s.members.unwrap_or(e.values.len()).to_string(),
             f(r.cpu_s),
             f(r.cpu_ratio),
             f(v.peak.0),
@@ -415,17 +463,24 @@ fn append_page(
         std::fs::read_to_string(path).map_err(|err| format!("{}: {err}", path.display()))?;
     let _ = writeln!(
         s,
-        "\n## Ensembles\n\nEvery setting ran as {} members that differ only in the deck variable `{}` ({}). The table above compares the ensemble-mean curves (times: the members' mean). Below, the difference of each setting's mean from the reference's mean, in per cent and in units of the combined standard error z = |Δ|/√(se² + se_ref²). A setting is *as good as the reference* when at the peak z < {Z_GOAL} and the difference ≤ {} %; the verdict is `yes` when moreover {Z_GOAL} combined standard errors are within that tolerance (the ensembles can see a difference of that size), `inconclusive` when they are not.\n",
+        "\n## Ensembles\n\nEvery setting ran as {} members (fewer where the column `members` says: the first ones) that differ only in the deck variable `{}` ({}). The table above compares the ensemble-mean curves (times: the members' mean). Below, the difference of each setting's mean from the reference's mean, in per cent and in units of the combined standard error z = |Δ|/√(se² + se_ref²). A setting is *as good as the reference* when at the peak z < {Z_GOAL} and the difference ≤ {} %; the verdict is `yes` when moreover {Z_GOAL} combined standard errors are within that tolerance (the ensembles can see a difference of that size), `inconclusive` when they are not.\n",
         e.values.len(),
         e.var,
         e.values.iter().map(|v| format!("`{v}`")).collect::<Vec<_>>().join(", "),
         100.0 * GOAL_PEAK
     );
-    let _ = writeln!(s, "| setting | CPU ratio | peak mean (MPa) | peak se (MPa) | peak diff | combined se | peak z | largest diff of means (ε ≥ {}) | largest z | largest combined se | residual strain diff | residual z | verdict |", case.error_from);
+    let _ = writeln!(s, "| setting | members | CPU ratio | peak mean (MPa) | peak se (MPa) | peak mean − reference's | combined se | peak z | largest diff of means (ε ≥ {}) | largest z | largest combined se | residual strain diff | residual z | verdict |", case.error_from);
     let _ = writeln!(
         s,
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|"
     );
+    let ref_peak = case
+        .settings
+        .iter()
+        .zip(vs)
+        .find(|(st, _)| st.name == case.reference)
+        .and_then(|(_, v)| v.as_ref().map(|v| v.peak.0))
+        .unwrap_or(f64::NAN);
     let g = |x: f64, d: usize| {
         if x.is_finite() {
             format!("{x:.d$}")
@@ -440,17 +495,23 @@ fn append_page(
             "–".into()
         }
     };
-    for (r, v) in rows.iter().zip(vs) {
+    for ((r, v), st) in rows.iter().zip(vs).zip(&case.settings) {
+        let k = st.members.unwrap_or(e.values.len());
         match v {
             Some(v) => {
                 let _ = writeln!(
                     s,
-                    "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                    "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                     r.setting,
+                    if k == 1 {
+                        "1 (se pooled)".to_string()
+                    } else {
+                        k.to_string()
+                    },
                     g(r.cpu_ratio, 3),
                     g(v.peak.0 * 1e-6, 3),
                     g(v.peak.1 * 1e-6, 4),
-                    p(v.peak_rel_err),
+                    p(v.peak.0 / ref_peak - 1.0),
                     p(v.peak_rel_se),
                     g(v.peak_z, 2),
                     p(v.max_rel_err),
@@ -464,8 +525,9 @@ fn append_page(
             None => {
                 let _ = writeln!(
                     s,
-                    "| `{}` | {} | – | – | – | – | – | – | – | – | – | – | {} |",
+                    "| `{}` | {} | {} | – | – | – | – | – | – | – | – | – | – | {} |",
                     r.setting,
+                    k,
                     g(r.cpu_ratio, 3),
                     r.note.replace('|', "/")
                 );
@@ -615,6 +677,40 @@ mod tests {
             (0.0, 0.0, 1.0)
         );
         assert!(as_good(&same));
+    }
+
+    #[test]
+    fn a_single_member_gets_the_pooled_spread() {
+        let x = [0.2, 0.4];
+        let two = stats(&[line(1.0, 0.5), line(1.2, 0.5)], &x).unwrap();
+        let four = stats(
+            &[
+                line(1.0, 0.5),
+                line(1.1, 0.5),
+                line(0.9, 0.5),
+                line(1.0, 0.5),
+            ],
+            &x,
+        )
+        .unwrap();
+        let one = stats(&[line(1.05, 0.5)], &x).unwrap();
+        assert!(one.peak_se.is_nan() && one.se[0].is_nan());
+        let mut all = vec![two.clone(), one, four.clone()];
+        pool(&mut all);
+        // Peaks = slopes: sample variances 0.02 (two members) and 0.02/3 (four); pooled over
+        // 1 + 3 degrees of freedom: (0.02 + 3·0.02/3)/4 = 0.01.
+        let pooled = 0.1;
+        assert!(
+            (all[1].peak_se - pooled).abs() < 1e-12,
+            "{} {pooled}",
+            all[1].peak_se
+        );
+        assert!(all[1].pooled && !all[0].pooled);
+        assert_eq!(
+            (all[0].peak_se, all[2].peak_se),
+            (two.peak_se, four.peak_se)
+        );
+        assert!(all[1].se.iter().all(|v| v.is_finite()));
     }
 
     #[test]

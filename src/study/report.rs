@@ -22,6 +22,14 @@ fn g(x: f64, digits: usize) -> String {
     }
 }
 
+fn sci(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:.1e}")
+    } else {
+        "–".into()
+    }
+}
+
 fn pct(x: f64) -> String {
     if x.is_finite() {
         format!("{:.3} %", 100.0 * x)
@@ -83,7 +91,7 @@ pub fn write_page(case: &Case, rows: &[Row], load: (f64, f64), path: &Path) -> R
             let worst = r.max_rel_err.max(r.peak_rel_err);
             let _ = writeln!(
                 s,
-                "**The reference's convergence**: `{check}` (finer than the reference) differs from it by {} at most (peak {}, R² loading {}): the reference is {} (goal < {}).\n",
+                "**The reference's convergence**: `{check}` (the reference's check: its time step or plate speed changed by a factor of two) differs from it by {} at most (peak {}, R² loading {}): the reference is {} (goal < {}).\n",
                 pct(r.max_rel_err),
                 pct(r.peak_rel_err),
                 g(r.r2_loading, 6),
@@ -125,21 +133,24 @@ pub fn write_page(case: &Case, rows: &[Row], load: (f64, f64), path: &Path) -> R
             );
         }
     }
-    let _ = writeln!(s, "| setting | wall (s) | time ratio | CPU (s) | CPU ratio | C max | R² loading | R² unloading | largest rel. error | peak error | residual strain error | front | note |");
+    let _ = writeln!(s, "| setting | wall (s) | time ratio | CPU (s) | CPU ratio | C max | behind plates | I max | kinetic/elastic max | R² loading | R² unloading | largest rel. error | peak error | residual strain error | front | note |");
     let _ = writeln!(
         s,
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|"
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|"
     );
     for r in rows {
         let _ = writeln!(
             s,
-            "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             r.setting,
             g(r.wall_s, 2),
             g(r.time_ratio, 3),
             g(r.cpu_s, 2),
             g(r.cpu_ratio, 3),
             g(r.c_max, 3),
+            g(r.checks.behind_plates, 0),
+            sci(r.checks.inertial_max),
+            sci(r.checks.ke_ratio_max),
             g(r.r2_loading, 6),
             g(r.r2_unloading, 6),
             pct(r.max_rel_err),

@@ -33,11 +33,73 @@ pub struct Outcome {
     /// The largest contact-stiffness ratio C = Δt/(2/ω_max) of the run (the compaction CSV's
     /// `dt_over_2_omega`), NaN without that column.
     pub c_max: f64,
+    /// The quasi-static checks of the run ([`Checks`]).
+    pub checks: Checks,
     /// Why the run or its table failed.
     pub error: Option<String>,
     /// The timings were taken from an earlier study of the same command (its `.done` file), not run
     /// again.
     pub reused: bool,
+}
+
+/// What a run's compaction CSV says about the run beyond its curve: whether every particle stayed
+/// between the plates, and how quasi-static the loading was. NaN where the table lacks the column.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Checks {
+    /// The largest `behind_plates` of the run: centres squeezed through a plate (issue 14: 0 in
+    /// every run of results/).
+    pub behind_plates: f64,
+    /// The largest inertial number I = (|v|/H)·d̄·√(ρ̄/p) on the loading branch at strain ≥ the
+    /// case's `error_from` (quasi-static: I ≪ 10⁻³).
+    pub inertial_max: f64,
+    /// The largest kinetic/elastic energy ratio there (`ke_ratio`).
+    pub ke_ratio_max: f64,
+}
+
+impl Checks {
+    /// No table: every check unknown.
+    pub const UNKNOWN: Checks = Checks {
+        behind_plates: f64::NAN,
+        inertial_max: f64::NAN,
+        ke_ratio_max: f64::NAN,
+    };
+
+    /// The checks of a compaction table (`origin` names it in messages); columns it lacks give
+    /// NaN. The loading branch is the rows up to the largest `x_column` value.
+    pub fn of(table: &Table, x_column: &str, from: f64, origin: &str) -> Checks {
+        let col = |name: &str| table.column(name, origin).ok();
+        let max_over = |k: Option<usize>, keep: &dyn Fn(usize) -> bool| {
+            k.map_or(f64::NAN, |k| {
+                (0..table.rows.len())
+                    .filter(|&i| keep(i))
+                    .map(|i| table.rows[i][k])
+                    .filter(|v| v.is_finite())
+                    .fold(f64::NAN, f64::max)
+            })
+        };
+        let loading = col(x_column).map(|x| {
+            let peak = (0..table.rows.len())
+                .max_by(|&a, &b| table.rows[a][x].total_cmp(&table.rows[b][x]))
+                .unwrap_or(0);
+            (x, peak)
+        });
+        let on_loading =
+            |i: usize| loading.is_some_and(|(x, peak)| i <= peak && table.rows[i][x] >= from);
+        Checks {
+            behind_plates: max_over(col("behind_plates"), &|_| true),
+            inertial_max: max_over(col("inertial_number"), &on_loading),
+            ke_ratio_max: max_over(col("ke_ratio"), &on_loading),
+        }
+    }
+
+    /// The largest of each check over `runs` (an ensemble's members).
+    pub fn worst(runs: impl IntoIterator<Item = Checks>) -> Checks {
+        runs.into_iter().fold(Checks::UNKNOWN, |a, b| Checks {
+            behind_plates: a.behind_plates.max(b.behind_plates),
+            inertial_max: a.inertial_max.max(b.inertial_max),
+            ke_ratio_max: a.ke_ratio_max.max(b.ke_ratio_max),
+        })
+    }
 }
 
 /// One row of the report: a setting against the reference.
@@ -69,6 +131,8 @@ pub struct Row {
     /// The largest C = Δt/(2/ω_max) during the run; C ≥ 1 is beyond the stable time step, and
     /// such a row is kept off the front and the goal.
     pub c_max: f64,
+    /// The run's quasi-static checks (an ensemble: the worst member's).
+    pub checks: Checks,
     /// On the Pareto front of ([`Row::time_s`], max_rel_err).
     pub front: bool,
     /// Why the row has no errors (a failed run, C ≥ 1), or `reference`; empty otherwise.
@@ -211,6 +275,7 @@ pub(super) fn run_setting(case: &Case, exe: &Path, s: &Setting, runs: &Path) -> 
         wall_s: wall,
         cpu_s: f64::NAN,
         c_max: f64::NAN,
+        checks: Checks::UNKNOWN,
         curve: None,
         error: Some(e),
         reused: false,
@@ -298,6 +363,7 @@ pub(super) fn run_setting(case: &Case, exe: &Path, s: &Setting, runs: &Path) -> 
             .filter(|v| v.is_finite())
             .fold(f64::NAN, f64::max)
     });
+    let checks = Checks::of(&table, &case.x_column, case.error_from, &origin);
     match table.curve(&case.x_column, &case.y_column, &origin) {
         Ok(curve) => Outcome {
             name: s.name.clone(),
@@ -306,6 +372,7 @@ pub(super) fn run_setting(case: &Case, exe: &Path, s: &Setting, runs: &Path) -> 
             cpu_s: cpu,
             curve: Some(curve),
             c_max,
+            checks,
             error: None,
             reused,
         },
@@ -380,6 +447,7 @@ pub fn study(case: &Case, opts: &Options) -> Result<Vec<Row>, String> {
                 peak_rel_err: f64::NAN,
                 residual_strain_err: f64::NAN,
                 c_max: o.c_max,
+                checks: o.checks,
                 front: false,
                 note: o.error.clone().unwrap_or_default(),
             };
@@ -438,8 +506,9 @@ pub fn load_average() -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-/// The report's columns (issue 16), then the CPU times, the front flag and the note.
-pub const COLUMNS: [&str; 16] = [
+/// The report's columns (issue 16), then the CPU times, the stability and quasi-static checks,
+/// the front flag and the note.
+pub const COLUMNS: [&str; 19] = [
     "material",
     "case",
     "setting",
@@ -454,6 +523,9 @@ pub const COLUMNS: [&str; 16] = [
     "cpu_s",
     "cpu_ratio",
     "c_max",
+    "behind_plates",
+    "inertial_max",
+    "ke_ratio_max",
     "front",
     "note",
 ];
@@ -484,6 +556,9 @@ pub(super) fn write_csv(case: &Case, rows: &[Row], path: &Path) -> Result<(), St
             f(r.cpu_s),
             f(r.cpu_ratio),
             f(r.c_max),
+            f(r.checks.behind_plates),
+            f(r.checks.inertial_max),
+            f(r.checks.ke_ratio_max),
             if r.front { "yes" } else { "no" }.into(),
             r.note.clone(),
         ])
