@@ -11,6 +11,8 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::analysis::curve::{Curve, Table};
+pub use crate::study::case::Ensemble;
+use crate::study::case::RawEnsemble;
 
 /// The mapping from a run's row to the x of a target.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -165,9 +167,12 @@ impl Parameter {
 /// Which part of a target curve is fitted.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Branch {
-    /// Up to the largest x.
+    /// Up to the largest x; runs: from the first row to the smallest plate distance.
     Loading,
-    /// Every row of the file (x must be monotonic).
+    /// From the largest x to the end (x decreasing); runs: from the smallest plate distance to
+    /// the end of the unloading.
+    Unloading,
+    /// Every row of the file (x must be monotonic); runs: the loading branch.
     All,
 }
 
@@ -207,6 +212,8 @@ pub struct Target {
     pub weight: f64,
     /// D_fill of the experiment (mapping `strain_die` only).
     pub fill_density: Option<f64>,
+    /// The branch of the file and of the runs compared (`branch`, curves; points: loading).
+    pub branch: Branch,
 }
 
 /// The search settings.
@@ -271,6 +278,9 @@ pub struct Case {
     pub targets: Vec<Target>,
     /// The search settings (`[search]`).
     pub search: Search,
+    /// Each evaluation as the mean of K member runs that differ in one deck variable
+    /// (`[ensemble]`, e.g. `mscale = 1 + k·10⁻¹²`), if given.
+    pub ensemble: Option<Ensemble>,
 }
 
 #[derive(Deserialize)]
@@ -291,6 +301,8 @@ struct RawCase {
     target: Vec<RawTarget>,
     #[serde(default)]
     search: Option<RawSearch>,
+    #[serde(default)]
+    ensemble: Option<RawEnsemble>,
 }
 
 #[derive(Deserialize)]
@@ -593,7 +605,24 @@ impl Case {
             }
             _ => {}
         }
+        let ensemble = match &raw.ensemble {
+            None => None,
+            Some(e) => {
+                let clash =
+                    raw.vars.contains_key(&e.var) || parameters.iter().any(|p| p.name == e.var);
+                Some(
+                    Ensemble::parse(
+                        &e.var,
+                        &e.values,
+                        &out_var,
+                        clash.then_some("[vars] or a [[parameter]]"),
+                    )
+                    .map_err(|m| format!("{file}: [ensemble]: {m}"))?,
+                )
+            }
+        };
         Ok(Case {
+            ensemble,
             file: path.to_path_buf(),
             deck: PathBuf::from(raw.deck),
             threads,
@@ -707,6 +736,7 @@ fn parse_target(
         t.noise.is_some(),
         t.noise_seed.is_some(),
     ];
+    let mut branch = Branch::Loading;
     let kind = match t.kind.as_str() {
         "point" => {
             if curve_keys.iter().any(|&b| b) {
@@ -740,11 +770,15 @@ fn parse_target(
                     "a curve target needs file, x_column and y_column".into(),
                 ));
             };
-            let branch = match t.branch.as_deref() {
+            branch = match t.branch.as_deref() {
                 None | Some("loading") => Branch::Loading,
+                Some("unloading") => Branch::Unloading,
                 Some("all") => Branch::All,
                 Some(b) => {
-                    return Err(err("branch", format!("'{b}' is not one of loading, all")));
+                    return Err(err(
+                        "branch",
+                        format!("'{b}' is not one of loading, unloading, all"),
+                    ));
                 }
             };
             let factor = t.y_factor.unwrap_or(1.0);
@@ -759,6 +793,7 @@ fn parse_target(
                 .map_err(|e| err("x_column/y_column", e))?;
             let mut curve = match branch {
                 Branch::Loading => full.split_at_peak().0,
+                Branch::Unloading => full.split_at_peak().1,
                 Branch::All => full,
             };
             let (lo, hi) = (
@@ -803,6 +838,7 @@ fn parse_target(
         y,
         weight,
         fill_density,
+        branch,
     })
 }
 

@@ -262,3 +262,37 @@ fn seeded_noise_is_standard_normal() {
     assert_eq!(noise_factors(5, 0.02, 3), noise_factors(5, 0.02, 3));
     assert_ne!(noise_factors(5, 0.02, 3), noise_factors(5, 0.02, 4));
 }
+
+#[test]
+fn unloading_branches_and_ensembles() {
+    let dir = std::env::temp_dir().join(format!("mcdem-case-unl-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("full.csv");
+    std::fs::write(&file, "eps,s\n0,0\n0.2,3\n0.3,6\n0.28,2\n0.27,0\n").unwrap();
+    let text = format!(
+        "deck = \"d.in\"\n[[parameter]]\nname = \"beta\"\nlower = 0\nupper = 3\n[[target]]\nkind = \"curve\"\nfile = \"{}\"\nx_column = \"eps\"\ny_column = \"s\"\nbranch = \"unloading\"\nmapping = \"strain_current\"\ny = \"sigma_top\"\n",
+        file.display()
+    );
+    let c = parse(&text).unwrap();
+    let TargetKind::Curve { curve, .. } = &c.targets[0].kind else {
+        panic!()
+    };
+    assert_eq!(curve.x, [0.3, 0.28, 0.27], "from the largest x on");
+    assert_eq!(c.targets[0].branch, Branch::Unloading);
+    assert!(c.ensemble.is_none());
+    let e = parse(&text.replace("\"unloading\"", "\"down\"")).unwrap_err();
+    assert!(e.contains("loading, unloading, all"), "{e}");
+
+    let ens = format!("{text}[ensemble]\nvar = \"mscale\"\nvalues = [1, 1.000000000001]\n");
+    let e = parse(&ens).unwrap().ensemble.unwrap();
+    assert_eq!((e.var.as_str(), e.values.len()), ("mscale", 2));
+    assert_eq!(e.values[1], "1.000000000001");
+    let e = parse(&ens.replace("\"mscale\"", "\"beta\"")).unwrap_err();
+    assert!(
+        e.contains("[ensemble]") && e.contains("also set in [vars] or a [[parameter]]"),
+        "{e}"
+    );
+    let e = parse(&ens.replace("[1, 1.000000000001]", "[1]")).unwrap_err();
+    assert!(e.contains("1 member(s): allowed 2 to 50"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -4,8 +4,9 @@
 
 use crate::analysis::compare::metrics;
 use crate::analysis::curve::{Curve, Table};
+use crate::study::ensemble::mean_se;
 
-use super::case::{Mapping, Target, TargetKind};
+use super::case::{Branch, Mapping, Target, TargetKind};
 
 /// Column of the plate distance in a run's table.
 pub const H_COLUMN: &str = "H_m";
@@ -111,17 +112,35 @@ pub fn initial_height(table: &Table, h: usize) -> f64 {
     }
 }
 
-/// The loading branch of `table` as (mapped x, y) with y the column `y_column`; rows whose x does
-/// not exceed every earlier x are left out so that the branch is strictly increasing. H0 from
-/// [`initial_height`].
+/// Rows of the unloading branch: from the smallest plate distance to the end (empty when the
+/// run ends there).
+pub fn unloading_rows(table: &Table, origin: &str) -> Result<std::ops::Range<usize>, String> {
+    let peak = loading_rows(table, origin)?.end - 1;
+    Ok(if peak + 1 < table.rows.len() {
+        peak..table.rows.len()
+    } else {
+        peak..peak
+    })
+}
+
+/// A branch of `table` as (mapped x, y) with y the column `y_column`: the loading branch
+/// (`branch` `Loading` or `All`), x strictly increasing (rows whose x does not exceed every
+/// earlier x are left out), or the unloading branch (`Unloading`), x strictly decreasing (rows
+/// whose x is not below every earlier x are left out). H0 from [`initial_height`].
 pub fn mapped_branch(
     table: &Table,
     origin: &str,
     mapping: Mapping,
     y_column: &str,
     fill_density: Option<f64>,
+    branch: Branch,
 ) -> Result<Curve, String> {
-    let rows = loading_rows(table, origin)?;
+    let unloading = branch == Branch::Unloading;
+    let rows = if unloading {
+        unloading_rows(table, origin)?
+    } else {
+        loading_rows(table, origin)?
+    };
     let why = format!("mapping {}", mapping.name());
     type RowMap = Box<dyn Fn(&[f64]) -> f64>;
     let x_of: RowMap = match mapping {
@@ -163,14 +182,16 @@ pub fn mapped_branch(
         if !(x.is_finite() && r[yc].is_finite()) {
             continue;
         }
-        if curve.x.last().map_or(true, |&last| x > last) {
+        let further = |last: f64| if unloading { x < last } else { x > last };
+        if curve.x.last().map_or(true, |&last| further(last)) {
             curve.x.push(x);
             curve.y.push(r[yc]);
         }
     }
     if curve.x.len() < 2 {
         return Err(format!(
-            "{origin}: fewer than two rows on the loading branch"
+            "{origin}: fewer than two rows on the {} branch",
+            if unloading { "unloading" } else { "loading" }
         ));
     }
     Ok(curve)
@@ -187,6 +208,15 @@ fn column_max(table: &Table, name: &str) -> f64 {
     }
 }
 
+/// The largest value of column `name` over the members' tables (NaN when none has it).
+fn members_max(members: &[(&Table, &str)], name: &str) -> f64 {
+    members
+        .iter()
+        .map(|(t, _)| column_max(t, name))
+        .filter(|v| !v.is_nan())
+        .fold(f64::NAN, f64::max)
+}
+
 /// The x values of a target (its curve's x, or its point's x) and the target values there.
 pub fn target_points(target: &Target) -> (Vec<f64>, Vec<f64>) {
     match &target.kind {
@@ -197,15 +227,28 @@ pub fn target_points(target: &Target) -> (Vec<f64>, Vec<f64>) {
 
 /// Score one target against a run's table.
 pub fn score_target(target: &Target, table: &Table, origin: &str) -> Result<TargetResult, String> {
+    Ok(target_result(target, simulate(target, table, origin)?))
+}
+
+/// The simulated values of a run at a target's x.
+pub fn simulate(target: &Target, table: &Table, origin: &str) -> Result<Vec<f64>, String> {
     let branch = mapped_branch(
         table,
         origin,
         target.mapping,
         target.y.column(),
         target.fill_density,
+        target.branch,
     )?;
-    let (xs, ys) = target_points(target);
-    let (lo, hi) = (branch.x[0], branch.x[branch.x.len() - 1]);
+    let (xs, _) = target_points(target);
+    let unloading = target.branch == Branch::Unloading;
+    let (first, last) = (branch.x[0], branch.x[branch.x.len() - 1]);
+    let (lo, hi) = (first.min(last), first.max(last));
+    // An unloading that ended (the run stops at the first output with no compressive plate
+    // stress) has a free plate below its last x: the plate stress there is 0.
+    let lifted = unloading
+        && target.y == super::case::Quantity::SigmaTop
+        && branch.y[branch.y.len() - 1] <= 0.0;
     let mut simulated = Vec::with_capacity(xs.len());
     // The ends of the branch are matched to within 1e-6 of its range (tables carry 10 digits).
     let slack = 1e-6 * (hi - lo);
@@ -219,16 +262,24 @@ pub fn score_target(target: &Target, table: &Table, origin: &str) -> Result<Targ
         };
         match branch.interpolate(at) {
             Some(v) => simulated.push(v),
+            None if lifted && at < lo => simulated.push(0.0),
             None => {
                 return Err(format!(
-                    "target {}: {} = {x} is outside the run's loading branch [{lo:.6}, {hi:.6}]",
+                    "target {}: {} = {x} is outside the run's {} branch [{lo:.6}, {hi:.6}]",
                     target.name,
-                    target.mapping.name()
+                    target.mapping.name(),
+                    if unloading { "unloading" } else { "loading" }
                 ))
             }
         }
     }
-    Ok(match target.kind {
+    Ok(simulated)
+}
+
+/// A target compared with simulated values at its x.
+pub fn target_result(target: &Target, simulated: Vec<f64>) -> TargetResult {
+    let (xs, ys) = target_points(target);
+    match target.kind {
         TargetKind::Point { value, .. } => {
             let e = (simulated[0] - value) / value;
             TargetResult {
@@ -257,16 +308,32 @@ pub fn score_target(target: &Target, table: &Table, origin: &str) -> Result<Targ
                 relative_error: None,
             }
         }
-    })
+    }
 }
 
 /// Score a run's table against all targets.
 pub fn score(targets: &[Target], table: &Table, origin: &str) -> Score {
+    score_members(targets, &[(table, origin)])
+}
+
+/// Score an ensemble of runs (tables and their names) against all targets: each target's
+/// simulated values are the members' mean at its x (one member: that run's values);
+/// `behind_plates_max` and `gain_max` are the largest over the members.
+pub fn score_members(targets: &[Target], members: &[(&Table, &str)]) -> Score {
     let mut objective = 0.0;
     let mut results = Vec::with_capacity(targets.len());
     let mut error = None;
     for t in targets {
-        match score_target(t, table, origin) {
+        let sims: Result<Vec<Vec<f64>>, String> = members
+            .iter()
+            .map(|(table, origin)| simulate(t, table, origin))
+            .collect();
+        let mean = sims.map(|sims| {
+            (0..sims[0].len())
+                .map(|i| mean_se(&sims.iter().map(|s| s[i]).collect::<Vec<_>>()).0)
+                .collect::<Vec<f64>>()
+        });
+        match mean.map(|m| target_result(t, m)) {
             Ok(r) => {
                 objective += t.weight
                     * match (r.r_squared, r.relative_error) {
@@ -289,8 +356,8 @@ pub fn score(targets: &[Target], table: &Table, origin: &str) -> Score {
         objective,
         targets: results,
         error,
-        behind_plates_max: column_max(table, "behind_plates"),
-        gain_max: column_max(table, "gain_max"),
+        behind_plates_max: members_max(members, "behind_plates"),
+        gain_max: members_max(members, "gain_max"),
     }
 }
 
@@ -336,22 +403,53 @@ H_m,sigma_top_Pa,mean_pressure_Pa,D_nom,D_corr,behind_plates,gain_max
             y: Quantity::SigmaTop,
             weight: 1.0,
             fill_density: fill,
+            branch: Branch::Loading,
         }
     }
 
     #[test]
     fn mappings_of_the_loading_branch() {
         let t = run();
-        let eng = mapped_branch(&t, "run.csv", Mapping::StrainEng, "sigma_top_Pa", None).unwrap();
+        let eng = mapped_branch(
+            &t,
+            "run.csv",
+            Mapping::StrainEng,
+            "sigma_top_Pa",
+            None,
+            Branch::Loading,
+        )
+        .unwrap();
         assert_eq!(eng.x.len(), 3, "loading branch stops at the smallest H");
         assert!((eng.x[1] - 0.2).abs() < 1e-12 && (eng.x[2] - 0.5).abs() < 1e-12);
-        let tr = mapped_branch(&t, "run.csv", Mapping::StrainTrue, "sigma_top_Pa", None).unwrap();
+        let tr = mapped_branch(
+            &t,
+            "run.csv",
+            Mapping::StrainTrue,
+            "sigma_top_Pa",
+            None,
+            Branch::Loading,
+        )
+        .unwrap();
         assert!((tr.x[2] - 2f64.ln()).abs() < 1e-12);
-        let cur =
-            mapped_branch(&t, "run.csv", Mapping::StrainCurrent, "sigma_top_Pa", None).unwrap();
+        let cur = mapped_branch(
+            &t,
+            "run.csv",
+            Mapping::StrainCurrent,
+            "sigma_top_Pa",
+            None,
+            Branch::Loading,
+        )
+        .unwrap();
         assert!((cur.x[1] - 0.25).abs() < 1e-12 && (cur.x[2] - 1.0).abs() < 1e-12);
-        let die =
-            mapped_branch(&t, "run.csv", Mapping::StrainDie, "sigma_top_Pa", Some(0.4)).unwrap();
+        let die = mapped_branch(
+            &t,
+            "run.csv",
+            Mapping::StrainDie,
+            "sigma_top_Pa",
+            Some(0.4),
+            Branch::Loading,
+        )
+        .unwrap();
         assert!((die.x[0] - 0.2).abs() < 1e-12 && (die.x[2] - 0.6).abs() < 1e-12);
         let dn = mapped_branch(
             &t,
@@ -359,6 +457,7 @@ H_m,sigma_top_Pa,mean_pressure_Pa,D_nom,D_corr,behind_plates,gain_max
             Mapping::DensityNominal,
             "mean_pressure_Pa",
             None,
+            Branch::Loading,
         )
         .unwrap();
         assert_eq!(dn.x, [0.5, 0.625, 1.0]);
@@ -369,6 +468,7 @@ H_m,sigma_top_Pa,mean_pressure_Pa,D_nom,D_corr,behind_plates,gain_max
             Mapping::DensityCorrected,
             "sigma_top_Pa",
             None,
+            Branch::Loading,
         )
         .unwrap();
         assert_eq!(dc.x, [0.5, 0.62, 0.9]);
@@ -415,6 +515,7 @@ H_m,sigma_top_Pa,mean_pressure_Pa,D_nom,D_corr,behind_plates,gain_max
             Mapping::StrainCurrent,
             "sigma_top_Pa",
             None,
+            Branch::Loading,
         )
         .unwrap();
         assert!(
@@ -433,6 +534,73 @@ H_m,sigma_top_Pa,mean_pressure_Pa,D_nom,D_corr,behind_plates,gain_max
     }
 
     #[test]
+    fn unloading_branches_end_on_a_free_plate() {
+        let t = run();
+        let u = mapped_branch(
+            &t,
+            "run.csv",
+            Mapping::StrainEng,
+            "sigma_top_Pa",
+            None,
+            Branch::Unloading,
+        )
+        .unwrap();
+        assert!((u.x[0] - 0.5).abs() < 1e-12 && (u.x[1] - 0.4).abs() < 1e-12);
+        assert_eq!(u.y, [4e6, 1e6]);
+        let curve = |x: Vec<f64>, y: Vec<f64>| Target {
+            name: "u".into(),
+            kind: TargetKind::Curve {
+                file: "u.csv".into(),
+                curve: Curve { x, y },
+            },
+            mapping: Mapping::StrainEng,
+            y: Quantity::SigmaTop,
+            weight: 1.0,
+            fill_density: None,
+            branch: Branch::Unloading,
+        };
+        // Halfway down the run's unloading: 2.5 MPa.
+        let s = score(
+            &[curve(vec![0.5, 0.45, 0.4], vec![4e6, 2.5e6, 1e6])],
+            &t,
+            "run.csv",
+        );
+        assert_eq!(s.targets[0].as_ref().unwrap().r_squared, Some(1.0));
+        // Below the end of an unloading that still carries load: outside the branch.
+        let below = [curve(vec![0.5, 0.4, 0.3], vec![4e6, 1e6, 0.0])];
+        assert!(score(&below, &t, "run.csv")
+            .error
+            .unwrap()
+            .contains("unloading branch"));
+        // An unloading that ended at zero plate stress: the plate is free below its end.
+        let lifted = Table::parse(
+            "H_m,sigma_top_Pa\n1.0e-3,0\n0.5e-3,4e6\n0.6e-3,-1e3\n",
+            "lifted.csv",
+        )
+        .unwrap();
+        let s = score(&below, &lifted, "lifted.csv");
+        let r = s.targets[0].as_ref().unwrap();
+        assert_eq!(r.simulated[2], 0.0, "{:?}", s.error);
+    }
+
+    #[test]
+    fn an_ensemble_scores_its_mean_curve() {
+        let t = run();
+        let mut t2 = run();
+        for r in &mut t2.rows {
+            r[1] *= 1.1;
+            r[5] += 1.0;
+        }
+        let p = [point(Mapping::StrainCurrent, 0.625, 2.0e6, None)];
+        let s = score_members(&p, &[(&t, "a.csv"), (&t2, "b.csv")]);
+        let r = s.targets[0].as_ref().unwrap();
+        // The members give 2.5 and 2.75 MPa: the mean 2.625 MPa.
+        assert!((r.simulated[0] - 2.625e6).abs() < 1e-6);
+        assert!((r.relative_error.unwrap() - 0.3125).abs() < 1e-12);
+        assert_eq!(s.behind_plates_max, 3.0);
+    }
+
+    #[test]
     fn curves_score_by_r_squared() {
         let t = run();
         let exact = Target {
@@ -448,6 +616,7 @@ H_m,sigma_top_Pa,mean_pressure_Pa,D_nom,D_corr,behind_plates,gain_max
             y: Quantity::SigmaTop,
             weight: 2.0,
             fill_density: None,
+            branch: Branch::Loading,
         };
         let s = score(std::slice::from_ref(&exact), &t, "run.csv");
         assert_eq!(s.targets[0].as_ref().unwrap().r_squared, Some(1.0));

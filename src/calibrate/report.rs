@@ -240,8 +240,9 @@ pub fn confirm_liggghts(case: &Case, out: &Path, fit: &Fit) -> Result<Confirmati
         .map(|t| {
             let mut t = t.clone();
             if let TargetKind::Curve { curve, .. } = &mut t.kind {
-                if let Ok(b) = mapped_branch(&table, &origin, t.mapping, t.y.column(), t.fill_density) {
-                    let (lo, hi) = (b.x[0], b.x[b.x.len() - 1]);
+                if let Ok(b) = mapped_branch(&table, &origin, t.mapping, t.y.column(), t.fill_density, t.branch) {
+                    let (a, z) = (b.x[0], b.x[b.x.len() - 1]);
+                    let (lo, hi) = (a.min(z), a.max(z));
                     let keep: Vec<usize> =
                         (0..curve.x.len()).filter(|&i| curve.x[i] >= lo && curve.x[i] <= hi).collect();
                     if keep.len() >= 3 && keep.len() < curve.x.len() {
@@ -298,8 +299,14 @@ pub fn overlay(case: &Case, best: &Record, path: &Path) -> Result<(), String> {
             label: format!("target {} ({})", t.name, t.y.name()),
             points: xs.iter().zip(&ys).map(|(&x, &y)| (x, y * 1e-6)).collect(),
         });
-        if let Ok(branch) = mapped_branch(&table, &origin, t.mapping, t.y.column(), t.fill_density)
-        {
+        if let Ok(branch) = mapped_branch(
+            &table,
+            &origin,
+            t.mapping,
+            t.y.column(),
+            t.fill_density,
+            t.branch,
+        ) {
             style.dashed.push(series.len());
             colors.push(2 * k + 1);
             series.push(Series {

@@ -20,26 +20,50 @@ use crate::analysis::curve::Table;
 use crate::run::output::num;
 
 use super::case::Case;
-use super::objective::{score, Score};
+use super::objective::{score_members, Score};
 
-/// One evaluated point.
+/// One run of an evaluated point (the only one, or one member of its `[ensemble]`).
 #[derive(Clone, Debug)]
-pub struct Record {
+pub struct Member {
     /// NNN of its files.
     pub index: usize,
-    /// Parameter values, in case order.
-    pub values: Vec<f64>,
     /// The cache key (command without output paths).
     pub key: String,
     /// The full command line.
     pub command: String,
     /// The compaction table.
     pub csv: PathBuf,
-    /// The run scored against the case's targets.
-    pub score: Score,
     /// Wall-clock time of the run, s (of the original run when cached).
     pub wall_s: f64,
     /// Reused from an earlier session.
+    pub cached: bool,
+    /// Exit status (0: finished) and the reason of a failure.
+    pub exit: i32,
+    /// Why the run failed (empty when it did not).
+    pub message: String,
+}
+
+/// One evaluated point.
+#[derive(Clone, Debug)]
+pub struct Record {
+    /// NNN of its (first member's) files.
+    pub index: usize,
+    /// Parameter values, in case order.
+    pub values: Vec<f64>,
+    /// The cache key (command without output paths; an ensemble's: its members' keys).
+    pub key: String,
+    /// The (first member's) full command line.
+    pub command: String,
+    /// The (first member's) compaction table.
+    pub csv: PathBuf,
+    /// The point's runs: one, or the members of the `[ensemble]` in its order.
+    pub members: Vec<Member>,
+    /// The run (the members' mean curve) scored against the case's targets.
+    pub score: Score,
+    /// Wall-clock time of the run, s (of the original run when cached; an ensemble's: the sum
+    /// over its members).
+    pub wall_s: f64,
+    /// Reused from an earlier session (every member).
     pub cached: bool,
 }
 
@@ -180,6 +204,9 @@ impl<'a> Runner<'a> {
         ] {
             header.push(h.into());
         }
+        if let Some(e) = &case.ensemble {
+            header.push(format!("members_{}", e.var));
+        }
         table
             .write_record(&header)
             .and_then(|_| table.flush().map_err(csv::Error::from))
@@ -199,14 +226,17 @@ impl<'a> Runner<'a> {
         })
     }
 
-    /// The command words of evaluation `index` at `values` (without the executable) and the
-    /// cache key.
-    fn command(&self, index: usize, values: &[f64]) -> (Vec<String>, String) {
+    /// The command words of evaluation `index` at `values`, ensemble member `member` (without
+    /// the executable), and the cache key.
+    fn command(&self, index: usize, values: &[f64], member: usize) -> (Vec<String>, String) {
         let case = self.case;
         let base = self.eval_dir.join(format!("{index:03}"));
         let mut vars: Vec<(String, String)> = case.vars.clone();
         for (p, v) in case.parameters.iter().zip(values) {
             vars.push((p.name.clone(), num(*v)));
+        }
+        if let Some(e) = &case.ensemble {
+            vars.push((e.var.clone(), e.values[member].clone()));
         }
         let head: Vec<String> = vec![
             "run".into(),
@@ -248,67 +278,92 @@ impl<'a> Runner<'a> {
         format!("{} {}", shell_word(&shown_path(&self.exe)), line_of(words))
     }
 
-    /// Score a finished run's table.
-    fn score_csv(&self, csv: &Path) -> Score {
-        match Table::load(csv) {
-            Ok(table) => score(&self.case.targets, &table, &csv.display().to_string()),
-            Err(e) => Score::failed(self.case.targets.len(), e),
+    /// Score a point whose runs have all ended: the members' mean curve (one member: its run).
+    fn score_members(&self, members: &[Member]) -> Score {
+        let n = self.case.targets.len();
+        if let Some(m) = members.iter().find(|m| m.exit != 0) {
+            return Score::failed(n, m.message.clone());
         }
+        let mut tables = Vec::with_capacity(members.len());
+        for m in members {
+            match Table::load(&m.csv) {
+                Ok(t) => tables.push((t, m.csv.display().to_string())),
+                Err(e) => return Score::failed(n, e),
+            }
+        }
+        let refs: Vec<(&Table, &str)> = tables.iter().map(|(t, o)| (t, o.as_str())).collect();
+        score_members(&self.case.targets, &refs)
     }
 
     /// Evaluate the points (parameter values, in case order): cached ones at once, the others
-    /// `jobs` at a time. Returns the indices into [`Runner::records`].
+    /// `jobs` runs at a time (an ensemble's members are runs of their own). Returns the indices
+    /// into [`Runner::records`].
     pub fn evaluate(&mut self, points: &[Vec<f64>]) -> Vec<usize> {
+        let k = self.case.ensemble.as_ref().map_or(1, |e| e.values.len());
         let mut slots = Vec::with_capacity(points.len());
-        let mut to_run: Vec<(usize, Vec<String>)> = Vec::new();
+        let mut to_run: Vec<(usize, usize, Vec<String>)> = Vec::new();
         for values in points {
             let values: Vec<f64> = values.iter().map(|&v| round7(v)).collect();
-            let (_, key) = self.command(0, &values);
+            let keys: Vec<String> = (0..k).map(|m| self.command(0, &values, m).1).collect();
+            let key = keys.join("\n");
             if let Some(&r) = self.by_key.get(&key) {
                 slots.push(r);
                 continue;
             }
-            let record = if let Some(prev) = self.previous.get(&key) {
-                let (words, _) = self.command(prev.index, &values);
-                let csv = self.eval_dir.join(format!("{:03}.csv", prev.index));
-                let score = if prev.exit == 0 {
-                    self.score_csv(&csv)
-                } else {
-                    Score::failed(
-                        self.case.targets.len(),
-                        format!("the run exited with status {}", prev.exit),
-                    )
+            let r = self.records.len();
+            let mut members = Vec::with_capacity(k);
+            for (m, mkey) in keys.into_iter().enumerate() {
+                let (index, prev) = match self.previous.get(&mkey) {
+                    Some(prev) => (prev.index, Some((prev.exit, prev.wall_s))),
+                    None => {
+                        self.next_index += 1;
+                        (self.next_index - 1, None)
+                    }
                 };
-                Record {
-                    index: prev.index,
-                    values,
-                    key: key.clone(),
-                    command: self.command_line(&words),
-                    csv,
-                    score,
-                    wall_s: prev.wall_s,
-                    cached: true,
-                }
-            } else {
-                let index = self.next_index;
-                self.next_index += 1;
-                let (words, _) = self.command(index, &values);
-                let csv = self.eval_dir.join(format!("{index:03}.csv"));
-                to_run.push((self.records.len(), words.clone()));
-                Record {
+                let (words, _) = self.command(index, &values, m);
+                let (exit, wall_s, message) = match prev {
+                    Some((exit, wall)) => (
+                        exit,
+                        wall,
+                        if exit == 0 {
+                            String::new()
+                        } else {
+                            format!("the run exited with status {exit}")
+                        },
+                    ),
+                    None => {
+                        to_run.push((r, m, words.clone()));
+                        (-1, f64::NAN, "not run".to_string())
+                    }
+                };
+                members.push(Member {
                     index,
-                    values,
-                    key: key.clone(),
+                    key: mkey,
                     command: self.command_line(&words),
-                    csv,
-                    score: Score::failed(self.case.targets.len(), "not run".into()),
-                    wall_s: f64::NAN,
-                    cached: false,
-                }
+                    csv: self.eval_dir.join(format!("{index:03}.csv")),
+                    wall_s,
+                    cached: prev.is_some(),
+                    exit,
+                    message,
+                });
+            }
+            let cached = members.iter().all(|m| m.cached);
+            let score = if cached {
+                self.score_members(&members)
+            } else {
+                Score::failed(self.case.targets.len(), "not run".into())
             };
-            let cached = record.cached;
-            self.records.push(record);
-            let r = self.records.len() - 1;
+            self.records.push(Record {
+                index: members[0].index,
+                values,
+                key: key.clone(),
+                command: members[0].command.clone(),
+                csv: members[0].csv.clone(),
+                wall_s: members.iter().map(|m| m.wall_s).sum(),
+                members,
+                score,
+                cached,
+            });
             self.by_key.insert(key, r);
             slots.push(r);
             if cached {
@@ -319,49 +374,63 @@ impl<'a> Runner<'a> {
         slots
     }
 
-    /// Run the subprocesses, `jobs` at a time; report each as it ends.
-    fn run_all(&mut self, to_run: Vec<(usize, Vec<String>)>) {
+    /// Run the subprocesses (record, member, words), `jobs` at a time; report each point as its
+    /// last run ends.
+    fn run_all(&mut self, to_run: Vec<(usize, usize, Vec<String>)>) {
         if to_run.is_empty() {
             return;
         }
+        let mut pending: HashMap<usize, usize> = HashMap::new();
+        for (r, _, _) in &to_run {
+            *pending.entry(*r).or_default() += 1;
+        }
         let queue = Mutex::new(to_run.into_iter());
-        let (tx, rx) = mpsc::channel::<(usize, i32, f64, String)>();
+        let (tx, rx) = mpsc::channel::<(usize, usize, i32, f64, String)>();
         let workers = self.jobs.min(queue.lock().map(|q| q.len()).unwrap_or(1));
         let exe = self.exe.clone();
         let eval_dir = self.eval_dir.clone();
-        let keys: Vec<(usize, String, usize)> = self
+        let members: Vec<Vec<(String, usize)>> = self
             .records
             .iter()
-            .enumerate()
-            .map(|(r, rec)| (r, rec.key.clone(), rec.index))
+            .map(|rec| {
+                rec.members
+                    .iter()
+                    .map(|m| (m.key.clone(), m.index))
+                    .collect()
+            })
             .collect();
         std::thread::scope(|scope| {
             for _ in 0..workers {
                 let tx = tx.clone();
-                let (queue, exe, eval_dir, keys) = (&queue, &exe, &eval_dir, &keys);
+                let (queue, exe, eval_dir, members) = (&queue, &exe, &eval_dir, &members);
                 scope.spawn(move || loop {
                     let next = queue.lock().ok().and_then(|mut q| q.next());
-                    let Some((r, words)) = next else { break };
-                    let (_, key, index) = &keys[r];
+                    let Some((r, m, words)) = next else { break };
+                    let (key, index) = &members[r][m];
                     let (exit, wall, message) = run_one(exe, eval_dir, *index, key, &words);
-                    if tx.send((r, exit, wall, message)).is_err() {
+                    if tx.send((r, m, exit, wall, message)).is_err() {
                         break;
                     }
                 });
             }
             drop(tx);
-            for (r, exit, wall, message) in rx {
+            for (r, m, exit, wall, message) in rx {
                 self.runs += 1;
-                let csv = self.records[r].csv.clone();
-                let score = if exit == 0 {
-                    self.score_csv(&csv)
-                } else {
-                    Score::failed(self.case.targets.len(), message)
-                };
-                let rec = &mut self.records[r];
-                rec.score = score;
-                rec.wall_s = wall;
-                self.report(r);
+                let member = &mut self.records[r].members[m];
+                member.exit = exit;
+                member.wall_s = wall;
+                member.message = message;
+                let left = pending.get_mut(&r).map(|n| {
+                    *n -= 1;
+                    *n
+                });
+                if left == Some(0) {
+                    let score = self.score_members(&self.records[r].members);
+                    let rec = &mut self.records[r];
+                    rec.score = score;
+                    rec.wall_s = rec.members.iter().map(|m| m.wall_s).sum();
+                    self.report(r);
+                }
             }
         });
     }
@@ -417,6 +486,16 @@ impl<'a> Runner<'a> {
         row.push(if rec.cached { "yes" } else { "no" }.into());
         row.push(rec.score.error.clone().unwrap_or_default());
         row.push(rec.command.clone());
+        if case.ensemble.is_some() {
+            // The members' files NNN, in the ensemble's order.
+            row.push(
+                rec.members
+                    .iter()
+                    .map(|m| format!("{:03}", m.index))
+                    .collect::<Vec<_>>()
+                    .join(" "),
+            );
+        }
         let _ = self
             .table
             .write_record(&row)

@@ -72,11 +72,58 @@ pub struct Ensemble {
     pub values: Vec<String>,
 }
 
-#[derive(Deserialize)]
+/// `[ensemble]` as written: `var = "NAME"`, `values = [...]` (strings or numbers).
+#[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RawEnsemble {
-    var: String,
-    values: Vec<toml::Value>,
+pub struct RawEnsemble {
+    /// The deck variable that tells the members apart.
+    pub var: String,
+    /// Its value in each member.
+    pub values: Vec<toml::Value>,
+}
+
+impl Ensemble {
+    /// Check an `[ensemble]` (shared by the study and `mcdem calibrate`): 2 to 50 distinct
+    /// values, a variable other than the output prefix `out_var`; `set_in` names where the case
+    /// already sets `var` (then the members would not differ), if it does.
+    pub fn parse(
+        var: &str,
+        values: &[toml::Value],
+        out_var: &str,
+        set_in: Option<&str>,
+    ) -> Result<Ensemble, String> {
+        let values = values
+            .iter()
+            .map(|v| value_text("ensemble.values", v))
+            .collect::<Result<Vec<_>, _>>()?;
+        if !(2..=50).contains(&values.len()) {
+            return Err(format!(
+                "ensemble.values has {} member(s): allowed 2 to 50",
+                values.len()
+            ));
+        }
+        for (k, v) in values.iter().enumerate() {
+            if values[..k].contains(v) {
+                return Err(format!(
+                    "ensemble.values: '{v}' is given twice (every member must differ)"
+                ));
+            }
+        }
+        if var.is_empty() || var == out_var {
+            return Err(format!(
+                "ensemble.var = '{var}': a deck variable other than the output prefix"
+            ));
+        }
+        if let Some(place) = set_in {
+            return Err(format!(
+                "ensemble.var = '{var}' is also set in {place}: the members would not differ"
+            ));
+        }
+        Ok(Ensemble {
+            var: var.to_string(),
+            values,
+        })
+    }
 }
 
 #[derive(Deserialize)]
@@ -262,45 +309,19 @@ impl Case {
         let ensemble = match &raw.ensemble {
             None => None,
             Some(e) => {
-                let values = e
-                    .values
-                    .iter()
-                    .map(|v| value_text("ensemble.values", v))
-                    .collect::<Result<Vec<_>, _>>()
-                    .map_err(at)?;
-                if !(2..=50).contains(&values.len()) {
-                    return Err(at(format!(
-                        "ensemble.values has {} member(s): allowed 2 to 50",
-                        values.len()
-                    )));
-                }
-                for (k, v) in values.iter().enumerate() {
-                    if values[..k].contains(v) {
-                        return Err(at(format!(
-                            "ensemble.values: '{v}' is given twice (every member must differ)"
-                        )));
-                    }
-                }
-                if e.var.is_empty() || e.var == out_var_name(&raw.out_var) {
-                    return Err(at(format!(
-                        "ensemble.var = '{}': a deck variable other than the output prefix",
-                        e.var
-                    )));
-                }
                 let clash = raw.vars.contains_key(&e.var)
                     || settings
                         .iter()
                         .any(|s| s.vars.iter().any(|(k, _)| k == &e.var));
-                if clash {
-                    return Err(at(format!(
-                        "ensemble.var = '{}' is also set in [vars] or a setting: the members would not differ",
-                        e.var
-                    )));
-                }
-                Some(Ensemble {
-                    var: e.var.clone(),
-                    values,
-                })
+                Some(
+                    Ensemble::parse(
+                        &e.var,
+                        &e.values,
+                        out_var_name(&raw.out_var),
+                        clash.then_some("[vars] or a setting"),
+                    )
+                    .map_err(at)?,
+                )
             }
         };
         let base = path.parent().unwrap_or(Path::new(""));
