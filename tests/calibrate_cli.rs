@@ -222,6 +222,46 @@ fn beta_from_the_loading_curve_by_brent_minimisation() {
 }
 
 #[test]
+fn an_ensemble_on_loading_and_unloading() {
+    let _heavy = HEAVY.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = scratch("calibrate", "ensemble");
+    let case = dir.join("ensemble.toml");
+    let target = |name: &str, branch: &str| {
+        format!(
+            "[[target]]\nkind = \"curve\"\nname = \"{name}\"\nfile = \"{}\"\nx_column = \"strain\"\ny_column = \"sigma_top_Pa\"\nbranch = \"{branch}\"\nmapping = \"strain_current\"\ny = \"sigma_top\"\n",
+            target().display()
+        )
+    };
+    let targets = format!(
+        "{}{}[ensemble]\nvar = \"mscale\"\nvalues = [1, 1.000000000001]\n",
+        target("loading", "loading"),
+        target("unloading", "unloading")
+    );
+    std::fs::write(
+        &case,
+        case_text(
+            &targets,
+            "r2_target = 1.0\nmax_evaluations = 4\nsensitivity = false\nmethod = \"gauss-newton\"",
+        ),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let (ok, stdout, stderr) = calibrate(&case, &out);
+    assert!(ok, "{stdout}\n{stderr}");
+    let r = result(&out);
+    // Every evaluation is two runs, the members listed in evaluations.csv.
+    assert_eq!(int(&r, "runs"), 2 * int(&r, "evaluations"), "{stdout}");
+    let evals = std::fs::read_to_string(out.join("evaluations.csv")).unwrap();
+    let header = evals.lines().next().unwrap();
+    assert!(
+        header.contains("r2_unloading") && header.ends_with(",members_mscale"),
+        "{header}"
+    );
+    let r2 = r["metrics"]["unloading"]["r_squared"].as_float().unwrap();
+    assert!(r2 > 0.99, "unloading R² {r2}\n{stdout}");
+}
+
+#[test]
 fn broken_cases_stop_with_one_line() {
     let dir = scratch("calibrate", "errors");
     let case = dir.join("bad.toml");
