@@ -321,3 +321,20 @@ fn wall_reflect_errors() {
         "v_top is a variable of style index; a face needs an equal-style variable",
     );
 }
+
+/// Two `fix wall/gran ... mesh` fixes: LIGGGHTS stops with "More than one wall of type 'mesh'
+/// is not supported"; mcdem refuses the second at its line.
+#[test]
+fn two_mesh_walls_are_refused_as_liggghts_refuses_them() {
+    let plate = "solid p\nfacet normal 0 0 1\nouter loop\nvertex -1e-3 -1e-3 -4e-4\nvertex 1e-3 -1e-3 -4e-4\nvertex 0 1e-3 -4e-4\nendloop\nendfacet\nendsolid p\n";
+    let walls = "fix a all mesh/surface file p.stl type 1\nfix b all mesh/surface file p.stl type 1 move 0 0 7e-4\nfix wa all wall/gran model hertz tangential history mesh n_meshes 1 meshes a\nfix wb all wall/gran model hertz tangential history mesh n_meshes 1 meshes b";
+    let text = deck("0.3", "1e-8", walls);
+    let m = fails(
+        "two-mesh-walls",
+        &text,
+        &[("p.stl", plate)],
+        &line_of(&text, "fix wb"),
+        "fix 'wa' (deck.in:",
+    );
+    assert!(m.contains("More than one wall of type mesh"), "{m}");
+}

@@ -56,11 +56,13 @@ impl Domain {
         }
     }
 
-    /// Map a position into the box in the periodic dimensions (LAMMPS `Domain::pbc`).
-    pub fn wrap(&self, x: &mut Vector3<f64>) {
+    /// Map a position into the box in the periodic dimensions (LAMMPS `Domain::pbc`); `image`
+    /// counts the periods crossed (LAMMPS image flags: +1 for each wrap from the high side).
+    pub fn wrap(&self, x: &mut Vector3<f64>, image: &mut [i32; 3]) {
         for k in 0..3 {
             if self.periodic[k] {
                 let l = self.hi[k] - self.lo[k];
+                let before = x[k];
                 if x[k] < self.lo[k] {
                     x[k] += l;
                     if x[k] < self.lo[k] {
@@ -74,6 +76,9 @@ impl Domain {
                     }
                 }
                 x[k] = x[k].max(self.lo[k]);
+                if x[k] != before {
+                    image[k] += ((before - x[k]) / l).round() as i32;
+                }
             }
         }
     }
@@ -150,8 +155,14 @@ mod tests {
         assert!((v.x + 0.1).abs() < 1e-15 && (v.y - 0.5).abs() < 1e-15);
         assert_eq!(v.z, 2.9, "z is not periodic");
         let mut x = Vector3::new(1.25, -0.5, 1.0);
-        d.wrap(&mut x);
+        let mut image = [0; 3];
+        d.wrap(&mut x, &mut image);
         assert!((x.x - 0.25).abs() < 1e-15 && (x.y - 1.5).abs() < 1e-15);
+        assert_eq!(image, [1, -1, 0]);
+        let mut far = Vector3::new(-7.5, 4.5, 1.0);
+        d.wrap(&mut far, &mut image);
+        assert!((far.x - 0.5).abs() < 1e-12 && (far.y - 0.5).abs() < 1e-12);
+        assert_eq!(image, [-7, 1, 0], "several periods at once");
         let mut y = Vector3::new(3.1, 0.5, 0.5);
         d.remap_near(&mut y, &Vector3::new(0.05, 0.5, 0.5));
         assert!((y.x - 0.1).abs() < 1e-12);

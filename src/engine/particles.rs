@@ -82,6 +82,9 @@ pub struct Particles {
     pub force: Vec<Vector3<f64>>,
     /// Torques of the last evaluation, N·m.
     pub torque: Vec<Vector3<f64>>,
+    /// Image flags (LAMMPS `ix iy iz`): the periods a particle crossed in each periodic
+    /// dimension since it was created, counted when positions are wrapped.
+    pub image: Vec<[i32; 3]>,
     index: HashMap<u64, usize>,
 }
 
@@ -128,6 +131,7 @@ impl Particles {
         self.omega.push(p.omega);
         self.force.push(Vector3::zeros());
         self.torque.push(Vector3::zeros());
+        self.image.push([0; 3]);
         Ok(k)
     }
 

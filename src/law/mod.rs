@@ -3,6 +3,7 @@
 //! * [`params`]: materials, pair coefficients, options and their validation;
 //! * [`pair`]: pair constants E*, G*, ν_eq, β_e and per-contact R*, m*, k1, k2, kc, δ*_max;
 //! * [`normal`]: the hysteretic adhesive elastic–plastic law;
+//! * [`hooke`]: LIGGGHTS' linear `model hooke` (k from the characteristic velocity);
 //! * [`multicontact`]: the β·ν·A·P term;
 //! * [`damping`], [`tangential`], [`rolling`]: the LIGGGHTS-compatible dissipative parts;
 //! * [`stress`]: the per-contact contribution to the particle stress trace;
@@ -15,6 +16,7 @@
 pub mod contact;
 pub mod damping;
 pub mod gain;
+pub mod hooke;
 pub mod lanes;
 pub mod multicontact;
 pub mod normal;

@@ -49,6 +49,10 @@ pub struct PairLaw {
     /// Lagged or consistent evaluation of the multi-contact term in time, with the sweep
     /// parameters (docs/model.md §11.3): read by the engines, not by a contact evaluation.
     pub evaluation: Evaluation,
+    /// LIGGGHTS `model hooke`'s characteristic velocity, m/s: when > 0, k1 of each contact is
+    /// Hooke's stiffness from R*, m* and E* ([`super::hooke::hooke_stiffness`]); 0 for every
+    /// other law. Set by [`PairLaw::hooke`].
+    pub characteristic_velocity: f64,
     /// The size-independent parts of the per-contact constants (see [`PairLaw::contact_constants`]).
     scaling: ContactScaling,
 }
@@ -124,6 +128,7 @@ impl PairLaw {
                 * poisson_eq
                 * combine_factor(options.mc_combine),
             evaluation: Evaluation::DEFAULT,
+            characteristic_velocity: 0.0,
             scaling,
         })
     }
@@ -275,7 +280,16 @@ impl PairLaw {
         let k = &self.scaling;
         let (effective_radius, sqrt_effective_radius) =
             (r.effective_radius, r.sqrt_effective_radius);
-        let loading = self.loading_stiffness(exponent, sqrt_effective_radius);
+        let loading = if self.characteristic_velocity > 0.0 {
+            super::hooke::hooke_stiffness(
+                self.effective_youngs_modulus,
+                sqrt_effective_radius,
+                effective_mass,
+                self.characteristic_velocity,
+            )
+        } else {
+            self.loading_stiffness(exponent, sqrt_effective_radius)
+        };
         // R*ⁿ
         let radius_power = match exponent {
             Exponent::ThreeHalves => effective_radius * sqrt_effective_radius,

@@ -92,6 +92,25 @@ pub fn rayleigh_timestep(radius: f64, density: f64, material: &Material) -> f64 
     std::f64::consts::PI * radius * (density / shear).sqrt() / (0.1631 * nu + 0.8766)
 }
 
+/// LIGGGHTS' Hertz collision-time estimate t_H = 2.87·(m²/(R·E*²·v))^(1/5), s, for a mass m
+/// (kg), radius R (m), effective modulus E* (Pa) and impact velocity v (m/s); infinite for
+/// v = 0. (`fix check/timestep/gran` evaluates it with a particle's full mass, half its radius
+/// and twice the fastest particle's speed, as LIGGGHTS does.)
+pub fn hertz_time(mass: f64, radius: f64, effective_youngs_modulus: f64, velocity: f64) -> f64 {
+    let e2 = effective_youngs_modulus * effective_youngs_modulus;
+    2.87 * (mass * mass / (radius * e2 * velocity)).powf(0.2)
+}
+
+impl PairLaw {
+    /// `fix check/timestep/gran`'s Hertz time of a particle of radius `radius` (m) and
+    /// density `density` (kg/m³) against its own type at `speed` (m/s): [`hertz_time`] with the
+    /// particle's full mass, half its radius and this law's E*, as LIGGGHTS evaluates it.
+    pub fn liggghts_hertz_time(&self, radius: f64, density: f64, speed: f64) -> f64 {
+        let mass = 4.0 / 3.0 * std::f64::consts::PI * radius * radius * radius * density;
+        hertz_time(mass, 0.5 * radius, self.effective_youngs_modulus, speed)
+    }
+}
+
 /// Both engines refuse a run whose time step `dt` exceeds `rayleigh`, the smallest Rayleigh
 /// time step of its particles (docs/model.md §12): the message, or None when `dt` is allowed.
 pub fn rayleigh_refusal(dt: f64, rayleigh: f64) -> Option<String> {

@@ -4,7 +4,8 @@
 
 use nalgebra::Vector3;
 
-use crate::deck::command::{ComputeStyle, DumpColumn, DumpStyle, MeshField};
+use crate::deck::command::{BoundaryKind, ComputeStyle, DumpColumn, DumpStyle, MeshField};
+use crate::deck::format::format_g;
 use crate::deck::EvalContext;
 use crate::engine::{Particles, SPHERE_INERTIA};
 
@@ -69,31 +70,72 @@ impl State {
                 let p = self.parts();
                 let idx: Vec<usize> = (0..p.len()).filter(|&i| p.group[i] & d.mask != 0).collect();
                 let pos: Vec<Vector3<f64>> = idx.iter().map(|&i| p.position[i]).collect();
-                let dv = |f: &dyn Fn(usize) -> f64| idx.iter().map(|&i| f(i)).collect::<Vec<f64>>();
-                let mut arrays = Vec::new();
-                for c in cols {
-                    let name = c.name();
-                    let a = match *c {
-                        DumpColumn::X(_) => continue,
-                        DumpColumn::Id => {
-                            VtkArray::Int(name, idx.iter().map(|&i| p.id[i] as i64).collect())
-                        }
-                        DumpColumn::Type => VtkArray::Int(
-                            name,
-                            idx.iter().map(|&i| p.atom_type[i] as i64).collect(),
+                let arrays = vtk_fields(cols)
+                    .into_iter()
+                    .map(|f| match f {
+                        VtkField::Scalar(c) if c.is_integer() => VtkArray::Int(
+                            c.name(),
+                            idx.iter()
+                                .map(|&i| self.column_value(c, i) as i64)
+                                .collect(),
                         ),
-                        DumpColumn::Mass => VtkArray::Double(name, dv(&|i| p.mass[i])),
-                        DumpColumn::Density => VtkArray::Double(name, dv(&|i| self.density[i])),
-                        DumpColumn::V(k) => VtkArray::Double(name, dv(&|i| p.velocity[i][k])),
-                        DumpColumn::F(k) => VtkArray::Double(name, dv(&|i| p.force[i][k])),
-                        DumpColumn::Omega(k) => VtkArray::Double(name, dv(&|i| p.omega[i][k])),
-                        DumpColumn::Torque(k) => VtkArray::Double(name, dv(&|i| p.torque[i][k])),
-                        DumpColumn::Radius => VtkArray::Double(name, dv(&|i| p.radius[i])),
-                        DumpColumn::Diameter => VtkArray::Double(name, dv(&|i| 2.0 * p.radius[i])),
-                    };
-                    arrays.push(a);
-                }
+                        VtkField::Scalar(c) => VtkArray::Double(
+                            c.name(),
+                            idx.iter().map(|&i| self.column_value(c, i)).collect(),
+                        ),
+                        VtkField::Vector(name, DumpColumn::Image(_)) => {
+                            VtkArray::IntVector(name, idx.iter().map(|&i| p.image[i]).collect())
+                        }
+                        VtkField::Vector(name, c) => VtkArray::Vector(
+                            name,
+                            idx.iter()
+                                .map(|&i| {
+                                    Vector3::from_fn(|k, _| self.column_value(c.component(k), i))
+                                })
+                                .collect(),
+                        ),
+                    })
+                    .collect::<Vec<_>>();
                 Ok(particle_vtk(step, &pos, &arrays))
+            }
+            DumpStyle::Custom(cols) => {
+                let p = self.parts();
+                let idx: Vec<usize> = (0..p.len()).filter(|&i| p.group[i] & d.mask != 0).collect();
+                let (lo, hi) = self.box_bounds()?;
+                let letter = |k: BoundaryKind| match k {
+                    BoundaryKind::Periodic => 'p',
+                    BoundaryKind::Fixed => 'f',
+                    BoundaryKind::Shrink => 's',
+                    BoundaryKind::ShrinkMin => 'm',
+                };
+                let bounds: Vec<String> = self
+                    .boundary
+                    .iter()
+                    .map(|b| format!("{}{}", letter(b[0]), letter(b[1])))
+                    .collect();
+                let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
+                let mut s = format!(
+                    "ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS {}\n",
+                    idx.len(),
+                    bounds.join(" ")
+                );
+                for k in 0..3 {
+                    s += &format!("{} {}\n", format_g(lo[k], 6), format_g(hi[k], 6));
+                }
+                s += &format!("ITEM: ATOMS {} \n", names.join(" "));
+                for &i in &idx {
+                    for c in cols {
+                        let v = self.column_value(*c, i);
+                        if c.is_integer() {
+                            s += &format!("{} ", v as i64);
+                        } else {
+                            s += &format_g(v, 6);
+                            s.push(' ');
+                        }
+                    }
+                    s.push('\n');
+                }
+                Ok(s)
             }
             DumpStyle::MeshVtk { fields, meshes } => {
                 let (tris, ids, vel) = self.mesh_triangles(meshes)?;
@@ -123,6 +165,42 @@ impl State {
                 Ok(ascii_stl(&format!("mcdem_step_{step}"), &tris))
             }
         }
+    }
+
+    /// The value of per-atom column `c` for particle `i`.
+    fn column_value(&self, c: DumpColumn, i: usize) -> f64 {
+        let p = self.parts();
+        match c {
+            DumpColumn::Id => p.id[i] as f64,
+            DumpColumn::Type => p.atom_type[i] as f64,
+            DumpColumn::Mass => p.mass[i],
+            DumpColumn::Density => self.density[i],
+            DumpColumn::X(k) => p.position[i][k],
+            DumpColumn::Image(k) => p.image[i][k] as f64,
+            DumpColumn::V(k) => p.velocity[i][k],
+            DumpColumn::F(k) => p.force[i][k],
+            DumpColumn::Omega(k) => p.omega[i][k],
+            DumpColumn::Torque(k) => p.torque[i][k],
+            DumpColumn::Radius => p.radius[i],
+            DumpColumn::Diameter => 2.0 * p.radius[i],
+        }
+    }
+
+    /// The `*_boundingBox.vtk` file LIGGGHTS writes next to each `custom/vtk` snapshot: the box
+    /// as a 2×2×2 rectilinear grid.
+    pub(crate) fn bounding_box_vtk(&self) -> Result<String, String> {
+        let (lo, hi) = self.box_bounds()?;
+        let mut s = String::from(
+            "# vtk DataFile Version 3.0\nGenerated by mcdem\nASCII\nDATASET RECTILINEAR_GRID\nDIMENSIONS 2 2 2\n",
+        );
+        for (k, axis) in ["X", "Y", "Z"].iter().enumerate() {
+            s += &format!(
+                "{axis}_COORDINATES 2 double\n{} {}\n",
+                super::output::num(lo[k]),
+                super::output::num(hi[k])
+            );
+        }
+        Ok(s)
     }
 
     /// Current triangles of the named meshes (all when empty), with the mesh index and velocity
@@ -318,6 +396,12 @@ impl EvalContext for State {
             FixKind::PropertyAtom { defaults, .. } if defaults.len() == 1 && index.is_some() => {
                 self.fix_atom(id, index.unwrap_or(0) as u64, 1)
             }
+            FixKind::CheckTimestep { values, .. } => match index {
+                Some(k @ 1..=3) => Ok(values[k - 1]),
+                _ => Err(format!(
+                    "fix check/timestep/gran {id} is a vector: f_{id}[1] (Rayleigh fraction), [2] (Hertz fraction), [3] (displacement per step over the skin)"
+                )),
+            },
             _ => Err(format!("fix {} {id} produces no global value", f.style)),
         }
     }
@@ -444,4 +528,42 @@ impl EvalContext for State {
     fn run_bounds(&self) -> Option<(u64, u64)> {
         self.run.map(|r| r.bounds)
     }
+}
+
+/// One field of a `custom/vtk` snapshot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum VtkField {
+    /// A column written on its own.
+    Scalar(DumpColumn),
+    /// A complete x/y/z triple, named as LIGGGHTS names it; the column is its x component.
+    Vector(&'static str, DumpColumn),
+}
+
+/// The fields of a `custom/vtk` dump as LIGGGHTS writes them: each column once, in LIGGGHTS'
+/// order ([`DumpColumn::vtk_rank`]), the positions left out (they are the points), and every
+/// complete triple as one vector.
+fn vtk_fields(cols: &[DumpColumn]) -> Vec<VtkField> {
+    let mut cols: Vec<DumpColumn> = cols
+        .iter()
+        .copied()
+        .filter(|c| !matches!(c, DumpColumn::X(_)))
+        .collect();
+    cols.sort_by_key(|c| c.vtk_rank());
+    cols.dedup();
+    let mut out = Vec::new();
+    let mut k = 0;
+    while k < cols.len() {
+        let c = cols[k];
+        if let Some(name) = c.vector_name() {
+            if cols.get(k + 1) == Some(&c.component(1)) && cols.get(k + 2) == Some(&c.component(2))
+            {
+                out.push(VtkField::Vector(name, c));
+                k += 3;
+                continue;
+            }
+        }
+        out.push(VtkField::Scalar(c));
+        k += 1;
+    }
+    out
 }

@@ -11,6 +11,7 @@
 //! * `engine`: the law table and the engine from the scene, the time-step check;
 //! * `run_cmd`: `run N` and the steps; `stability`: the time-step watch during a run;
 //!   `adapt`: the adaptive time step (`fix dt/adapt/mcdem`) and `fix halt`;
+//!   `timestep_check`: `fix check/timestep/gran`;
 //! * `output_cmds`: `dump`, `print`, thermo, `fix ave/time` averaging, `--compaction-csv`.
 //!
 //! Adding a command: its variant in `deck/command.rs`, its parser in `deck/parse/`, its arm in
@@ -39,6 +40,7 @@ mod run_cmd;
 mod setup;
 mod stability;
 mod state;
+mod timestep_check;
 
 use state::*;
 pub(crate) use state::{DumpEntry, FixKind, State};

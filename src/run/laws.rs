@@ -42,6 +42,9 @@ pub const MCDEM_SETTINGS: &[&str] = &[
 ];
 /// Model settings accepted by `model hertz`.
 pub const HERTZ_SETTINGS: &[&str] = &["tangential_damping", "limitForce", "torsionTorque"];
+/// Model settings accepted by `model hooke` (LIGGGHTS' `viscous`, `ktToKnUser` and the heating
+/// and energy switches are not supported).
+pub const HOOKE_SETTINGS: &[&str] = &["tangential_damping", "limitForce", "torsionTorque"];
 
 /// The global properties defined so far, by name.
 #[derive(Clone, Debug, Default)]
@@ -75,6 +78,16 @@ impl Properties {
                 Ok(v[t - 1])
             }
             Some(_) => Err(format!("property/global {name} must be 'peratomtype'")),
+        }
+    }
+
+    fn scalar(&self, name: &str, who: &str) -> Result<f64, String> {
+        match self.map.get(name) {
+            None => Err(format!(
+                "missing 'fix ID all property/global {name} scalar ...' (needed by {who})"
+            )),
+            Some(PropertyValue::Scalar(v)) => Ok(*v),
+            Some(_) => Err(format!("property/global {name} must be 'scalar'")),
         }
     }
 
@@ -141,7 +154,11 @@ pub fn options(model: &GranularModel) -> Result<Options, String> {
     let (name, allowed) = match model.normal {
         NormalModel::Mcdem => ("mcdem", MCDEM_SETTINGS),
         NormalModel::Hertz => ("hertz", HERTZ_SETTINGS),
+        NormalModel::Hooke => ("hooke", HOOKE_SETTINGS),
     };
+    if model.normal == NormalModel::Hooke {
+        o.exponent = Exponent::Linear;
+    }
     for (key, value) in &model.settings {
         if !allowed.contains(&key.as_str()) {
             return Err(format!(
@@ -376,8 +393,13 @@ pub fn pair_law(
     let mb = material(props, b, ntypes, soft, hard)?;
     let c = coefficients(props, model, &o, a, b, ntypes)?;
     let ev = evaluation(model)?;
-    PairLaw::new(&ma, &mb, &c, &o, kind)
-        .and_then(|l| l.with_evaluation(ev))
+    let law = if model.normal == NormalModel::Hooke {
+        let v = props.scalar("characteristicVelocity", "model hooke")?;
+        PairLaw::hooke(&ma, &mb, &c, &o, kind, v)
+    } else {
+        PairLaw::new(&ma, &mb, &c, &o, kind)
+    };
+    law.and_then(|l| l.with_evaluation(ev))
         .map_err(|e| match kind {
             PairKind::Particle => format!("atom types {a} and {b}: {e}"),
             PairKind::Wall => format!("particle type {a} against wall type {b}: {e}"),

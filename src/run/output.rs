@@ -154,6 +154,8 @@ pub enum VtkArray {
     Double(&'static str, Vec<f64>),
     /// Three components per tuple.
     Vector(&'static str, Vec<Vector3<f64>>),
+    /// Three integers per tuple (image flags).
+    IntVector(&'static str, Vec<[i32; 3]>),
 }
 
 impl VtkArray {
@@ -170,6 +172,12 @@ impl VtkArray {
                 let _ = writeln!(s, "{name} 1 {} double", v.len());
                 for x in v {
                     let _ = writeln!(s, "{}", num(*x));
+                }
+            }
+            VtkArray::IntVector(name, v) => {
+                let _ = writeln!(s, "{name} 3 {} int", v.len());
+                for [a, b, c] in v {
+                    let _ = writeln!(s, "{a} {b} {c}");
                 }
             }
             VtkArray::Vector(name, v) => {

@@ -220,7 +220,11 @@ fn custom_vtk_dumps_one_file_per_snapshot() {
         let t = std::fs::read_to_string(dir.join(format!("p_{step}.vtk"))).unwrap();
         assert!(t.starts_with("# vtk DataFile Version 3.0\n"));
         assert!(t.contains("DATASET POLYDATA\nPOINTS 1 double\n"), "{t}");
-        assert!(t.contains("VERTICES 1 2\n1 0\nPOINT_DATA 1\nFIELD FieldData 5\nid 1 1 int\n1\ntype 1 1 int\n1\nradius 1 1 double\n0.0001\nvx 1 1 double\n0\nfz 1 1 double\n"), "{t}");
+        // LIGGGHTS' field order (id type v f radius), not the deck's.
+        assert!(t.contains("VERTICES 1 2\n1 0\nPOINT_DATA 1\nFIELD FieldData 5\nid 1 1 int\n1\ntype 1 1 int\n1\nvx 1 1 double\n0\nfz 1 1 double\n"), "{t}");
+        assert!(t.contains("\nradius 1 1 double\n0.0001\n"), "{t}");
+        let b = dir.join(format!("p_boundingBox_{step}.vtk"));
+        assert!(b.is_file(), "{}", b.display());
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -416,13 +420,12 @@ fn spatial_order_changes_the_order_not_the_results() {
             .collect();
         let mut by_id = vec![Vec::new(); n + 1];
         let x = vtk_field(&t, "POINTS", n, 3);
-        let fields: Vec<Vec<f64>> = ["fx", "fy", "fz", "tqx", "tqy", "tqz"]
-            .iter()
-            .map(|f| vtk_field(&t, f, n, 1))
-            .collect();
+        // fx fy fz and tqx tqy tqz are written as LIGGGHTS writes them: vectors f and tq.
+        let (f, tq) = (vtk_field(&t, "f", n, 3), vtk_field(&t, "tq", n, 3));
         for (k, &id) in ids.iter().enumerate() {
             let mut v = x[3 * k..3 * k + 3].to_vec();
-            v.extend(fields.iter().map(|f| f[k]));
+            v.extend_from_slice(&f[3 * k..3 * k + 3]);
+            v.extend_from_slice(&tq[3 * k..3 * k + 3]);
             by_id[id] = v;
         }
         (ids, by_id)

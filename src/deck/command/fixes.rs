@@ -84,6 +84,20 @@ pub enum FixStyle {
     /// `halt N v_name OP value [error hard|continue] [message yes|no]` (LAMMPS): stop the run
     /// when the condition holds.
     Halt(Halt),
+    /// `check/timestep/gran N fraction_rayleigh fraction_hertz [warn yes|no]`: every N steps,
+    /// the time step as fractions of the Rayleigh time and of the Hertz collision time
+    /// (outputs `f_ID[1]`, `f_ID[2]`, and `f_ID[3]` the fastest displacement per step over the
+    /// skin), with LIGGGHTS' warnings when a fraction exceeds its limit.
+    CheckTimestep {
+        /// N: check every N steps (≥ 1).
+        every: u64,
+        /// The Rayleigh fraction above which a warning is printed.
+        rayleigh_limit: f64,
+        /// The Hertz fraction above which a warning is printed.
+        hertz_limit: f64,
+        /// `warn no` silences the warnings (the outputs are still computed).
+        warn: bool,
+    },
     /// `property/atom NAME scalar|vector yes|no yes|no yes|no defaults...`: per-atom values.
     /// `mcdemStressTrace` is the MC-DEM stress trace of the LIGGGHTS plugin: column 1 is T_i of
     /// the previous step (Pa), column 2 the accumulator S_i (N·m); `mcdemGain` (scalar) the
@@ -125,6 +139,7 @@ impl FixStyle {
             FixStyle::ParticleDistribution(d) if d.mass_based => "particledistribution/discrete",
             FixStyle::ParticleDistribution(_) => "particledistribution/discrete/numberbased",
             FixStyle::InsertPack(_) => "insert/pack",
+            FixStyle::CheckTimestep { .. } => "check/timestep/gran",
         }
     }
 }

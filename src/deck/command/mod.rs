@@ -588,6 +588,9 @@ pub struct NeighModify {
 pub enum NormalModel {
     /// `hertz`: LIGGGHTS Hertz (elastic, with damping from the restitution).
     Hertz,
+    /// `hooke`: LIGGGHTS Hooke (linear spring from `characteristicVelocity`, kt = kn;
+    /// [`crate::law::hooke`]).
+    Hooke,
     /// `mcdem`: the MC-DEM law.
     Mcdem,
 }
@@ -617,7 +620,7 @@ pub enum RollingModel {
 /// model settings `key value ...`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GranularModel {
-    /// `model hertz|mcdem`.
+    /// `model hertz|hooke|mcdem`.
     pub normal: NormalModel,
     /// `tangential off|no_history|history`.
     pub tangential: TangentialModel,

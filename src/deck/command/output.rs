@@ -71,8 +71,15 @@ pub struct Dump {
 /// Dump styles.
 #[derive(Clone, Debug, PartialEq)]
 pub enum DumpStyle {
-    /// `custom/vtk cols...`: legacy ASCII VTK POLYDATA, one vertex per particle.
+    /// `custom/vtk cols...`: legacy ASCII VTK POLYDATA, one vertex per particle. The fields
+    /// are written as LIGGGHTS writes them: in LIGGGHTS' fixed order (not the deck's), each
+    /// once, and a complete x/y/z triple (`ix iy iz`, `vx vy vz`, …) as one 3-vector named
+    /// without the `x` (`i`, `v`, `f`, `omega`, `tq`); with a `*_boundingBox.vtk` file of the
+    /// box next to each snapshot.
     CustomVtk(Vec<DumpColumn>),
+    /// `custom cols...`: LAMMPS' text dump (`ITEM: TIMESTEP` …), the columns in deck order.
+    /// Without a `*` in the file name all snapshots go to one file.
+    Custom(Vec<DumpColumn>),
     /// `mesh/vtk [output face] fields... [meshIDs]`: legacy ASCII VTK POLYDATA of the meshes
     /// (all when none named).
     MeshVtk {
@@ -101,6 +108,8 @@ pub enum DumpColumn {
     Density,
     /// Position component (written as the points; kept so the column order is preserved).
     X(usize),
+    /// `ix`, `iy`, `iz`: image flags, the periods crossed in a periodic dimension.
+    Image(usize),
     /// `vx`, `vy`, `vz` (component 0, 1, 2), m/s.
     V(usize),
     /// `fx`, `fy`, `fz`, N.
@@ -119,6 +128,7 @@ impl DumpColumn {
     /// The LIGGGHTS column name.
     pub fn name(self) -> &'static str {
         const XYZ: [&str; 3] = ["x", "y", "z"];
+        const I: [&str; 3] = ["ix", "iy", "iz"];
         const V: [&str; 3] = ["vx", "vy", "vz"];
         const F: [&str; 3] = ["fx", "fy", "fz"];
         const W: [&str; 3] = ["omegax", "omegay", "omegaz"];
@@ -129,6 +139,7 @@ impl DumpColumn {
             DumpColumn::Mass => "mass",
             DumpColumn::Density => "density",
             DumpColumn::X(k) => XYZ[k],
+            DumpColumn::Image(k) => I[k],
             DumpColumn::V(k) => V[k],
             DumpColumn::F(k) => F[k],
             DumpColumn::Omega(k) => W[k],
@@ -136,6 +147,86 @@ impl DumpColumn {
             DumpColumn::Radius => "radius",
             DumpColumn::Diameter => "diameter",
         }
+    }
+
+    /// Every column name `dump custom` and `custom/vtk` accept.
+    pub const NAMES: &'static [&'static str] = &[
+        "id", "type", "mass", "density", "x", "y", "z", "ix", "iy", "iz", "vx", "vy", "vz", "fx",
+        "fy", "fz", "omegax", "omegay", "omegaz", "tqx", "tqy", "tqz", "radius", "diameter",
+    ];
+
+    /// The column named `w`, if it is one.
+    pub fn from_name(w: &str) -> Option<DumpColumn> {
+        let k = |s: &str| (s.as_bytes()[s.len() - 1] - b'x') as usize;
+        Some(match w {
+            "id" => DumpColumn::Id,
+            "type" => DumpColumn::Type,
+            "mass" => DumpColumn::Mass,
+            "density" => DumpColumn::Density,
+            "x" | "y" | "z" => DumpColumn::X(k(w)),
+            "ix" | "iy" | "iz" => DumpColumn::Image(k(w)),
+            "vx" | "vy" | "vz" => DumpColumn::V(k(w)),
+            "fx" | "fy" | "fz" => DumpColumn::F(k(w)),
+            "omegax" | "omegay" | "omegaz" => DumpColumn::Omega(k(w)),
+            "tqx" | "tqy" | "tqz" => DumpColumn::Torque(k(w)),
+            "radius" => DumpColumn::Radius,
+            "diameter" => DumpColumn::Diameter,
+            _ => return None,
+        })
+    }
+
+    /// The place of the column in LIGGGHTS' `dump custom/vtk` output, which writes its fields
+    /// in a fixed order whatever the deck's order: id, type, mass, x y z, image flags, v, f,
+    /// radius, diameter, omega, torque, density (the order of LIGGGHTS' field list).
+    pub fn vtk_rank(self) -> usize {
+        match self {
+            DumpColumn::X(k) => k,
+            DumpColumn::Id => 3,
+            DumpColumn::Type => 4,
+            DumpColumn::Mass => 5,
+            DumpColumn::Image(k) => 6 + k,
+            DumpColumn::V(k) => 9 + k,
+            DumpColumn::F(k) => 12 + k,
+            DumpColumn::Radius => 15,
+            DumpColumn::Diameter => 16,
+            DumpColumn::Omega(k) => 17 + k,
+            DumpColumn::Torque(k) => 20 + k,
+            DumpColumn::Density => 23,
+        }
+    }
+
+    /// For the x component of a vector column (`ix`, `vx`, `fx`, `omegax`, `tqx`): the name
+    /// LIGGGHTS gives the 3-vector in VTK files (the name up to its `x`).
+    pub fn vector_name(self) -> Option<&'static str> {
+        Some(match self {
+            DumpColumn::Image(0) => "i",
+            DumpColumn::V(0) => "v",
+            DumpColumn::F(0) => "f",
+            DumpColumn::Omega(0) => "omega",
+            DumpColumn::Torque(0) => "tq",
+            _ => return None,
+        })
+    }
+
+    /// The same quantity's component `k` (for the vector columns; other columns unchanged).
+    pub fn component(self, k: usize) -> DumpColumn {
+        match self {
+            DumpColumn::X(_) => DumpColumn::X(k),
+            DumpColumn::Image(_) => DumpColumn::Image(k),
+            DumpColumn::V(_) => DumpColumn::V(k),
+            DumpColumn::F(_) => DumpColumn::F(k),
+            DumpColumn::Omega(_) => DumpColumn::Omega(k),
+            DumpColumn::Torque(_) => DumpColumn::Torque(k),
+            c => c,
+        }
+    }
+
+    /// Whether the column holds integers (`%d` in text dumps, `int` in VTK).
+    pub fn is_integer(self) -> bool {
+        matches!(
+            self,
+            DumpColumn::Id | DumpColumn::Type | DumpColumn::Image(_)
+        )
     }
 }
 

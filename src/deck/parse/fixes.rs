@@ -199,6 +199,22 @@ pub(super) fn fix(a: &mut Args) -> Result<Command, String> {
         "wall/reflect" => wall_reflect(a)?,
         "dt/adapt/mcdem" => super::run_fixes::dt_adapt(a)?,
         "halt" => super::run_fixes::halt(a)?,
+        "check/timestep/gran" => {
+            let every = a.count("N (check every N steps)")? as u64;
+            let rayleigh_limit = a.non_negative("the Rayleigh fraction")?;
+            let hertz_limit = a.non_negative("the Hertz fraction")?;
+            let mut warn = true;
+            if !a.done() {
+                a.keyword("check/timestep/gran keyword", &["warn"])?;
+                warn = a.yes_no("warn")?;
+            }
+            FixStyle::CheckTimestep {
+                every,
+                rayleigh_limit,
+                hertz_limit,
+                warn,
+            }
+        }
         "property/atom" => {
             let name = a.word("the property name")?.to_string();
             let style = a.keyword("property/atom style", &["scalar", "vector"])?;

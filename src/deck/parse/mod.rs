@@ -105,6 +105,7 @@ pub const COMMANDS: &[&str] = &[
 /// Fix styles of the supported subset.
 pub const FIX_STYLES: &[&str] = &[
     "ave/time",
+    "check/timestep/gran",
     "dt/adapt/mcdem",
     "gravity",
     "halt",

@@ -26,8 +26,8 @@ pub(super) fn model_chain(a: &mut Args) -> Result<GranularModel, String> {
                 "'{w}' before 'model': the model keywords go in the order {} (LIGGGHTS: wrong keyword order)",
                 CHAIN.join(", ")
             ),
-            Some(w) => format!("expected 'model hertz|mcdem', got '{w}'"),
-            None => "missing 'model hertz|mcdem'".into(),
+            Some(w) => format!("expected 'model hertz|hooke|mcdem', got '{w}'"),
+            None => "missing 'model hertz|hooke|mcdem'".into(),
         });
     }
     let mut stage = 0;
@@ -45,8 +45,9 @@ pub(super) fn model_chain(a: &mut Args) -> Result<GranularModel, String> {
         a.i += 1;
         match kw {
             "model" => {
-                m.normal = match a.keyword("normal model", &["hertz", "mcdem"])? {
+                m.normal = match a.keyword("normal model", &["hertz", "hooke", "mcdem"])? {
                     "hertz" => NormalModel::Hertz,
+                    "hooke" => NormalModel::Hooke,
                     _ => NormalModel::Mcdem,
                 }
             }

@@ -119,34 +119,9 @@ pub(super) fn dump(a: &mut Args) -> Result<Command, String> {
                     "file '{file}': mcdem writes legacy VTK only; the name must end in .vtk"
                 ));
             }
-            const COLS: &[&str] = &[
-                "id", "type", "mass", "density", "x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz",
-                "omegax", "omegay", "omegaz", "tqx", "tqy", "tqz", "radius", "diameter",
-            ];
-            let mut cols = Vec::new();
-            while let Some(w) = a.peek() {
-                a.i += 1;
-                let k = |s: &str| (s.as_bytes()[s.len() - 1] - b'x') as usize;
-                let c = match w {
-                    "id" => DumpColumn::Id,
-                    "type" => DumpColumn::Type,
-                    "mass" => DumpColumn::Mass,
-                    "density" => DumpColumn::Density,
-                    "x" | "y" | "z" => DumpColumn::X(k(w)),
-                    "vx" | "vy" | "vz" => DumpColumn::V(k(w)),
-                    "fx" | "fy" | "fz" => DumpColumn::F(k(w)),
-                    "omegax" | "omegay" | "omegaz" => DumpColumn::Omega(k(w)),
-                    "tqx" | "tqy" | "tqz" => DumpColumn::Torque(k(w)),
-                    "radius" => DumpColumn::Radius,
-                    "diameter" => DumpColumn::Diameter,
-                    _ => return Err(unknown("custom/vtk column", w, COLS)),
-                };
-                if !cols.contains(&c) {
-                    cols.push(c);
-                }
-            }
-            DumpStyle::CustomVtk(cols)
+            DumpStyle::CustomVtk(dump_columns(a, "custom/vtk")?)
         }
+        "custom" => DumpStyle::Custom(dump_columns(a, "custom")?),
         "mesh/vtk" => {
             if !file.ends_with(".vtk") {
                 return Err(format!("file '{file}': the name must end in .vtk"));
@@ -199,7 +174,7 @@ pub(super) fn dump(a: &mut Args) -> Result<Command, String> {
             return Err(unknown(
                 "dump style",
                 w,
-                &["custom/vtk", "mesh/vtk", "mesh/stl"],
+                &["custom", "custom/vtk", "mesh/vtk", "mesh/stl"],
             ))
         }
     };
@@ -210,6 +185,24 @@ pub(super) fn dump(a: &mut Args) -> Result<Command, String> {
         file,
         style,
     }))
+}
+
+/// The per-atom columns of `dump custom` and `custom/vtk`, in deck order (repeats kept: the
+/// text dump writes them twice, as LAMMPS does).
+fn dump_columns(a: &mut Args, style: &str) -> Result<Vec<DumpColumn>, String> {
+    let mut cols = Vec::new();
+    while let Some(w) = a.peek() {
+        a.i += 1;
+        let c = DumpColumn::from_name(w)
+            .ok_or_else(|| unknown(&format!("{style} column"), w, DumpColumn::NAMES))?;
+        cols.push(c);
+    }
+    if cols.is_empty() {
+        return Err(format!(
+            "no columns (LIGGGHTS: No dump {style} arguments specified)"
+        ));
+    }
+    Ok(cols)
 }
 
 pub(super) fn run(a: &mut Args) -> Result<Command, String> {

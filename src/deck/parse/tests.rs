@@ -498,14 +498,14 @@ fn pair_style_chain() {
             .contains("'rolling_friction' after the model settings")
     );
     assert_eq!(
-        e("pair_style gran model hooke"),
-        "pair_style: unknown normal model 'hooke' (supported: hertz mcdem)"
+        e("pair_style gran model hooke/hysteresis"),
+        "pair_style: unknown normal model 'hooke/hysteresis' (supported: hertz hooke mcdem)"
     );
     assert!(e("pair_style gran model hertz cohesion sjkr")
         .contains("unknown cohesion model 'sjkr' (supported: off)"));
     assert!(e("pair_style gran model hertz limitForce")
         .contains("missing the value of model setting 'limitForce'"));
-    assert!(e("pair_style gran").contains("missing 'model hertz|mcdem'"));
+    assert!(e("pair_style gran").contains("missing 'model hertz|hooke|mcdem'"));
     assert!(e("pair_style lj/cut 2.5").contains("unknown pair style 'lj/cut'"));
 }
 
@@ -765,7 +765,19 @@ fn dumps() {
         c => panic!("{c:?}"),
     }
     assert!(e("dump d all custom/vtk 1 p*.vtu id").contains("legacy VTK only"));
-    assert!(e("dump d all custom/vtk 1 p*.vtk ix").contains("unknown custom/vtk column 'ix'"));
+    assert!(e("dump d all custom/vtk 1 p*.vtk xs").contains("unknown custom/vtk column 'xs'"));
+    assert!(e("dump d all custom 1 p.txt").contains("no columns"));
+    match p("dump t all custom 10 post/d.txt id type type ix iy iz") {
+        Command::Dump(d) => {
+            let DumpStyle::Custom(c) = d.style else {
+                panic!()
+            };
+            assert_eq!(c.len(), 6, "repeats kept in deck order");
+            assert_eq!(c[3], DumpColumn::Image(0));
+            assert_eq!(c[5].name(), "iz");
+        }
+        c => panic!("{c:?}"),
+    }
     assert_eq!(
         p("dump m all mesh/vtk 20 m*.vtk stress area top"),
         Command::Dump(Dump {

@@ -155,8 +155,8 @@ impl Simulation {
 
     pub(super) fn rebuild(&mut self, keep_history: bool) {
         let p = &mut self.particles;
-        for x in &mut p.position {
-            self.domain.wrap(x);
+        for (x, image) in p.position.iter_mut().zip(&mut p.image) {
+            self.domain.wrap(x, image);
         }
         let skin = self.neighbor.skin;
         let laws = &self.laws;

@@ -159,17 +159,19 @@ impl State {
         };
         self.density = order.iter().map(|&i| self.density[i]).collect();
         for i in order {
-            sim.add_particle(&ParticleSpec {
-                id: p.id[i],
-                atom_type: p.atom_type[i],
-                group: p.group[i],
-                radius: p.radius[i],
-                mass: p.mass[i],
-                position: p.position[i],
-                velocity: p.velocity[i],
-                omega: p.omega[i],
-            })
-            .map_err(|e| e.to_string())?;
+            let k = sim
+                .add_particle(&ParticleSpec {
+                    id: p.id[i],
+                    atom_type: p.atom_type[i],
+                    group: p.group[i],
+                    radius: p.radius[i],
+                    mass: p.mass[i],
+                    position: p.position[i],
+                    velocity: p.velocity[i],
+                    omega: p.omega[i],
+                })
+                .map_err(|e| e.to_string())?;
+            sim.particles.image[k] = p.image[i];
         }
         self.sim = Some(sim);
         // Walls first (they are not integration fixes), then the fixes in creation order.

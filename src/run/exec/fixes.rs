@@ -129,6 +129,19 @@ impl Executor<'_> {
                         }
                     }
                     WallGeometry::Meshes(ids) => {
+                        if let Some(other) =
+                            self.st.fixes.iter().find(|x| {
+                                x.id != f.id && matches!(x.kind, FixKind::MeshWall { .. })
+                            })
+                        {
+                            return Err(err(
+                                s,
+                                format!(
+                                    "fix '{}' ({}) is already a mesh wall: LIGGGHTS refuses more than one fix wall/gran of type mesh ('More than one wall of type mesh is not supported'); list every mesh in one fix: mesh n_meshes K meshes ID1 ... IDK",
+                                    other.id, other.origin
+                                ),
+                            ));
+                        }
                         for id in ids {
                             let m = self.st.mesh(id).ok_or_else(|| err(s, format!("no fix mesh/surface with ID '{id}' (define the mesh before the wall)")))?;
                             if let Some(w) = &m.wall {
@@ -257,6 +270,11 @@ impl Executor<'_> {
                     defaults: defaults.clone(),
                 }
             }
+            FixStyle::CheckTimestep { .. } => FixKind::CheckTimestep {
+                spec: f.style.clone(),
+                mask,
+                values: [0.0; 3],
+            },
             FixStyle::WallReflect {
                 faces,
                 lattice_units,
@@ -510,6 +528,7 @@ impl State {
             | FixKind::DtAdapt(_)
             | FixKind::Halt(_) => {}
             FixKind::Fill(_) => {}
+            FixKind::CheckTimestep { .. } => {}
         }
         Ok(())
     }

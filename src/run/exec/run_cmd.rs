@@ -259,6 +259,10 @@ impl Executor<'_> {
                         }
                     }
                 }
+                FixKind::CheckTimestep {
+                    spec: FixStyle::CheckTimestep { every, .. },
+                    ..
+                } if !setup && step % every == 0 => self.check_timestep(s, k)?,
                 FixKind::Print(p) if !setup && step % p.spec.every == 0 => {
                     let text = self
                         .interp
@@ -293,15 +297,38 @@ impl Executor<'_> {
                     .st
                     .dump_text(d, step)
                     .map_err(|m| err(s, format!("dump {}: {m}", d.dump.id)))?;
-                output::write_atomically(&path, &text).map_err(|e| {
+                let cannot = |path: &std::path::Path, e: std::io::Error| {
                     err(
                         s,
                         format!("dump {}: cannot write {}: {e}", d.dump.id, path.display()),
                     )
-                })?;
+                };
+                // A text dump without '*' collects every snapshot in one file (LAMMPS).
+                let append = matches!(d.dump.style, DumpStyle::Custom(_))
+                    && !d.dump.file.contains('*')
+                    && d.last.is_some();
+                if append {
+                    use std::io::Write as _;
+                    std::fs::OpenOptions::new()
+                        .append(true)
+                        .open(&path)
+                        .and_then(|mut f| f.write_all(text.as_bytes()))
+                        .map_err(|e| cannot(&path, e))?;
+                } else {
+                    output::write_atomically(&path, &text).map_err(|e| cannot(&path, e))?;
+                }
+                let mut written = vec![path];
+                if let DumpStyle::CustomVtk(_) = d.dump.style {
+                    let b = bounding_box_name(&d.dump.file, step);
+                    let text = self.st.bounding_box_vtk().map_err(|m| err(s, m))?;
+                    output::write_atomically(&b, &text).map_err(|e| cannot(&b, e))?;
+                    written.push(b);
+                }
                 self.st.dumps[k].last = Some(step);
-                if !self.st.outputs.contains(&path) {
-                    self.st.outputs.push(path);
+                for path in written {
+                    if !self.st.outputs.contains(&path) {
+                        self.st.outputs.push(path);
+                    }
                 }
             }
         }
@@ -337,4 +364,23 @@ fn thread_profile(
         pct(passes - pairs - reduction - walls),
         pct(loop_time - passes)
     )
+}
+
+/// LIGGGHTS' (3.8) name of the box file written with a `custom/vtk` snapshot: `boundingBox_`
+/// where the step goes (`post/d_*.vtk` at step 100 → `post/d_boundingBox_100.vtk`), or
+/// `_boundingBox` before the extension of a name without `*` (`d.vtk` → `d_boundingBox.vtk`).
+pub(crate) fn bounding_box_name(pattern: &str, step: u64) -> std::path::PathBuf {
+    if pattern.contains('*') {
+        return pattern
+            .replacen('*', &format!("boundingBox_{step}"), 1)
+            .into();
+    }
+    let name_start = pattern.rfind('/').map_or(0, |k| k + 1);
+    match pattern[name_start..].rfind('.') {
+        Some(k) => {
+            let k = name_start + k;
+            format!("{}_boundingBox{}", &pattern[..k], &pattern[k..]).into()
+        }
+        None => format!("{pattern}_boundingBox").into(),
+    }
 }

@@ -83,6 +83,9 @@ impl Executor<'_> {
             self.st
                 .add_particle(&spec, a.density)
                 .map_err(|m| err(s, m))?;
+            if let Some(image) = self.st.parts_mut().image.last_mut() {
+                *image = a.image;
+            }
         }
         let n = data.atoms.len();
         self.say(&format!("  {n} atoms read from the data file"));

@@ -134,6 +134,13 @@ pub(crate) enum FixKind {
     DtAdapt(super::adapt::AdaptState),
     /// `halt` (exec/adapt.rs).
     Halt(Halt),
+    /// `check/timestep/gran` (exec/fixes.rs): the last fractions (Rayleigh, Hertz, skin), its
+    /// outputs `f_ID[1..3]`.
+    CheckTimestep {
+        spec: FixStyle,
+        mask: u32,
+        values: [f64; 3],
+    },
     /// `wall/reflect` (exec/reflect.rs): faces, the variable of each variable face, the length
     /// unit the variables are in (m).
     WallReflect {
@@ -202,7 +209,7 @@ pub(crate) struct State {
     /// Degrees of freedom taken off the `temp` keyword's count (`compute_modify thermo_temp
     /// extra/dof`; LIGGGHTS' default is the dimension, 3).
     pub(crate) temp_extra_dof: f64,
-    pub(super) boundary: [[BoundaryKind; 2]; 3],
+    pub(crate) boundary: [[BoundaryKind; 2]; 3],
     pub(super) soft: bool,
     pub(super) hard: bool,
     pub(crate) regions: HashMap<String, Region>,
