@@ -151,6 +151,7 @@ impl Particles {
         apply(&mut self.omega, order);
         apply(&mut self.force, order);
         apply(&mut self.torque, order);
+        apply(&mut self.image, order);
         for (k, &id) in self.id.iter().enumerate() {
             self.index.insert(id, k);
         }
@@ -183,5 +184,28 @@ impl Particles {
     /// Largest radius, m (0 if empty).
     pub fn max_radius(&self) -> f64 {
         self.radius.iter().copied().fold(0.0, f64::max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every per-particle array follows a permutation, the image flags included (they were added
+    /// after the re-sort and missed it once).
+    #[test]
+    fn permute_moves_every_per_particle_array() {
+        let mut p = Particles::default();
+        for k in 0..3u64 {
+            let r = 1e-3 * (k + 1) as f64;
+            p.push(&ParticleSpec::new(k + 1, 1, r, 1.0, Vector3::zeros()))
+                .unwrap();
+            p.image[k as usize] = [k as i32, -(k as i32), 2 * k as i32];
+        }
+        p.permute(&[2, 0, 1]);
+        assert_eq!(p.id, vec![3, 1, 2]);
+        assert_eq!(p.radius, vec![3e-3, 1e-3, 2e-3]);
+        assert_eq!(p.image, vec![[2, -2, 4], [0, 0, 0], [1, -1, 2]]);
+        assert_eq!(p.index_of(3), Some(0));
     }
 }
