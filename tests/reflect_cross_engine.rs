@@ -251,6 +251,10 @@ fn compaction(
         ("unload", "0"),
         ("reflect", "1"),
         ("escale", escale),
+        // No re-sorting in either engine: each sorts its own way, and a different order of the
+        // sums is a round-off seed that this chaotic case grows past 1e-4 by ε 0.57 (measured
+        // 2.9e-4 of the peak with both sorting every 1000 steps).
+        ("sort", "0"),
     ] {
         cmd.args(["-var", k, v]);
     }
