@@ -265,25 +265,8 @@ pub(super) fn insert_pack(a: &mut Args) -> Result<FixStyle, String> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::{e, fix};
     use super::super::*;
-
-    fn p(line: &str) -> Command {
-        let w = crate::deck::script::split_words(line).unwrap();
-        parse_command(&w).unwrap_or_else(|e| panic!("{line}: {}: {}", e.command, e.message))
-    }
-    fn e(line: &str) -> String {
-        let w = crate::deck::script::split_words(line).unwrap();
-        match parse_command(&w) {
-            Ok(c) => panic!("{line}: parsed as {c:?}"),
-            Err(e) => format!("{}: {}", e.command, e.message),
-        }
-    }
-    fn fix(line: &str) -> FixStyle {
-        match p(line) {
-            Command::Fix(f) => f.style,
-            c => panic!("{c:?}"),
-        }
-    }
 
     #[test]
     fn filling_fixes() {

@@ -2,18 +2,21 @@
 
 use super::*;
 
-fn p(line: &str) -> Command {
+/// Parse one line, panicking with the parser's message on an error.
+pub(super) fn p(line: &str) -> Command {
     let w = crate::deck::script::split_words(line).unwrap();
     parse_command(&w).unwrap_or_else(|e| panic!("{line}: {}: {}", e.command, e.message))
 }
-fn e(line: &str) -> String {
+/// The parser's error for one line, panicking if it parses.
+pub(super) fn e(line: &str) -> String {
     let w = crate::deck::script::split_words(line).unwrap();
     match parse_command(&w) {
         Ok(c) => panic!("{line}: parsed as {c:?}"),
         Err(e) => format!("{}: {}", e.command, e.message),
     }
 }
-fn fix(line: &str) -> FixStyle {
+/// The style of one `fix` line.
+pub(super) fn fix(line: &str) -> FixStyle {
     match p(line) {
         Command::Fix(f) => f.style,
         c => panic!("{c:?}"),

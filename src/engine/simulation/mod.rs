@@ -494,9 +494,10 @@ impl Simulation {
         self.gravity = gravity;
     }
 
-    /// Change the time step. Refused while a `move linear` or `move rotate` fix exists (as
-    /// LAMMPS does: their prescribed positions count elapsed steps).
-    pub fn set_timestep(&mut self, dt: f64) -> Result<(), EngineError> {
+    /// The checks a new time step passes before either setter takes it: positive and finite,
+    /// and unchanged while a `move linear` or `move rotate` fix exists (their prescribed
+    /// positions count elapsed steps); `refusal` is the message of the second.
+    fn check_new_timestep(&self, dt: f64, refusal: &str) -> Result<(), EngineError> {
         if !(dt > 0.0 && dt.is_finite()) {
             return Err(EngineError::Config(format!(
                 "the time step must be positive (got {dt} s)"
@@ -509,11 +510,18 @@ impl Simulation {
                 .flatten()
                 .any(|f| matches!(f, Fix::MoveLinear(_) | Fix::MoveRotate(_)))
         {
-            return Err(EngineError::Config(
-                "resetting the time step is not allowed with a 'move linear' or 'move rotate' fix"
-                    .into(),
-            ));
+            return Err(EngineError::Config(refusal.into()));
         }
+        Ok(())
+    }
+
+    /// Change the time step. Refused while a `move linear` or `move rotate` fix exists (as
+    /// LAMMPS does: their prescribed positions count elapsed steps).
+    pub fn set_timestep(&mut self, dt: f64) -> Result<(), EngineError> {
+        self.check_new_timestep(
+            dt,
+            "resetting the time step is not allowed with a 'move linear' or 'move rotate' fix",
+        )?;
         self.dt = dt;
         self.prepared = false;
         Ok(())
@@ -530,23 +538,10 @@ impl Simulation {
                 "adapt_timestep: a step is under way (finish_step first)".into(),
             ));
         }
-        if !(dt > 0.0 && dt.is_finite()) {
-            return Err(EngineError::Config(format!(
-                "the time step must be positive (got {dt} s)"
-            )));
-        }
-        if dt != self.dt
-            && self
-                .fixes
-                .iter()
-                .flatten()
-                .any(|f| matches!(f, Fix::MoveLinear(_) | Fix::MoveRotate(_)))
-        {
-            return Err(EngineError::Config(
-                "an adaptive time step is not allowed with a 'move linear' or 'move rotate' fix (their prescribed positions count elapsed steps)"
-                    .into(),
-            ));
-        }
+        self.check_new_timestep(
+            dt,
+            "an adaptive time step is not allowed with a 'move linear' or 'move rotate' fix (their prescribed positions count elapsed steps)",
+        )?;
         self.dt = dt;
         Ok(())
     }
