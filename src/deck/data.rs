@@ -5,6 +5,10 @@
 //! `xy xz yz` is refused). Sections: `Atoms` with lines `id type diameter density x y z
 //! [ix iy iz]`, optional `Velocities` with `id vx vy vz wx wy wz`; `Masses` is ignored (sphere
 //! masses come from diameter and density). `#` starts a comment.
+//!
+//! [`write_data_text`] writes the same format as LIGGGHTS 3.8's `write_data` for these styles:
+//! the header, `Atoms` with image flags, `Velocities` with the angular velocities, every number
+//! with 17 significant digits (C's `%-1.16e`), so that a file read back gives the same doubles.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -303,6 +307,58 @@ pub fn parse_data(text: &str) -> Result<DataFile, String> {
     })
 }
 
+/// C's `printf("%.16e", v)`: 17 significant digits, a signed exponent of at least two digits
+/// (`-1.0000000000000000e-03`), as LAMMPS' `write_data` prints numbers.
+pub fn format_e16(v: f64) -> String {
+    if !v.is_finite() {
+        return super::format::format_g(v, 6);
+    }
+    let s = format!("{v:.16e}");
+    let (mantissa, exp) = s.split_once('e').expect("{:e} always has an exponent");
+    let x: i32 = exp.parse().expect("{:e} exponent is an integer");
+    let sign = if x < 0 { '-' } else { '+' };
+    format!("{mantissa}e{sign}{:02}", x.abs())
+}
+
+/// The text of a data file holding `data` (see the module docs), atoms in the order given;
+/// `title` is the first line. Every atom's velocity and angular velocity go into `Velocities`,
+/// as LIGGGHTS writes them.
+pub fn write_data_text(title: &str, data: &DataFile) -> String {
+    use std::fmt::Write;
+    let mut t = String::new();
+    let e = format_e16;
+    let _ = writeln!(t, "{}", title.replace('\n', " "));
+    let _ = writeln!(t);
+    let _ = writeln!(t, "{} atoms", data.atoms.len());
+    let _ = writeln!(t, "{} atom types", data.atom_types);
+    let _ = writeln!(t);
+    for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+        let (lo, hi) = (e(data.box_lo[k]), e(data.box_hi[k]));
+        let _ = writeln!(t, "{lo} {hi} {axis}lo {axis}hi");
+    }
+    if data.atoms.is_empty() {
+        return t;
+    }
+    let _ = writeln!(t, "\nAtoms\n");
+    for a in &data.atoms {
+        let [x, y, z] = a.position.map(e);
+        let [ix, iy, iz] = a.image;
+        let (d, rho) = (e(a.diameter), e(a.density));
+        let _ = writeln!(
+            t,
+            "{} {} {d} {rho} {x} {y} {z} {ix} {iy} {iz}",
+            a.id, a.atom_type
+        );
+    }
+    let _ = writeln!(t, "\nVelocities\n");
+    for a in &data.atoms {
+        let [vx, vy, vz] = a.velocity.map(e);
+        let [wx, wy, wz] = a.omega.map(e);
+        let _ = writeln!(t, "{} {vx} {vy} {vz} {wx} {wy} {wz}", a.id);
+    }
+    t
+}
+
 fn float(s: &str, line: usize, text: &str) -> Result<f64, String> {
     s.parse::<f64>()
         .ok()
@@ -352,6 +408,27 @@ Velocities
         assert_eq!(d.atoms[1].velocity, [0.1, 0.0, 0.0]);
         assert_eq!(d.atoms[1].omega, [0.0, 0.0, 5.0]);
         assert_eq!(d.atoms[0].velocity, [0.0; 3]);
+    }
+
+    #[test]
+    fn numbers_are_printed_as_c_does() {
+        assert_eq!(format_e16(-1e-3), "-1.0000000000000000e-03");
+        assert_eq!(format_e16(0.0), "0.0000000000000000e+00");
+        assert_eq!(format_e16(1541.1), "1.5410999999999999e+03");
+        assert_eq!(format_e16(2e-4), "2.0000000000000001e-04");
+        assert_eq!(format_e16(1.5e120), "1.5000000000000001e+120");
+    }
+
+    #[test]
+    fn written_files_read_back_bit_for_bit() {
+        let mut d = parse_data(GOOD).unwrap();
+        d.atoms[0].position = [1.0 / 3.0, -2.0 / 7.0, 1e-300];
+        d.atoms[0].velocity = [f64::MIN_POSITIVE, -0.1, 3.0e8];
+        d.atoms[0].image = [-2, 0, 7];
+        let text = write_data_text("LAMMPS data file via write_data, mcdem", &d);
+        assert!(text.contains("\nAtoms\n\n2 1 2.0000000000000001e-04 1.5410999999999999e+03 "));
+        assert!(text.contains(" -2 0 7\n"), "{text}");
+        assert_eq!(parse_data(&text).unwrap(), d);
     }
 
     #[test]

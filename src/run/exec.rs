@@ -31,6 +31,7 @@ use super::progress::Reporter;
 use super::{RunOptions, RunSummary};
 
 mod adapt;
+mod data_files;
 mod engine;
 mod fixes;
 mod insert;
@@ -310,6 +311,7 @@ impl<'w> Executor<'w> {
             }
             Command::CreateBox { atom_types, region } => self.create_box(s, *atom_types, region)?,
             Command::ReadData { data, .. } => self.read_data(s, data)?,
+            Command::WriteData { file } => self.write_data(s, file)?,
             Command::CreateAtoms {
                 atom_type,
                 position,

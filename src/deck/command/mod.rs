@@ -84,6 +84,13 @@ pub enum Command {
         /// Its content, read and checked.
         data: Box<DataFile>,
     },
+    /// `write_data FILE [pair ii|ij]`: the atoms now, as LIGGGHTS' `write_data` writes them for
+    /// `atom_style granular` (a `*` in FILE becomes the current step; `pair` is accepted
+    /// without effect: granular pair styles write no coefficients).
+    WriteData {
+        /// The file name as written in the deck.
+        file: String,
+    },
     /// `create_atoms TYPE single x y z [units box|lattice]` (default box, as in LIGGGHTS 3.8).
     CreateAtoms {
         /// Atom type of the new atom, in 1..=the box's atom types.

@@ -16,6 +16,7 @@ use super::vars::{parse_number, VariableDef};
 
 mod args;
 mod control;
+mod data_files;
 mod fixes;
 mod insert;
 mod model;
@@ -27,6 +28,7 @@ mod tests;
 
 use args::*;
 use control::*;
+use data_files::*;
 use fixes::*;
 use insert::*;
 use model::*;
@@ -100,6 +102,7 @@ pub const COMMANDS: &[&str] = &[
     "unfix",
     "units",
     "variable",
+    "write_data",
 ];
 
 /// Fix styles of the supported subset.
@@ -144,6 +147,7 @@ pub fn parse_command(words: &[String]) -> Result<Command, CommandError> {
         "region" => region(&mut a),
         "create_box" => create_box(&mut a),
         "read_data" => read_data(&mut a),
+        "write_data" => write_data(&mut a),
         "create_atoms" => create_atoms(&mut a),
         "lattice" => lattice(&mut a),
         "set" => set(&mut a),
