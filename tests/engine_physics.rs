@@ -517,3 +517,67 @@ fn zcylinder_wall_presses_with_the_hertz_force() {
     assert_eq!(sim.plane_contact_count(h), 0);
     assert_eq!(sim.particles.force[0], Vector3::zeros());
 }
+
+/// A one-sided plate (`Simulation::set_mesh_one_sided`): a sphere whose centre is a distance d
+/// behind the plate's plane feels the Hertz force of the overlap R + d pushing it back to the
+/// front, where the two-sided plate pushes it on with the overlap R − d; in front, both are
+/// the same. A mesh whose triangles face two ways cannot be one-sided.
+#[test]
+fn one_sided_plate_pushes_a_centre_behind_it_back() {
+    let l = 6e-4;
+    let (p, w) = (particle_material(), wall_material());
+    let e_star = 1.0
+        / ((1.0 - p.poissons_ratio.powi(2)) / p.youngs_modulus
+            + (1.0 - w.poissons_ratio.powi(2)) / w.youngs_modulus);
+    let hertz = |delta: f64| 4.0 / 3.0 * e_star * (R * delta).sqrt() * delta;
+    let force = |z: f64, one_sided: bool| {
+        let mut sim = simulation(
+            domain([0.0, 0.0, -2e-4], [l, l, 6e-4], [true, true, false]),
+            hertz_laws(0.5, 0.5, 0.5, 0.5),
+            1e-8,
+            1e-5,
+        );
+        let h = sim
+            .add_mesh(
+                &TriMesh::rectangle(2, 0.0, [0.0, 0.0], [l, l]),
+                2,
+                GROUP_ALL,
+            )
+            .unwrap();
+        sim.set_mesh_one_sided(h, one_sided).unwrap();
+        sim.add_particle(&sphere(1, R, [1.7e-4, 2.9e-4, z], [0.0; 3]))
+            .unwrap();
+        sim.setup().unwrap();
+        assert!((sim.mesh_force(h) + sim.particles.force[0]).norm() <= 1e-12 * hertz(R));
+        sim.particles.force[0]
+    };
+    let d = 0.3 * R;
+    for (z, one, expected) in [
+        (d, true, hertz(R - d)),
+        (d, false, hertz(R - d)),
+        (-d, true, hertz(R + d)),
+        (-d, false, -hertz(R - d)),
+        (-0.9 * R, true, hertz(1.9 * R)),
+    ] {
+        let f = force(z, one);
+        let want = Vector3::new(0.0, 0.0, expected);
+        assert!(
+            (f - want).norm() <= 1e-9 * hertz(R),
+            "z {z:e}, one-sided {one}: {f:?} against {want:?}"
+        );
+    }
+    // a mesh of two triangles facing opposite ways has no front side
+    let a = Vector3::new(0.0, 0.0, 0.0);
+    let (b, c) = (Vector3::new(l, 0.0, 0.0), Vector3::new(0.0, l, 0.0));
+    let folded = TriMesh::from_corners(&[[a, b, c], [a, c + Vector3::new(0.0, 0.0, l), b]]);
+    let mut sim = simulation(
+        domain([-1e-3; 3], [1e-3; 3], [false; 3]),
+        hertz_laws(0.5, 0.5, 0.5, 0.5),
+        1e-8,
+        1e-5,
+    );
+    let h = sim.add_mesh(&folded, 2, GROUP_ALL).unwrap();
+    let e = sim.set_mesh_one_sided(h, true).unwrap_err().to_string();
+    assert!(e.contains("flat mesh"), "{e}");
+    sim.set_mesh_one_sided(h, false).unwrap();
+}

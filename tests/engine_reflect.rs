@@ -65,6 +65,37 @@ fn a_centre_beyond_a_low_face_comes_back_by_the_same_distance() {
     assert_eq!(counters(&sim, h).0, vec![1], "no second reflection");
 }
 
+/// `inelastic yes`: the same centre is mirrored back to +0.75 µm, but its velocity is removed
+/// (0, not +1 m/s) and the face's impulse is m·|v|; it then stays where it is. A centre beyond
+/// the face moving inward keeps its velocity.
+#[test]
+fn an_inelastic_face_removes_the_outward_velocity() {
+    let mut sim = free_sphere(0.25e-6, -1.0);
+    let h = sim
+        .add_wall_reflect(GROUP_ALL, vec![face(2, false, 0.0)])
+        .unwrap();
+    sim.set_reflect_inelastic(h, true).unwrap();
+    sim.run(1).unwrap();
+    let (x, v) = (sim.particles.position[0], sim.particles.velocity[0]);
+    assert!((x.z - 0.75e-6).abs() < 1e-18, "{}", x.z);
+    assert_eq!(v.z, 0.0);
+    let m = sim.particles.mass[0];
+    assert_eq!(counters(&sim, h), (vec![1], vec![m * 1.0]));
+    sim.step().unwrap();
+    assert!((sim.particles.position[0].z - 0.75e-6).abs() < 1e-18);
+    assert_eq!(counters(&sim, h).0, vec![1], "no second reflection");
+    // behind the face but moving in: put back, the velocity kept, no impulse
+    let mut sim = free_sphere(-2e-6, 0.5);
+    let h = sim
+        .add_wall_reflect(GROUP_ALL, vec![face(2, false, 0.0)])
+        .unwrap();
+    sim.set_reflect_inelastic(h, true).unwrap();
+    sim.run(1).unwrap();
+    assert!((sim.particles.position[0].z - 1.5e-6).abs() < 1e-18);
+    assert_eq!(sim.particles.velocity[0].z, 0.5);
+    assert_eq!(counters(&sim, h), (vec![1], vec![0.0]));
+}
+
 /// A high face moved below a resting sphere between `begin_step` and `finish_step` acts on
 /// that step: the centre at 1 mm is mirrored about 0.9 mm to 0.8 mm.
 #[test]

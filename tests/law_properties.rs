@@ -180,8 +180,19 @@ fn overlap_beyond_the_range_is_an_error() {
         PairKind::Wall,
     )
     .unwrap();
+    // a wall's range is δ < 2R (a one-sided wall gives R < δ < 2R while the centre is behind
+    // its plane): evaluated there, with no stress (the branch length is clamped at 0)
+    let behind = wall_law
+        .evaluate(&input(1.5 * R, R, R), &mut ContactHistory::default())
+        .unwrap();
+    let front = wall_law
+        .evaluate(&input(0.9 * R, R, R), &mut ContactHistory::default())
+        .unwrap();
+    assert!(behind.force_i.norm() > front.force_i.norm() && front.force_i.norm() > 0.0);
+    assert_eq!(behind.stress_i, 0.0);
+    assert!(front.stress_i > 0.0);
     assert!(wall_law
-        .evaluate(&input(R, R, R), &mut ContactHistory::default())
+        .evaluate(&input(2.0 * R, R, R), &mut ContactHistory::default())
         .is_err());
     assert!(law
         .evaluate(&input(f64::NAN, R, R), &mut ContactHistory::default())

@@ -29,8 +29,20 @@ fn run(engine: &str, reflect: &str) -> Vec<Vec<f64>> {
 
 /// Runs tests/liggghts/`name`.in in `engine` and reads its table `name`_`reflect`.txt.
 fn run_deck(name: &str, engine: &str, reflect: &str) -> Vec<Vec<f64>> {
+    run_sided(name, engine, reflect, "off", "no")
+}
+
+/// [`run_deck`] with the plates' `one_sided` setting `sided` (on|off) and the faces'
+/// `inelastic` (yes|no).
+fn run_sided(
+    name: &str,
+    engine: &str,
+    reflect: &str,
+    sided: &str,
+    inelastic: &str,
+) -> Vec<Vec<f64>> {
     let dir = std::env::temp_dir().join(format!(
-        "mcdem-reflect-{name}-{engine}-{reflect}-{}",
+        "mcdem-reflect-{name}-{engine}-{reflect}-{sided}-{inelastic}-{}",
         std::process::id()
     ));
     let _ = std::fs::remove_dir_all(&dir);
@@ -54,7 +66,8 @@ fn run_deck(name: &str, engine: &str, reflect: &str) -> Vec<Vec<f64>> {
         .arg("-var")
         .arg("deckdir")
         .arg(&decks)
-        .args(["-var", "reflect", reflect]);
+        .args(["-var", "reflect", reflect, "-var", "sided", sided])
+        .args(["-var", "inelastic", inelastic]);
     let out = cmd.output().expect("run the engine");
     assert!(
         out.status.success(),
@@ -75,6 +88,24 @@ fn run_deck(name: &str, engine: &str, reflect: &str) -> Vec<Vec<f64>> {
 const Z1: usize = 1;
 const Z2: usize = 3;
 const ZTOP: usize = 5;
+
+/// Every column of the two engines' tables agrees to `tol` of the column's largest magnitude.
+fn assert_tables_agree(ours: &[Vec<f64>], theirs: &[Vec<f64>], tol: f64) {
+    assert_eq!(theirs.len(), ours.len(), "number of rows");
+    for c in 1..ours[0].len() {
+        let range = ours.iter().map(|r| r[c].abs()).fold(0.0, f64::max);
+        for (a, b) in ours.iter().zip(theirs) {
+            assert_eq!(a[0], b[0], "steps");
+            assert!(
+                (a[c] - b[c]).abs() <= tol * range,
+                "column {c} at step {}: mcdem {} vs LIGGGHTS {} (range {range})",
+                a[0],
+                a[c],
+                b[c]
+            );
+        }
+    }
+}
 
 /// Every row: fine 1 above the bottom plate, fine 2 below the top plate.
 fn inside(rows: &[Vec<f64>]) -> bool {
@@ -345,4 +376,90 @@ fn plate_stress_with_the_face_load_in_both_engines() {
             );
         }
     }
+}
+
+/// One-sided plates (`one_sided on`) on tests/liggghts/wall_reflect.in without the faces: the
+/// contact of a centre behind a plate is mirrored to the plate's front, so the force pushes the
+/// fine back instead of on through. Fine 1 (600 m/s into the fixed plate) is stopped with its
+/// centre behind the plane and held there, the plastic overlap it keeps being beyond R (it
+/// would be pushed on through with two-sided plates); both engines agree to 1e-9 of each
+/// column's range (the mirrored contact's kinematics in the plugin are LIGGGHTS' own).
+#[test]
+fn one_sided_plates_push_a_centre_back_in_both_engines() {
+    let two = run_sided("wall_reflect", "mcdem", "0", "off", "no");
+    let one = run_sided("wall_reflect", "mcdem", "0", "on", "no");
+    assert_eq!(one.len(), 30, "rows every 10 steps of 300");
+    let (r, last_two, last_one) = (1e-5, two.last().unwrap(), one.last().unwrap());
+    assert!(
+        last_two[Z1] < -r,
+        "two-sided: fine 1 passes ({})",
+        last_two[Z1]
+    );
+    // one-sided: the centre went behind the plane but the sphere never got through
+    assert!(
+        one.iter().any(|row| row[Z1] < -0.2 * r),
+        "the centre crossed the plane"
+    );
+    assert!(
+        one.iter().all(|row| row[Z1] > -r),
+        "fine 1 never wholly behind the plate"
+    );
+    assert!(
+        last_one[2].abs() < 10.0,
+        "fine 1 stopped: vz {}",
+        last_one[2]
+    );
+
+    let Some(_) = launcher("skipped the LIGGGHTS part") else {
+        return;
+    };
+    let theirs = run_sided("wall_reflect", "liggghts", "0", "on", "no");
+    assert_eq!(theirs.len(), one.len(), "number of rows");
+    for c in 1..one[0].len() {
+        let range = one.iter().map(|row| row[c].abs()).fold(0.0, f64::max);
+        for (a, b) in one.iter().zip(&theirs) {
+            assert!(
+                (a[c] - b[c]).abs() <= 1e-9 * range,
+                "column {c} at step {}: mcdem {} vs LIGGGHTS {} (range {range})",
+                a[0],
+                a[c],
+                b[c]
+            );
+        }
+    }
+}
+
+/// The quiet plates of the calibration (docs/compaction.md "Inelastic faces"): one-sided
+/// plates and inelastic faces on tests/liggghts/embedded_fine.in. The face still holds the
+/// fine's centre above the bottom plate while the large particle swallows it (its centre within
+/// 0.05 R_f of the plane at the end), but takes only the fine's outward velocity away instead
+/// of reversing it. Both engines agree to 1e-9 of each column's range.
+#[test]
+fn inelastic_faces_and_one_sided_plates_hold_the_fine_in_both_engines() {
+    let ours = run_sided("embedded_fine", "mcdem", "1", "on", "yes");
+    assert_eq!(ours.len(), 600, "rows every 100 steps of 60000");
+    assert!(
+        ours.iter().all(|r| r[FINE] >= 0.0 && r[LARGE] <= r[TOP]),
+        "mcdem: a centre passed a plate"
+    );
+    let last = ours.last().unwrap();
+    assert!(fine_overlap(last) > 2.3 * RF, "{}", fine_overlap(last));
+    assert!(
+        last[FINE] < 0.05 * RF,
+        "the fine stays at the plate: {}",
+        last[FINE]
+    );
+    assert!(
+        last[FACE] < -0.1 * last[TOP_MEAN],
+        "the face carries load: {last:?}"
+    );
+    let Some(_) = launcher("skipped the LIGGGHTS part") else {
+        return;
+    };
+    let theirs = run_sided("embedded_fine", "liggghts", "1", "on", "yes");
+    assert!(
+        theirs.iter().all(|r| r[FINE] >= 0.0 && r[LARGE] <= r[TOP]),
+        "LIGGGHTS: a centre passed a plate"
+    );
+    assert_tables_agree(&ours, &theirs, 1e-9);
 }

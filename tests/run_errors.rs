@@ -285,6 +285,11 @@ fn wall_reflect_errors() {
             "fix keep all wall/reflect zhi 1e-4 average 2000000",
             "at most 1000000 steps (allowed 1..=1000000)",
         ),
+        (
+            "reflect-inelastic",
+            "fix keep all wall/reflect zhi 1e-4 inelastic maybe",
+            "wall/reflect inelastic: expected yes or no, got 'maybe'",
+        ),
     ] {
         let text = deck("0.3", "1e-8", fix);
         fails(name, &text, &[], &line_of(&text, "fix keep"), needle);
@@ -337,4 +342,33 @@ fn two_mesh_walls_are_refused_as_liggghts_refuses_them() {
         "fix 'wa' (deck.in:",
     );
     assert!(m.contains("More than one wall of type mesh"), "{m}");
+}
+
+/// `one_sided on` is a setting of model mcdem's mesh walls: refused on a primitive wall, on a
+/// hertz wall and on the pair style, at the line that gives it.
+#[test]
+fn one_sided_only_on_mcdem_mesh_walls() {
+    for (name, extra, at, needle) in [
+        (
+            "one-sided-primitive",
+            "fix w all wall/gran model mcdem tangential history primitive type 1 zplane -4e-4 one_sided on",
+            "fix w",
+            "only a mesh wall can be one-sided",
+        ),
+        (
+            "one-sided-hertz",
+            "fix w all wall/gran model hertz tangential history primitive type 1 zplane -4e-4 one_sided on",
+            "fix w",
+            "'one_sided' is not a setting of model hertz",
+        ),
+        (
+            "one-sided-pair",
+            "pair_style gran model mcdem tangential history one_sided on",
+            "pair_style gran model mcdem",
+            "one_sided is a setting of mesh walls",
+        ),
+    ] {
+        let text = deck("0.3", "1e-8", extra);
+        fails(name, &text, &[], &line_of(&text, at), needle);
+    }
 }

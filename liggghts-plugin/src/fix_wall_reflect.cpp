@@ -10,6 +10,8 @@
  * velocity component changes sign. Faces: xlo xhi ylo yhi zlo zhi, each at EDGE (the box face
  * when the fix is created), a constant, or v_name, an equal-style variable evaluated at every
  * step. `units` applies to constants and variables (default box, as LIGGGHTS' page says).
+ * `inelastic yes` (mcdem's keyword, not LAMMPS'): a centre beyond a face is put back the same
+ * way, but an outward velocity component is removed (impulse m·|v|) instead of reversed.
  *
  * Output (an mcdem extension, the same in mcdem's fix): a global vector, f_ID[k] for face k in
  * the order given, the load the face carried — the reflections' momentum 2·m·|v| of each step
@@ -47,7 +49,7 @@ const char *const FACE_NAMES[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
 class FixWallReflectMcdem : public Fix {
 public:
     FixWallReflectMcdem(LAMMPS *lmp, int narg, char **arg)
-        : Fix(lmp, narg, arg), nface_(0), any_variable_(false), window_(1) {
+        : Fix(lmp, narg, arg), nface_(0), any_variable_(false), window_(1), inelastic_(false) {
         bool lattice_units = false;
         int k = 3;
         while (k < narg) {
@@ -86,6 +88,16 @@ public:
                 }
                 window_ = static_cast<int>(n);
                 k += 2;
+            } else if (std::strcmp(arg[k], "inelastic") == 0) {
+                /* mcdem's keyword (src/deck/parse/fixes.rs), the same words and message */
+                const char *w = k + 1 < narg ? arg[k + 1] : "";
+                if (!std::strcmp(w, "yes") || !std::strcmp(w, "on")) inelastic_ = true;
+                else if (!std::strcmp(w, "no") || !std::strcmp(w, "off")) inelastic_ = false;
+                else {
+                    std::string m = std::string("wall/reflect inelastic: expected yes or no, got '") + w + "'";
+                    error->all(FLERR, m.c_str());
+                }
+                k += 2;
             } else if (std::strcmp(arg[k], "units") == 0) {
                 if (k + 1 >= narg) error->all(FLERR, "fix wall/reflect: 'units' needs box or lattice");
                 if (std::strcmp(arg[k + 1], "box") == 0) lattice_units = false;
@@ -94,7 +106,7 @@ public:
                 k += 2;
             } else {
                 std::string m = std::string("fix wall/reflect: '") + arg[k] +
-                                "' is not a face (xlo, xhi, ylo, yhi, zlo, zhi), 'units' or 'average'";
+                                "' is not a face (xlo, xhi, ylo, yhi, zlo, zhi), 'units', 'average' or 'inelastic'";
                 error->all(FLERR, m.c_str());
             }
         }
@@ -153,7 +165,14 @@ public:
             double impulse = 0.0;
             for (int i = 0; i < nlocal; ++i) {
                 if (!(mask[i] & groupbit)) continue;
-                if (hi ? x[i][d] > c : x[i][d] < c) {
+                if ((hi ? x[i][d] > c : x[i][d] < c) && inelastic_) {
+                    x[i][d] = hi ? c - (x[i][d] - c) : c + (c - x[i][d]);
+                    const double vd = v[i][d];
+                    if (hi ? vd > 0.0 : vd < 0.0) {
+                        v[i][d] = 0.0;
+                        impulse += rmass[i] * std::fabs(vd);
+                    }
+                } else if (hi ? x[i][d] > c : x[i][d] < c) {
                     x[i][d] = hi ? c - (x[i][d] - c) : c + (c - x[i][d]);
                     const double vd = v[i][d];
                     v[i][d] = -vd;
@@ -194,6 +213,7 @@ private:
     std::string variable_[6];
     int index_[6];
     int window_;
+    bool inelastic_;  // inelastic yes: put on the face, outward velocity removed
     std::deque<double> recent_[6];
 };
 

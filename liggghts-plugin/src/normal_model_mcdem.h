@@ -74,6 +74,7 @@
 #ifndef MCDEM_NORMAL_MODEL_MCDEM_H
 #define MCDEM_NORMAL_MODEL_MCDEM_H
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -95,6 +96,7 @@
 #include "modify.h"
 #include "neighbor.h"
 #include "output.h"
+#include "tri_mesh.h"
 #include "pair_gran.h"
 #include "update.h"
 
@@ -369,6 +371,7 @@ public:
           limit_force_(false),
           clamp_pressure_(false),
           torsion_torque_(false),
+          one_sided_(false),
           tangential_(MCDEM_TANGENTIAL_HISTORY),
           rolling_(MCDEM_ROLLING_OFF),
           ntypes_(0),
@@ -416,11 +419,16 @@ public:
         settings.registerOnOff("clamp_pressure", clamp_pressure_, false);
         // the same keyword as LIGGGHTS' rolling_friction cdt: both see one value
         settings.registerOnOff("torsionTorque", torsion_torque_, false);
+        // the wall's geometry, not the law: mirrored contacts behind a flat mesh (see below)
+        settings.registerOnOff("one_sided", one_sided_, false);
     }
 
     void postSettings(IContactHistorySetup *, ContactModelBase *cmb) {
         cmb_ = cmb;
         is_wall_ = cmb->is_wall();
+        if (one_sided_ && !is_wall_)
+            error->all(FLERR, "pair_style gran model mcdem: one_sided is a setting of mesh walls "
+                              "(fix wall/gran ... mesh), not of the pair style");
         if (!mcdem_liggghts::detect_submodels(cmb, tangential_, rolling_))
             error->all(FLERR, "model mcdem: internal error: unregistered combination of sub-models");
         stress_fix_ = mcdem_liggghts::find_or_create_stress_fix(modify, caller());
@@ -483,6 +491,7 @@ public:
         if (sidata.itype > ntypes_ || sidata.jtype > ntypes_) missing_law(sidata);
         const mcdem_law *law = laws_[sidata.itype * (ntypes_ + 1) + sidata.jtype];
         if (!law) missing_law(sidata);
+        if (wall && one_sided_) mirror_to_front(sidata);
         double **trace = stress_fix_->array_atom;
 
         // The lean normal-only call: LIGGGHTS' own tangential and rolling models do the rest
@@ -979,7 +988,7 @@ private:
         std::snprintf(line, sizeof line,
                       "mcdem: %s: overlap_exponent %s, k2_mode %s, reset %s, pressure %s, mc_wall %s, mc_area %s, mc_combine %s, mc_volume %s, mc_eval %s, "
                       "cdt_force %s, tangential %s, rolling %s, tangential_damping %s, limitForce %s, "
-                      "clamp_pressure %s, torsionTorque %s, particle stress explicit_lagged (fix %s)\n",
+                      "clamp_pressure %s, torsionTorque %s, particle stress explicit_lagged (fix %s)%s\n",
                       caller(), choice_name(EXPONENT_CHOICES, exponent_), choice_name(K2_MODE_CHOICES, k2_mode_),
                       choice_name(RESET_CHOICES, reset_), choice_name(PRESSURE_CHOICES, pressure_),
                       choice_name(MC_WALL_CHOICES, mc_wall_),
@@ -990,9 +999,54 @@ private:
                       tangential_ == MCDEM_TANGENTIAL_HISTORY ? "history" : "no_history",
                       rolling_ == MCDEM_ROLLING_CDT ? "cdt" : "off", tangential_damping_ ? "on" : "off",
                       limit_force_ ? "on" : "off", clamp_pressure_ ? "on" : "off", torsion_torque_ ? "on" : "off",
-                      MCDEM_STRESS_FIX_NAME);
+                      MCDEM_STRESS_FIX_NAME, one_sided_ ? ", one_sided on" : "");
         if (screen) std::fputs(line, screen);
         if (logfile) std::fputs(line, logfile);
+    }
+
+    /** one_sided on: a contact whose normal en points to the back of the (flat) mesh is mirrored
+     *  to its front, as mcdem's engine does (src/engine/walls.rs): en and delta reversed, overlap
+     *  2R - deltan = R + distance, and LIGGGHTS' contact kinematics (surface_model_default: vn,
+     *  the contact radius R - deltan/2 and the rolling part of the tangential velocity) redone
+     *  for the mirrored contact, so that LIGGGHTS' tangential and rolling models see it too. */
+    void mirror_to_front(SurfacesIntersectData &sidata) {
+        LAMMPS_NS::TriMesh *mesh = sidata.mesh;
+        if (!mesh)
+            fail_here("fix wall/gran model mcdem: one_sided on: only a mesh wall can be one-sided (a "
+                      "primitive wall has no front side)");
+        if (mesh->size() == 0) return;
+        double n[3], m[3];
+        mesh->surfaceNorm(0, n);
+        if (std::find(flat_meshes_.begin(), flat_meshes_.end(), mesh) == flat_meshes_.end()) {
+            for (int t = 1; t < mesh->size(); ++t) {
+                mesh->surfaceNorm(t, m);
+                if (n[0] * m[0] + n[1] * m[1] + n[2] * m[2] < 1.0 - 1e-10)
+                    fail_here("fix wall/gran model mcdem: one_sided on needs a flat mesh whose "
+                              "triangles all face one direction (a plate); this mesh's triangles "
+                              "face several");
+            }
+            flat_meshes_.push_back(mesh);
+        }
+        if (sidata.en[0] * n[0] + sidata.en[1] * n[1] + sidata.en[2] * n[2] >= 0.0) return;
+        double *d = sidata.delta;
+        const double rot_old[3] = {d[2] * sidata.wr2 - d[1] * sidata.wr3, d[0] * sidata.wr3 - d[2] * sidata.wr1,
+                                   d[1] * sidata.wr1 - d[0] * sidata.wr2};
+        for (int k = 0; k < 3; ++k) {
+            sidata.en[k] = -sidata.en[k];
+            d[k] = -d[k];
+        }
+        sidata.deltan = 2.0 * sidata.radi - sidata.deltan;
+        sidata.vn = -sidata.vn;
+        const double cr = sidata.radi - 0.5 * sidata.deltan;
+        sidata.cri = cr;
+        sidata.wr1 = cr * sidata.omega_i[0] * sidata.rinv;
+        sidata.wr2 = cr * sidata.omega_i[1] * sidata.rinv;
+        sidata.wr3 = cr * sidata.omega_i[2] * sidata.rinv;
+        const double rot_new[3] = {d[2] * sidata.wr2 - d[1] * sidata.wr3, d[0] * sidata.wr3 - d[2] * sidata.wr1,
+                                   d[1] * sidata.wr1 - d[0] * sidata.wr2};
+        sidata.vtr1 += rot_old[0] - rot_new[0];
+        sidata.vtr2 += rot_old[1] - rot_new[1];
+        sidata.vtr3 += rot_old[2] - rot_new[2];
     }
 
     /** error->one() for a condition met on this rank only. LIGGGHTS prints the message to a
@@ -1036,6 +1090,8 @@ private:
     int stress_volume_;   // the stress volume in force (the pair style's mc_volume)
     bool stress_tensor_;  // the stress tensors are accumulated (the pair style's pressure lateral)
     bool tangential_damping_, limit_force_, clamp_pressure_, torsion_torque_;
+    bool one_sided_;                                // one_sided on (mesh walls only)
+    std::vector<LAMMPS_NS::TriMesh *> flat_meshes_; // meshes checked flat for one_sided
     int tangential_, rolling_;  // the LIGGGHTS sub-models this model is combined with
 
     int ntypes_;

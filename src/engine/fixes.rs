@@ -75,7 +75,9 @@ pub struct ReflectFace {
 
 /// `fix wall/reflect` (LAMMPS semantics, applied after the position update of every step):
 /// a centre that moved a distance d beyond a face is put back inside by d and that velocity
-/// component changes sign. Only the centre is tested (the radius plays no part).
+/// component changes sign. Only the centre is tested (the radius plays no part). With
+/// `inelastic` (mcdem's keyword `inelastic yes`, also in the launcher's fix) the centre is put
+/// back the same way but an outward velocity component is removed, not reversed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct WallReflect {
     /// Group bitmask of the reflected particles.
@@ -89,6 +91,9 @@ pub struct WallReflect {
     pub impulse: Vec<f64>,
     /// Steps over which [`WallReflect::mean_force`] averages (≥ 1; deck keyword `average`).
     pub window: usize,
+    /// Inelastic faces (deck keyword `inelastic yes`): the centre is mirrored back inside, its
+    /// outward velocity component removed (impulse m·|v|), not reversed (2·m·|v|).
+    pub inelastic: bool,
     /// Per face, the force of each of the last `window` steps on the face along +axis, oldest
     /// first, N: the step's reflection impulse over its time step, positive at a high face
     /// (the particles push it outward), negative at a low face.
@@ -105,6 +110,7 @@ impl WallReflect {
             count: vec![0; n],
             impulse: vec![0.0; n],
             window: 1,
+            inelastic: false,
             recent: vec![VecDeque::new(); n],
         }
     }
@@ -315,7 +321,9 @@ pub(crate) fn move_linear_final(p: &mut Particles, m: &MoveLinear, dt: f64) {
 
 /// `fix wall/reflect` post_integrate: every centre of the group beyond a face is mirrored back
 /// inside it (x → c + (c − x) for a low face, c − (x − c) for a high face: LAMMPS' arithmetic)
-/// and its velocity component along the face normal flips.
+/// and its velocity component along the face normal flips; with `inelastic` an outward
+/// velocity component is set to 0 instead. (A centre put exactly on the face would have no
+/// contact normal with a mesh in the plane in LIGGGHTS: its distance is 0.)
 /// The step's impulse on each face over `dt` joins the face's recent forces.
 pub(crate) fn wall_reflect(p: &mut Particles, w: &mut WallReflect, dt: f64) {
     for (k, face) in w.faces.iter().enumerate() {
@@ -327,7 +335,16 @@ pub(crate) fn wall_reflect(p: &mut Particles, w: &mut WallReflect, dt: f64) {
             }
             let x = p.position[i][d];
             let outside = if face.hi { x > c } else { x < c };
-            if outside {
+            if outside && w.inelastic {
+                p.position[i][d] = if face.hi { c - (x - c) } else { c + (c - x) };
+                let v = p.velocity[i][d];
+                let moving_out = if face.hi { v > 0.0 } else { v < 0.0 };
+                if moving_out {
+                    p.velocity[i][d] = 0.0;
+                    step_impulse += p.mass[i] * v.abs();
+                }
+                w.count[k] += 1;
+            } else if outside {
                 p.position[i][d] = if face.hi { c - (x - c) } else { c + (c - x) };
                 let v = p.velocity[i][d];
                 p.velocity[i][d] = -v;

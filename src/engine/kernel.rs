@@ -774,7 +774,7 @@ pub(crate) fn plane_contacts<const MC: bool, const H: bool, const T: bool>(
 pub(crate) struct RegionContact {
     /// Unit normal from the wall to the centre.
     pub(crate) normal: Vector3<f64>,
-    /// δ = R − distance > 0, m.
+    /// δ = R − distance > 0, m (R + distance, up to 2R, behind a one-sided mesh).
     pub(crate) overlap: f64,
     /// The triangle of the closest point.
     pub(crate) triangle: u32,
@@ -831,8 +831,14 @@ pub(crate) fn region_contact(
     }
     let (normal, overlap) = if best_h.is_nan() {
         let dist = best_sq.sqrt();
-        (best * (1.0 / dist), ri - dist)
-    } else if best_h > 0.0 {
+        let n = best * (1.0 / dist);
+        if mesh.one_sided && n.dot(&nr) < 0.0 {
+            // behind a one-sided mesh: mirrored to its front (module docs of `super::walls`)
+            (-n, ri + dist)
+        } else {
+            (n, ri - dist)
+        }
+    } else if best_h > 0.0 || mesh.one_sided {
         (nr, ri - best_h)
     } else {
         (-nr, ri + best_h)

@@ -5,6 +5,15 @@
 //! overlap is δ = R − distance, and the wall's velocity enters the relative velocity. The
 //! force a wall feels is minus the sum of the contact forces on the particles (LIGGGHTS
 //! `fix mesh/surface/stress` `f_ID[1..3]`).
+//!
+//! Meshes are two-sided, as in LIGGGHTS: the overlap peaks at δ = R when a centre reaches the
+//! plane and falls again beyond it, so a sphere squeezed that far is pushed on through. A flat
+//! mesh can be made **one-sided** (`one_sided on` on the wall's model): a contact whose normal
+//! points to the back of the mesh (the side its corners run clockwise from) is mirrored to the
+//! front, normal reversed and overlap 2R − δ = R + distance. The mesh is then a solid
+//! half-space: the force on a centre behind the plane keeps growing and pushes it back, up to
+//! δ = 2R (the law's wall range; a sphere wholly behind the plane has no contact). Both engines
+//! apply the same rule (the plugin in its normal model).
 
 use nalgebra::Vector3;
 
@@ -189,6 +198,9 @@ pub(crate) struct MeshState {
     pub(crate) region_origin: Vec<u32>,
     /// (1e-12 × longest edge)², the tolerance for "exactly over an inner edge or vertex".
     pub(crate) on_face_tol_sq: Vec<f64>,
+    /// One-sided contact (`one_sided on`): a contact whose normal points to the back of the
+    /// (flat) mesh is mirrored to its front side, with overlap 2R − δ.
+    pub(crate) one_sided: bool,
     /// Velocity of the mesh in the current step (sum of its `move/mesh` fixes), m/s.
     pub(crate) velocity: Vector3<f64>,
     /// Displacement since the last candidate build, m.
@@ -240,6 +252,7 @@ impl MeshState {
             region_normal,
             region_origin,
             on_face_tol_sq,
+            one_sided: false,
             velocity: Vector3::zeros(),
             moved: Vector3::zeros(),
             force: Vector3::zeros(),
@@ -250,6 +263,17 @@ impl MeshState {
             candidates: Vec::new(),
             active: Vec::new(),
         })
+    }
+
+    /// The unit normal of the front side of a flat mesh, the side its triangles face (corners
+    /// counter-clockwise seen from it, the STL convention), or None when the triangles do not
+    /// all face one direction (within 1e-10).
+    pub(crate) fn front_normal(&self) -> Option<Vector3<f64>> {
+        let n0 = self.region_normal[0];
+        self.region_normal
+            .iter()
+            .all(|n| n.dot(&n0) >= 1.0 - 1e-10)
+            .then_some(n0)
     }
 
     /// Translate every node by `dx` (LIGGGHTS `MultiNodeMesh::move` with an increment).

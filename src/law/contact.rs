@@ -178,12 +178,14 @@ impl std::error::Error for LawError {}
 
 /// Largest overlap the law evaluates as it is: δ < 2·min(R_i, R_j) for particles (beyond it the
 /// smaller sphere lies wholly inside the larger; the law is evaluated at this limit, up to
-/// δ < R_i + R_j where the centres meet) and δ < R_i for walls, the end of its range (the
-/// branch lengths stay non-negative; docs/model.md §4).
+/// δ < R_i + R_j where the centres meet) and δ < 2·R_i for walls, the end of its range: a
+/// two-sided wall never gives δ > R_i (the overlap falls again once the centre has crossed),
+/// a one-sided wall (`one_sided on`) gives R_i < δ < 2R_i while the centre is behind its plane
+/// and the sphere not yet wholly through (docs/model.md §4, §9).
 #[inline(always)]
 pub fn overlap_limit(kind: PairKind, radius_i: f64, radius_j: f64) -> f64 {
     match kind {
-        PairKind::Wall => radius_i,
+        PairKind::Wall => 2.0 * radius_i,
         // (a plain comparison: radii are validated finite, no NaN handling needed)
         PairKind::Particle => {
             2.0 * if radius_i < radius_j {
@@ -877,7 +879,7 @@ fn beyond_range(delta: f64, limit: f64, wall: bool) -> LawError {
         message: format!(
             "overlap {delta:e} m is beyond the law's range (must be < {limit:e} m: {})",
             if wall {
-                "the particle centre would cross the wall"
+                "the particle would lie wholly behind the wall"
             } else {
                 "the particle centres would meet"
             }

@@ -7,11 +7,13 @@ use super::multicontact::Stress;
 use super::params::VolumeMode;
 
 /// Branch length from the centre of a particle of radius `radius` to the contact point:
-/// R − δ/2 against a particle, R − δ against a wall (docs/model.md §5), m.
+/// R − δ/2 against a particle, R − δ against a wall (docs/model.md §5), m. Against a one-sided
+/// wall whose plane the centre has crossed (R < δ < 2R) the contact point would lie behind the
+/// centre; the branch length is then 0 (the contact adds nothing to the particle stress).
 #[inline(always)]
 pub fn branch_length(radius: f64, overlap: f64, wall: bool) -> f64 {
     if wall {
-        radius - overlap
+        (radius - overlap).max(0.0)
     } else {
         radius - 0.5 * overlap
     }

@@ -39,6 +39,7 @@ pub const MCDEM_SETTINGS: &[&str] = &[
     "limitForce",
     "clamp_pressure",
     "torsionTorque",
+    "one_sided",
 ];
 /// Model settings accepted by `model hertz`.
 pub const HERTZ_SETTINGS: &[&str] = &["tangential_damping", "limitForce", "torsionTorque"];
@@ -221,6 +222,10 @@ pub fn options(model: &GranularModel) -> Result<Options, String> {
             "clamp_pressure" => o.clamp_pressure = on_off()?,
             // the time evaluation and its sweeps: [`evaluation`]
             "mc_eval" | "mc_tol" | "mc_sweeps" | "mc_relax" | "mc_floor" => {}
+            // the wall's geometry, not the law: [`one_sided`]
+            "one_sided" => {
+                on_off()?;
+            }
             _ => {
                 // torsionTorque (shared with rolling_friction cdt)
                 o.torsion_torque = on_off()?;
@@ -228,6 +233,33 @@ pub fn options(model: &GranularModel) -> Result<Options, String> {
         }
     }
     Ok(o)
+}
+
+/// Setting `one_sided on|off` of a mesh wall's model chain (default off): the contact of a
+/// flat mesh is mirrored to its front side when a centre is behind it (docs/compaction.md
+/// "One-sided plates"). Geometry of the wall, not part of the law: [`same_law`] ignores it.
+pub fn one_sided(model: &GranularModel) -> Result<bool, String> {
+    let mut on = false;
+    for (key, value) in &model.settings {
+        if key == "one_sided" {
+            on = match value.as_str() {
+                "on" | "yes" => true,
+                "off" | "no" => false,
+                _ => return Err(format!("one_sided '{value}': the value must be on or off")),
+            };
+        }
+    }
+    Ok(on)
+}
+
+/// The two chains give the same law: equal but for the wall-geometry setting `one_sided`.
+pub fn same_law(a: &GranularModel, b: &GranularModel) -> bool {
+    let strip = |m: &GranularModel| {
+        let mut m = m.clone();
+        m.settings.retain(|(k, _)| k != "one_sided");
+        m
+    };
+    strip(a) == strip(b)
 }
 
 /// The time evaluation of the multi-contact term of a model chain (`mc_eval lagged|consistent`

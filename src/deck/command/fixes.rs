@@ -77,6 +77,9 @@ pub enum FixStyle {
         lattice_units: bool,
         /// `average N`: the output `f_ID[k]` is face k's load averaged over the last N steps.
         average: usize,
+        /// `inelastic yes` (mcdem and the launcher): a centre beyond a face is mirrored back and
+        /// its outward velocity removed, not reversed as in LAMMPS (default no).
+        inelastic: bool,
     },
     /// `dt/adapt/mcdem fraction F [every N] [margin M] [growth X] [rayleigh R] [min T] [max T]`
     /// (mcdem only): the time step follows the stable estimate of the current contacts.

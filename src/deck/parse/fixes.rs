@@ -82,14 +82,17 @@ pub(super) fn move_units(a: &mut Args) -> Result<bool, String> {
 /// Largest `average` of `fix wall/reflect` (steps; the fix keeps one force per face and step).
 pub const MAX_REFLECT_AVERAGE: usize = 1_000_000;
 
-/// `fix ID group wall/reflect face arg ... [units box|lattice] [average N]`, faces xlo xhi ylo
-/// yhi zlo zhi, arg EDGE, a number or v_name (LAMMPS FixWallReflect); `average` (mcdem and the
-/// launcher's fix): `f_ID[k]` is face k's load averaged over the last N steps (default 1).
+/// `fix ID group wall/reflect face arg ... [units box|lattice] [average N] [inelastic yes|no]`,
+/// faces xlo xhi ylo yhi zlo zhi, arg EDGE, a number or v_name (LAMMPS FixWallReflect);
+/// `average` (mcdem and the launcher's fix): `f_ID[k]` is face k's load averaged over the last
+/// N steps (default 1); `inelastic yes` (mcdem and the launcher's fix): a centre beyond a face
+/// is mirrored back and its outward velocity removed (default no: reversed, as in LAMMPS).
 pub(super) fn wall_reflect(a: &mut Args) -> Result<FixStyle, String> {
     const FACES: [&str; 6] = ["xlo", "xhi", "ylo", "yhi", "zlo", "zhi"];
     let mut faces: Vec<ReflectFaceSpec> = Vec::new();
     let mut lattice_units = false;
     let mut average = 1;
+    let mut inelastic = false;
     while let Some(w) = a.peek() {
         if let Some(k) = FACES.iter().position(|f| *f == w) {
             a.i += 1;
@@ -138,9 +141,12 @@ pub(super) fn wall_reflect(a: &mut Args) -> Result<FixStyle, String> {
                     "wall/reflect average {average}: at most {MAX_REFLECT_AVERAGE} steps (allowed 1..={MAX_REFLECT_AVERAGE})"
                 ));
             }
+        } else if w == "inelastic" {
+            a.i += 1;
+            inelastic = a.yes_no("wall/reflect inelastic")?;
         } else {
             return Err(format!(
-                "wall/reflect: '{w}' is not a face ({}), 'units' or 'average'",
+                "wall/reflect: '{w}' is not a face ({}), 'units', 'average' or 'inelastic'",
                 FACES.join(", ")
             ));
         }
@@ -155,6 +161,7 @@ pub(super) fn wall_reflect(a: &mut Args) -> Result<FixStyle, String> {
         faces,
         lattice_units,
         average,
+        inelastic,
     })
 }
 

@@ -317,6 +317,25 @@ impl Simulation {
         Ok(MeshHandle(self.meshes.len() - 1))
     }
 
+    /// Make mesh wall `h` one-sided (`one_sided on`): its triangles must all face one direction
+    /// (a flat plate; the front is the side the corners run counter-clockwise from). A contact
+    /// whose centre lies behind the plane is then mirrored to the front, overlap 2R − δ, so the
+    /// force keeps pushing the sphere back (up to δ = 2R, the law's wall range) instead of
+    /// pulling it through (docs/compaction.md "One-sided plates").
+    pub fn set_mesh_one_sided(&mut self, h: MeshHandle, on: bool) -> Result<(), EngineError> {
+        let mesh = self
+            .meshes
+            .get_mut(h.0)
+            .ok_or_else(|| EngineError::Config(format!("no mesh wall {}", h.0)))?;
+        if on && mesh.front_normal().is_none() {
+            return Err(EngineError::Mesh(
+                "one_sided on needs a flat mesh whose triangles all face one direction (a plate); this mesh's triangles face several".into(),
+            ));
+        }
+        mesh.one_sided = on;
+        Ok(())
+    }
+
     fn push_fix(&mut self, fix: Fix) -> FixHandle {
         self.prepared = false;
         self.fixes.push(Some(fix));
@@ -411,6 +430,25 @@ impl Simulation {
             }
         }
         Ok(self.push_fix(Fix::WallReflect(WallReflect::new(group, faces))))
+    }
+
+    /// Make the faces of a `wall/reflect` fix inelastic (`inelastic yes`): a centre beyond a
+    /// face is mirrored back and its outward velocity removed ([`WallReflect::inelastic`]).
+    pub fn set_reflect_inelastic(
+        &mut self,
+        handle: FixHandle,
+        inelastic: bool,
+    ) -> Result<(), EngineError> {
+        match self.fixes.get_mut(handle.0) {
+            Some(Some(Fix::WallReflect(w))) => {
+                w.inelastic = inelastic;
+                Ok(())
+            }
+            _ => Err(EngineError::Config(format!(
+                "fix {} is not a wall/reflect",
+                handle.0
+            ))),
+        }
     }
 
     /// The number of steps over which a `wall/reflect` fix averages its faces' loads

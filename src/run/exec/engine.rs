@@ -38,7 +38,7 @@ impl State {
             };
             for t in types {
                 match out.iter().find(|(w, _)| *w == t) {
-                    Some((_, m)) if m != model => {
+                    Some((_, m)) if !laws::same_law(m, model) => {
                         return Err(format!(
                             "fix {} '{}' ({}): walls of type {t} already use another model chain; the engine has one law per particle type and wall type (give this wall another type)",
                             f.style, f.id, f.origin
@@ -285,6 +285,12 @@ impl Executor<'_> {
     pub(super) fn pair_style(&mut self, s: &Statement, m: &GranularModel) -> Result<(), DeckError> {
         laws::options(m).map_err(|e| err(s, e))?;
         laws::evaluation(m).map_err(|e| err(s, e))?;
+        if m.settings.iter().any(|(k, _)| k == "one_sided") {
+            return Err(err(
+                s,
+                "one_sided is a setting of mesh walls (fix wall/gran ... mesh), not of the pair style",
+            ));
+        }
         if self.st.sim.is_some() && self.st.pair.as_ref() != Some(m) {
             return Err(err(s, "the engine cannot change the pair style after the first run (it keeps the contact laws of the first run)"));
         }

@@ -83,6 +83,13 @@ impl Executor<'_> {
             FixStyle::WallGran(w) => {
                 laws::options(&w.model).map_err(|m| err(s, m))?;
                 laws::evaluation(&w.model).map_err(|m| err(s, m))?;
+                let one_sided = laws::one_sided(&w.model).map_err(|m| err(s, m))?;
+                if one_sided && !matches!(w.geometry, WallGeometry::Meshes(_)) {
+                    return Err(err(
+                        s,
+                        "one_sided on: only a mesh wall can be one-sided (a primitive wall has no front side)",
+                    ));
+                }
                 match &w.geometry {
                     WallGeometry::Plane {
                         atom_type,
@@ -279,8 +286,15 @@ impl Executor<'_> {
                 faces,
                 lattice_units,
                 average,
-            } => reflect::reflect_kind(&self.st, mask, faces, *lattice_units, *average)
-                .map_err(|m| err(s, m))?,
+                inelastic,
+            } => reflect::reflect_kind(
+                &self.st,
+                mask,
+                faces,
+                *lattice_units,
+                (*average, *inelastic),
+            )
+            .map_err(|m| err(s, m))?,
             FixStyle::DtAdapt(d) => self.adapt_kind(d).map_err(|m| err(s, m))?,
             FixStyle::Halt(h) => FixKind::Halt(h.clone()),
             // ---- filling (exec/insert.rs) ----
@@ -424,8 +438,15 @@ impl State {
     /// Create the engine side of fix `k`.
     pub(super) fn activate(&mut self, k: usize) -> Result<(), String> {
         // Meshes of a mesh wall: add each to the engine and store its handle.
-        if let FixKind::MeshWall { meshes, mask, .. } = &self.fixes[k].kind {
+        if let FixKind::MeshWall {
+            meshes,
+            mask,
+            model,
+            ..
+        } = &self.fixes[k].kind
+        {
             let (meshes, mask) = (meshes.clone(), *mask);
+            let one_sided = laws::one_sided(model)?;
             for id in &meshes {
                 let j = self
                     .mesh_index(id)
@@ -437,6 +458,8 @@ impl State {
                 let h = sim
                     .add_mesh(&entry.mesh, entry.surface.atom_type as u32, mask)
                     .map_err(|e| e.to_string())?;
+                sim.set_mesh_one_sided(h, one_sided)
+                    .map_err(|e| format!("mesh '{id}': {e}"))?;
                 if let FixKind::Mesh(entry) = &mut self.fixes[j].kind {
                     entry.handle = Some(h);
                 }
@@ -506,6 +529,7 @@ impl State {
                 mask,
                 faces,
                 average,
+                inelastic,
                 handle,
                 ..
             } => {
@@ -513,6 +537,8 @@ impl State {
                     .add_wall_reflect(*mask, faces.clone())
                     .map_err(|e| e.to_string())?;
                 sim.set_reflect_window(h, *average)
+                    .map_err(|e| e.to_string())?;
+                sim.set_reflect_inelastic(h, *inelastic)
                     .map_err(|e| e.to_string())?;
                 *handle = Some(h)
             }

@@ -21,7 +21,7 @@ pub(super) fn reflect_kind(
     mask: u32,
     faces: &[ReflectFaceSpec],
     lattice_units: bool,
-    average: usize,
+    (average, inelastic): (usize, bool),
 ) -> Result<FixKind, String> {
     let unit = st.length_unit(lattice_units);
     let bx = st
@@ -55,6 +55,7 @@ pub(super) fn reflect_kind(
         variables,
         unit,
         average,
+        inelastic,
         handle: None,
     })
 }

@@ -149,6 +149,8 @@ pub(crate) enum FixKind {
         variables: Vec<Option<String>>,
         unit: f64,
         average: usize,
+        /// `inelastic yes`: centres are put on the face, outward velocity removed.
+        inelastic: bool,
         handle: Option<FixHandle>,
     },
     /// `particletemplate/sphere`, `particledistribution/discrete`, `insert/pack`
