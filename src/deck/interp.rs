@@ -38,6 +38,8 @@ pub struct Interpreter {
     skip_jump: bool,
     /// No line is read after this instant (the run's wall-time budget), if set.
     deadline: Option<std::time::Instant>,
+    /// The last `label` passed or jumped to (the stage the run summary files runs under).
+    last_label: Option<String>,
 }
 
 impl Interpreter {
@@ -72,7 +74,13 @@ impl Interpreter {
             pending: VecDeque::new(),
             skip_jump: false,
             deadline: None,
+            last_label: None,
         })
+    }
+
+    /// The last `label` the script passed or jumped to, if any.
+    pub fn last_label(&self) -> Option<&str> {
+        self.last_label.as_deref()
     }
 
     /// The variables (for evaluating `v_name` outputs during a run).
@@ -174,7 +182,10 @@ impl Interpreter {
                     .map_err(|m| err("variable", m))?;
                 return Ok(None);
             }
-            Command::Label(_) => return Ok(None),
+            Command::Label(name) => {
+                self.last_label = Some(name);
+                return Ok(None);
+            }
             Command::Next(names) => {
                 if self.vars.next(&names).map_err(|m| err("next", m))? {
                     self.skip_jump = true;
@@ -249,7 +260,10 @@ impl Interpreter {
                 w.next() == Some("label") && w.next() == Some(label)
             });
             match found {
-                Some(k) => frame.pos = k + 1,
+                Some(k) => {
+                    frame.pos = k + 1;
+                    self.last_label = Some(label.to_string());
+                }
                 None => {
                     return Err(format!(
                         "label '{label}' not found in {}",

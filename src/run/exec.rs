@@ -40,6 +40,7 @@ mod reflect;
 mod run_cmd;
 mod setup;
 mod stability;
+mod stages;
 mod state;
 mod timestep_check;
 
@@ -115,6 +116,7 @@ impl<'w> Executor<'w> {
                 builds_before: 0,
                 stability: Default::default(),
                 dt_origin: None,
+                stages: Vec::new(),
             },
             screen,
             log: None,
@@ -168,6 +170,9 @@ impl<'w> Executor<'w> {
                 end?;
                 let line = format!("mcdem run: {summary}");
                 self.say(&line);
+                for stage in &summary.stages {
+                    self.say(&format!("mcdem run: {stage}"));
+                }
                 Ok(summary)
             }
             Err(e) => {
@@ -236,6 +241,16 @@ impl<'w> Executor<'w> {
             sweeps: self.st.sim.as_ref().and_then(|s| {
                 (s.evaluation().mode == crate::law::EvalMode::Consistent).then(|| s.sweep_stats())
             }),
+            stages: if self
+                .st
+                .stages
+                .iter()
+                .any(|s| s.label != stages::BEFORE_LABELS)
+            {
+                self.st.stages.clone()
+            } else {
+                Vec::new()
+            },
         }
     }
 

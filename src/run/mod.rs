@@ -128,6 +128,43 @@ pub struct RunSummary {
     pub outputs: Vec<std::path::PathBuf>,
     /// Sweep counts of `mc_eval consistent` (None in the lagged mode).
     pub sweeps: Option<crate::engine::SweepStats>,
+    /// The runs grouped by the deck's `label`s, in order (empty when the deck has none).
+    pub stages: Vec<StageTime>,
+}
+
+/// The consecutive runs under one deck `label` (the last label the script passed or jumped
+/// to): a stage of a workflow such as fill, settle, press, hold, unload.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StageTime {
+    /// The label; `start` for runs before the first label.
+    pub label: String,
+    /// `run` commands in the stage.
+    pub runs: usize,
+    /// Time steps advanced.
+    pub steps: u64,
+    /// Simulated time at the start of the stage's first run, s.
+    pub time_start: f64,
+    /// Simulated time at the end of its last run, s.
+    pub time_end: f64,
+    /// Wall time in the stage's runs (set-up and stepping).
+    pub wall: Duration,
+}
+
+impl fmt::Display for StageTime {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "stage {}: {} run{}, {} steps, simulated {} -> {} s ({} s), wall {:.3} s",
+            self.label,
+            self.runs,
+            if self.runs == 1 { "" } else { "s" },
+            self.steps,
+            crate::deck::format::format_g(self.time_start, 6),
+            crate::deck::format::format_g(self.time_end, 6),
+            crate::deck::format::format_g(self.time_end - self.time_start, 6),
+            self.wall.as_secs_f64()
+        )
+    }
 }
 
 impl fmt::Display for RunSummary {

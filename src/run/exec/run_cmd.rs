@@ -75,6 +75,7 @@ impl Executor<'_> {
             bounds,
             clock,
         });
+        let time0 = self.st.sim.as_ref().map_or(0.0, |x| x.time());
         let builds0 = self.st.sim.as_ref().map_or(0, |x| x.neighbor_builds());
         let sorts0 = self.st.sim.as_ref().map_or(0, |x| x.sorts());
         let profile0 = self.st.sim.as_ref().map(|x| x.pass_profile());
@@ -152,6 +153,7 @@ impl Executor<'_> {
             self.say(&format!("Neighbor list builds = {builds}\n"));
             self.reflect_summary();
         }
+        self.record_stage(n, time0, elapsed);
         self.st.runs += 1;
         self.st.steps += n;
         self.st.particle_steps += n as f64 * natoms as f64;

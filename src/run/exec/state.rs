@@ -252,6 +252,8 @@ pub(crate) struct State {
     pub(super) dt_origin: Option<Origin>,
     /// The time-step stability watched during runs.
     pub(super) stability: stability::StabilityWatch,
+    /// The runs so far, grouped by the deck's labels (exec/stages.rs).
+    pub(super) stages: Vec<crate::run::StageTime>,
 }
 
 impl State {
