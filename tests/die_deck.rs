@@ -135,3 +135,153 @@ fn write_data_files_cross_between_engines_unchanged() {
         body(&dir.join("liggghts-via-mcdem.data"))
     );
 }
+
+/// `mcdem compare`'s R² lines for `y` against `x` of two curve files: (loading, unloading).
+fn r_squared(dir: &Path, reference: &str, other: &str, y: &str) -> (f64, f64) {
+    let out = Command::new(env!("CARGO_BIN_EXE_mcdem"))
+        .current_dir(dir)
+        .args(["compare", reference, other, "--x", "travel_m", "--y", y])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(out.status.success(), "mcdem compare: {text}");
+    let r2 = |branch: &str| -> f64 {
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(branch))
+            .unwrap_or_else(|| panic!("no {branch} line in {text}"));
+        line.split("R2 = ")
+            .nth(1)
+            .unwrap()
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    println!("{y}: {text}");
+    (r2("loading"), r2("unloading"))
+}
+
+/// The punch file's press, hold and unload lines (stage ≤ 3): the ejection moves the upper
+/// punch away without load and would fold back the travel axis.
+fn press_curve(dir: &Path, file: &str, into: &str) {
+    let text = std::fs::read_to_string(dir.join(file)).unwrap();
+    let kept: Vec<&str> = text
+        .lines()
+        .filter(|l| {
+            l.starts_with('#')
+                || l.starts_with("time_s")
+                || l.split_whitespace().nth(1).is_some_and(|s| s != "4")
+        })
+        .collect();
+    assert!(kept.len() > 50, "{file}: {} lines", kept.len());
+    std::fs::write(dir.join(into), kept.join("\n") + "\n").unwrap();
+}
+
+/// The travel of the `stage press:` line a deck printed.
+fn pressed_travel(screen: &str) -> String {
+    let line = screen
+        .lines()
+        .find(|l| l.starts_with("stage press:"))
+        .unwrap_or_else(|| panic!("no 'stage press:' line in {screen}"));
+    line.split("travel ")
+        .nth(1)
+        .unwrap()
+        .split_whitespace()
+        .next()
+        .unwrap()
+        .to_string()
+}
+
+/// The die workflow at 300 particles: mcdem fills and settles the die and writes the filled
+/// state; LIGGGHTS 3.8 presses it to 50 kPa, holds, unloads and ejects; mcdem presses the same
+/// file along the same punch path (LIGGGHTS' stroke). The upper punch force against its travel
+/// agrees with R² ≥ 0.99 on loading and unloading (measured 0.997 and 0.996), the lower punch
+/// force with R² ≥ 0.98 (0.994, 0.998). About 4 s of CPU in all.
+#[test]
+fn die_press_curves_agree_across_engines_from_one_filled_state() {
+    let dir = common::scratch("die", "press");
+    let decks = common::repo().join("inputs/decks/die");
+    let punch = decks.join("punch.stl");
+    let punch = punch.to_str().unwrap();
+    let fill = mcdem(
+        &dir,
+        &decks.join("in.fill"),
+        &[("vf", "0.15"), ("out", "die")],
+    );
+    for stage in [
+        "stage fill: 1 run, 1 steps",
+        "stage settle: 2 runs, 40000 steps",
+    ] {
+        assert!(fill.contains(&format!("mcdem run: {stage}")), "{fill}");
+    }
+    assert!(
+        fill.contains("stage fill+settle: simulated 0 -> 0.040001"),
+        "{fill}"
+    );
+    assert!(dir.join("die-filled.data").is_file());
+    let vars = |out: &'static str| {
+        vec![
+            ("data", "die-filled.data"),
+            ("punch", punch),
+            ("out", out),
+            ("eject", "0.0001"),
+        ]
+    };
+    if !liggghts_available() {
+        eprintln!("skipped: liggghts not installed");
+        let screen = mcdem(&dir, &decks.join("in.press"), &vars("mcdem"));
+        assert!(
+            screen.contains("mcdem run: stage eject: 1 run, 2000 steps"),
+            "{screen}"
+        );
+        return;
+    }
+    let reference = liggghts(
+        Path::new("liggghts"),
+        &dir,
+        &decks.join("in.press"),
+        &vars("liggghts"),
+    );
+    for stage in ["press", "hold", "unload", "eject"] {
+        assert!(
+            reference.contains(&format!("\nstage {stage}: simulated ")),
+            "{reference}"
+        );
+    }
+    let travel = pressed_travel(&reference);
+    let mut with_stroke = vars("mcdem");
+    with_stroke.push(("stroke", &travel));
+    let screen = mcdem(&dir, &decks.join("in.press"), &with_stroke);
+    for stage in [
+        "stage press: 1 run, ",
+        "stage hold: 1 run, 2000 steps",
+        "stage unload: ",
+        "stage eject: 1 run, 2000 steps",
+    ] {
+        assert!(screen.contains(&format!("mcdem run: {stage}")), "{screen}");
+    }
+    let (a, b): (f64, f64) = (
+        pressed_travel(&screen).parse().unwrap(),
+        travel.parse().unwrap(),
+    );
+    assert!((a - b).abs() < 1e-9, "the same stroke: {a} against {b}");
+    press_curve(&dir, "liggghts-punch.txt", "liggghts-press.txt");
+    press_curve(&dir, "mcdem-punch.txt", "mcdem-press.txt");
+    let (load, unload) = r_squared(&dir, "liggghts-press.txt", "mcdem-press.txt", "force_N");
+    assert!(
+        load >= 0.99 && unload >= 0.99,
+        "upper punch R² {load} / {unload}"
+    );
+    let (load, unload) = r_squared(
+        &dir,
+        "liggghts-press.txt",
+        "mcdem-press.txt",
+        "lower_force_N",
+    );
+    assert!(
+        load >= 0.98 && unload >= 0.98,
+        "lower punch R² {load} / {unload}"
+    );
+}
