@@ -29,6 +29,12 @@ pub(super) fn write_data(a: &mut Args) -> Result<Command, String> {
     Ok(Command::WriteData { file })
 }
 
+/// `write_restart` and `read_restart` are refused: LIGGGHTS' restart files are a binary dump
+/// of its own objects, and mcdem has no restart format of its own.
+pub(super) fn restart_refused() -> String {
+    "restart files are not supported; carry a state between runs or engines with write_data and read_data (positions, velocities, spins; no contact history: docs/die.md)".into()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -54,5 +60,12 @@ mod tests {
         let e = parse("write_data a.data tag_offset 10").unwrap_err();
         assert!(e.message.contains("'tag_offset' is not supported"), "{e:?}");
         assert!(parse("write_data").unwrap_err().message.contains("missing"));
+        let e = parse("write_restart post/die.restart").unwrap_err();
+        assert_eq!(e.command, "write_restart");
+        assert!(
+            e.message.contains("use write_data") || e.message.contains("with write_data"),
+            "{e:?}"
+        );
+        assert!(parse("read_restart a.restart").is_err());
     }
 }

@@ -148,6 +148,7 @@ pub fn parse_command(words: &[String]) -> Result<Command, CommandError> {
         "create_box" => create_box(&mut a),
         "read_data" => read_data(&mut a),
         "write_data" => write_data(&mut a),
+        "write_restart" | "read_restart" => Err(restart_refused()),
         "create_atoms" => create_atoms(&mut a),
         "lattice" => lattice(&mut a),
         "set" => set(&mut a),

@@ -29,7 +29,7 @@ impl Executor<'_> {
         );
         let text = write_data_text(&title, &data);
         let io = |e: std::io::Error| err(s, format!("cannot write {}: {e}", path.display()));
-        let mut f = AtomicFile::create(&path).map_err(io)?;
+        let mut f = AtomicFile::create(&path).map_err(|e| err(s, e.to_string()))?;
         f.write_all(text.as_bytes()).map_err(io)?;
         f.commit().map_err(io)?;
         if !self.st.outputs.contains(&path) {
