@@ -360,6 +360,12 @@ mcdem_status mcdem_normal_evaluate_tensor(const mcdem_law *law, double overlap, 
 /** Particle volume 4/3 pi R^3 (m^3): the stress volume of mcdem_volume_mode SPHERE. */
 double mcdem_particle_volume(double radius);
 
+/** The particle stress T_i = S_i / V_i (Pa, docs/model.md Eq. 22) from the particle's sum
+ *  S_i = sum of l F_n,el over its contacts of the pass (N m) and its stress volume V_i (m^3,
+ *  mcdem_particle_volume or mcdem_stress_volume); each component of the stress tensor sum gives
+ *  the same component of sigma_i. */
+double mcdem_particle_stress(double sum, double volume);
+
 /** The multi-contact feedback gain g_i = 2 gain_sum / (3 V_i) of a particle (docs/model.md
  *  Eq. 37): gain_sum is the sum of the gain numerators (gain_i / gain_j of the outputs, m^3) of
  *  its contacts, radius its radius (m). */

@@ -7,7 +7,8 @@
 //!   fields of a contact's constants (`.plastic`, `.unloading_slope`, …), the law's own
 //!   functions of the branches (`unloading_coefficient(`, `timestep_stiffness(`, …), the gain
 //!   limit `0.95` and the gain's and stiffness's arithmetic (`2.0 * gain`, `1.0 - gain`, …);
-//! * C++: `M_PI`, `sqrt(`, `pow(`, `cbrt(`, `0.95`, `4.0 / 3.0`, `/ 3.0`, `3.0 *`.
+//! * C++: `M_PI`, `sqrt(`, `pow(`, `cbrt(`, `0.95`, `4.0 / 3.0`, `/ 3.0`, `3.0 *` and the
+//!   particle stress T = S/V (`/ volume`, `/ mcdem_particle_volume(`).
 //!
 //! The last test checks that the scanner finds these patterns where they belong (src/law/), so
 //! that a pattern that stopped matching anything fails here instead of passing silently.
@@ -54,6 +55,9 @@ const CPP_PATTERNS: &[&str] = &[
     "4.0 / 3.0",
     "/ 3.0",
     "3.0 *",
+    // T = S/V (mcdem_particle_stress)
+    "/ volume",
+    "/ mcdem_particle_volume(",
 ];
 
 fn root() -> &'static Path {

@@ -603,12 +603,14 @@ public:
                 for (int i = 0; i < nlocal; ++i) {
                     double volume = 0.0;
                     mcdem_stress_volume(stress_volume_, radius[i], extra[i], &volume);
-                    trace[i][0] = trace[i][1] / volume;
+                    trace[i][0] = mcdem_particle_stress(trace[i][1], volume);
                     for (int k = 0; k < 6; ++k)
-                        extra[i][EXTRA_SIGMA + k] = stress_tensor_ ? extra[i][EXTRA_ACCUM + k] / volume : 0.0;
+                        extra[i][EXTRA_SIGMA + k] =
+                            stress_tensor_ ? mcdem_particle_stress(extra[i][EXTRA_ACCUM + k], volume) : 0.0;
                 }
             } else {
-                for (int i = 0; i < nlocal; ++i) trace[i][0] = trace[i][1] / mcdem_particle_volume(radius[i]);
+                for (int i = 0; i < nlocal; ++i)
+                    trace[i][0] = mcdem_particle_stress(trace[i][1], mcdem_particle_volume(radius[i]));
             }
         }
         for (int i = 0; i < nall; ++i) trace[i][1] = 0.0;

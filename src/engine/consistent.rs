@@ -18,7 +18,7 @@
 use nalgebra::Vector3;
 
 use crate::law::gain::{gain_message, gain_verdict, largest_gain, particle_gain, GainVerdict};
-use crate::law::stress::particle_volume;
+use crate::law::stress::{particle_stress, particle_volume};
 use crate::law::sweep::relax;
 use crate::law::{ContactHistory, Evaluation, LawError, NormalInput, PairLaw, TraceLink};
 
@@ -157,7 +157,7 @@ impl Sweeper {
             }
             let (mut change, mut worst, mut largest) = (0.0f64, 0usize, 0.0f64);
             for (i, ((s, v), u)) in sum.iter().zip(&volume).zip(trace.iter()).enumerate() {
-                let d = (s / v - u).abs();
+                let d = (particle_stress(*s, *v) - u).abs();
                 if d > change {
                     (change, worst) = (d, i);
                 }
@@ -184,7 +184,7 @@ impl Sweeper {
                 ));
             }
             for ((u, s), v) in trace.iter_mut().zip(sum.iter()).zip(&volume) {
-                *u = relax(*u, s / v, relaxation);
+                *u = relax(*u, particle_stress(*s, *v), relaxation);
             }
         }
     }

@@ -11,7 +11,9 @@ use crate::law::gain::{
     gain_message, gain_verdict, largest_gain, particle_gain, particle_gain_with_volume, GainVerdict,
 };
 use crate::law::multicontact::Stress;
-use crate::law::stress::{particle_volume, stress_volume, tensor_contribution, volume_terms};
+use crate::law::stress::{
+    particle_stress, particle_volume, stress_volume, tensor_contribution, volume_terms,
+};
 use crate::law::VolumeMode;
 
 use super::error::EngineError;
@@ -137,15 +139,15 @@ impl StressTrace {
             if self.extras.any() {
                 for (i, &r) in radius.iter().enumerate() {
                     let v = self.volume(i, r);
-                    self.trace[i] = self.sum[i] / v;
+                    self.trace[i] = particle_stress(self.sum[i], v);
                     if self.extras.tensor {
                         let e = &self.extra_sum[EXTRA * i + 2..EXTRA * i + 8];
-                        self.tensor[i] = std::array::from_fn(|k| e[k] / v);
+                        self.tensor[i] = std::array::from_fn(|k| particle_stress(e[k], v));
                     }
                 }
             } else {
                 for ((t, s), r) in self.trace.iter_mut().zip(&self.sum).zip(radius) {
-                    *t = s / particle_volume(*r);
+                    *t = particle_stress(*s, particle_volume(*r));
                 }
             }
         }

@@ -580,6 +580,12 @@ pub extern "C" fn mcdem_particle_volume(radius: f64) -> f64 {
     crate::law::stress::particle_volume(radius)
 }
 
+/// T_i = S_i / V_i (`law::stress::particle_stress`).
+#[no_mangle]
+pub extern "C" fn mcdem_particle_stress(sum: f64, volume: f64) -> f64 {
+    crate::law::stress::particle_stress(sum, volume)
+}
+
 /// g_i from the sum of a particle's gain numerators (`law::gain::particle_gain`).
 #[no_mangle]
 pub extern "C" fn mcdem_particle_gain(gain_sum: f64, radius: f64) -> f64 {

@@ -31,6 +31,15 @@ pub fn trace_contribution(branch_length: f64, elastic_normal_force: f64) -> f64 
     branch_length * elastic_normal_force
 }
 
+/// The particle stress T_i = S_i / V_i (docs/model.md Eq. 22), Pa, from the particle's sum
+/// S_i = Σ_c l·F_n,el over its contacts ([`trace_contribution`], N·m) and its stress volume V_i
+/// ([`particle_volume`] or [`stress_volume`], m³). Each component of the tensor sum
+/// Σ_c l·F_n,el n⊗n ([`tensor_contribution`]) gives the same component of σ_i.
+#[inline(always)]
+pub fn particle_stress(sum: f64, volume: f64) -> f64 {
+    sum / volume
+}
+
 /// The solid fraction of a packing whose contacts just touch, φ₀ = 0.64 (random dense packing,
 /// Arzt 1982), the reference of [`VolumeMode::Local`].
 pub const LOCAL_REFERENCE_FRACTION: f64 = 0.64;
