@@ -304,9 +304,22 @@ fn parameters_are_validated_with_their_names() {
     c = paper_coefficients(0.352, 1.3);
     c.loading_stiffness = 10.0;
     check(&c, "LoadingStiffness");
-    let bad = Material {
+    // ν = 0.5 is allowed, as in LIGGGHTS (0 <= poissonsRatio <= 0.5); above it is refused.
+    let incompressible = Material {
         youngs_modulus: 2.58e8,
         poissons_ratio: 0.5,
+    };
+    assert!(PairLaw::new(
+        &incompressible,
+        &particle(),
+        &paper_coefficients(0.352, 1.3),
+        &Options::default(),
+        PairKind::Particle,
+    )
+    .is_ok());
+    let bad = Material {
+        youngs_modulus: 2.58e8,
+        poissons_ratio: 0.5000001,
     };
     let e = PairLaw::new(
         &bad,

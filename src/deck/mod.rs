@@ -19,6 +19,7 @@ pub mod format;
 pub mod interp;
 pub mod parse;
 pub mod script;
+pub mod tetmesh;
 pub mod vars;
 
 use std::fmt;

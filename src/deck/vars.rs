@@ -29,6 +29,9 @@ pub enum VariableStyle {
     String,
     /// `equal`: a formula, evaluated when read.
     Equal,
+    /// `atom`: a formula evaluated for each atom by the command that uses it (`fix adapt`), its
+    /// per-atom references (`c_ID` of a `compute property/atom`) taking that atom's value.
+    Atom,
 }
 
 impl VariableStyle {
@@ -39,6 +42,7 @@ impl VariableStyle {
             VariableStyle::Loop => "loop",
             VariableStyle::String => "string",
             VariableStyle::Equal => "equal",
+            VariableStyle::Atom => "atom",
         }
     }
 }
@@ -63,6 +67,13 @@ pub enum VariableDef {
     String(String),
     /// `equal formula` (parsed when defined so that syntax errors point at the definition).
     Equal {
+        /// The formula as written.
+        formula: String,
+        /// The formula parsed.
+        expr: Expr,
+    },
+    /// `atom formula` (parsed when defined).
+    Atom {
         /// The formula as written.
         formula: String,
         /// The formula parsed.
@@ -136,6 +147,7 @@ impl Variables {
             VariableDef::Equal { formula, expr } => {
                 (VariableStyle::Equal, vec![formula], Some(expr))
             }
+            VariableDef::Atom { formula, expr } => (VariableStyle::Atom, vec![formula], Some(expr)),
         };
         if let Some(old) = self.map.get(name) {
             match style {
@@ -259,7 +271,7 @@ impl Variables {
     /// The numeric value of an equal-style variable (for outputs such as `fix ave/time v_x`).
     pub fn evaluate(&self, name: &str, ctx: &dyn EvalContext) -> Result<f64, EvalError> {
         match self.map.get(name) {
-            Some(v) if v.style == VariableStyle::Equal => {
+            Some(v) if matches!(v.style, VariableStyle::Equal | VariableStyle::Atom) => {
                 let expr = v
                     .expr
                     .as_ref()

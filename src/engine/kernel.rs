@@ -864,6 +864,7 @@ pub(crate) fn mesh_contacts<const MC: bool, const H: bool, const T: bool>(
     let mut scratch: ContactHistory;
     let mut total = Vector3::zeros();
     let mut contacts = 0;
+    mesh.face_force.fill(Vector3::zeros());
     for a in 0..mesh.active.len() {
         let i = mesh.active[a] as usize;
         let xi = fr.position[i];
@@ -900,6 +901,9 @@ pub(crate) fn mesh_contacts<const MC: bool, const H: bool, const T: bool>(
                     }
                 })?;
             total -= f;
+            if let Some(face) = mesh.face_force.get_mut(triangle as usize) {
+                *face -= f;
+            }
             contacts += 1;
         }
     }

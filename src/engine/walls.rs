@@ -201,12 +201,18 @@ pub(crate) struct MeshState {
     /// One-sided contact (`one_sided on`): a contact whose normal points to the back of the
     /// (flat) mesh is mirrored to its front side, with overlap 2R − δ.
     pub(crate) one_sided: bool,
-    /// Velocity of the mesh in the current step (sum of its `move/mesh` fixes), m/s.
+    /// Velocity of the mesh in the current step (sum of its `move/mesh` fixes and its surface
+    /// velocity), m/s.
     pub(crate) velocity: Vector3<f64>,
+    /// `surface_vel`: the velocity of the surface along itself, m/s (the mesh does not move).
+    pub(crate) surface_velocity: Vector3<f64>,
     /// Displacement since the last candidate build, m.
     pub(crate) moved: Vector3<f64>,
     /// Force on the mesh from the last evaluation, N.
     pub(crate) force: Vector3<f64>,
+    /// The same force per triangle (each contact's force on the triangle of its closest
+    /// point), N: LIGGGHTS `mesh/surface/stress`'s per-face force, for the mesh dumps.
+    pub(crate) face_force: Vec<Vector3<f64>>,
     pub(crate) contacts: usize,
     /// Per particle index, its entries `row_start[i]..row_start[i + 1]`.
     pub(crate) row_start: Vec<u32>,
@@ -244,6 +250,7 @@ impl MeshState {
                 (1e-12 * l) * (1e-12 * l)
             })
             .collect();
+        let face_force = vec![Vector3::zeros(); corners.len()];
         Ok(MeshState {
             wall_type,
             group,
@@ -254,8 +261,10 @@ impl MeshState {
             on_face_tol_sq,
             one_sided: false,
             velocity: Vector3::zeros(),
+            surface_velocity: Vector3::zeros(),
             moved: Vector3::zeros(),
             force: Vector3::zeros(),
+            face_force,
             contacts: 0,
             row_start: Vec::new(),
             entries: Vec::new(),

@@ -13,6 +13,7 @@
 //! * [`contact`]: one full contact evaluation in the order of docs/model.md §10;
 //! * [`lanes`]: the same evaluation for eight contacts at once (vector instructions).
 
+pub mod cohesion;
 pub mod contact;
 pub mod damping;
 pub mod gain;

@@ -298,7 +298,7 @@ fn on_off(b: bool) -> &'static str {
 pub struct Material {
     /// `youngsModulus`, Pa, > 0.
     pub youngs_modulus: f64,
-    /// `poissonsRatio`, in [0, 0.5).
+    /// `poissonsRatio`, in [0, 0.5] (as LIGGGHTS).
     pub poissons_ratio: f64,
 }
 
@@ -386,8 +386,11 @@ impl Material {
     /// Check every field; the error names the first bad one.
     pub fn validate(&self) -> Result<(), ParamError> {
         check("youngsModulus", self.youngs_modulus, "> 0 Pa", |v| v > 0.0)?;
-        check("poissonsRatio", self.poissons_ratio, "[0, 0.5)", |v| {
-            (0.0..0.5).contains(&v)
+        // [0, 0.5] as LIGGGHTS 3.8 ("0 <= poissonsRatio <= 0.5 required"): ν = 0.5 (an
+        // incompressible solid) leaves every Hertz/Hooke constant finite, E* = E/(1 − ν²) and
+        // G* = E/(2(2 − ν)(1 + ν)) included; nothing in the law divides by 1 − 2ν.
+        check("poissonsRatio", self.poissons_ratio, "[0, 0.5]", |v| {
+            (0.0..=0.5).contains(&v)
         })
     }
 }

@@ -138,7 +138,17 @@ impl State {
                 Ok(s)
             }
             DumpStyle::MeshVtk { fields, meshes } => {
-                let (tris, ids, vel) = self.mesh_triangles(meshes)?;
+                let MeshFaces {
+                    tris,
+                    ids,
+                    vel,
+                    force,
+                } = self.mesh_triangles(meshes)?;
+                let area: Vec<f64> = tris
+                    .iter()
+                    .map(|[a, b, c]| 0.5 * (b - a).cross(&(c - a)).norm())
+                    .collect();
+                let per_area = |k: usize| if area[k] > 0.0 { 1.0 / area[k] } else { 0.0 };
                 let mut arrays = Vec::new();
                 for f in fields {
                     match f {
@@ -146,29 +156,40 @@ impl State {
                             "meshid",
                             ids.iter().map(|&k| k as i64).collect(),
                         )),
-                        MeshField::Area => arrays.push(VtkArray::Double(
-                            "area",
-                            tris.iter()
-                                .map(|[a, b, c]| 0.5 * (b - a).cross(&(c - a)).norm())
-                                .collect(),
-                        )),
+                        MeshField::Area => arrays.push(VtkArray::Double("area", area.clone())),
                         MeshField::Vel => arrays.push(VtkArray::Vector("v", vel.clone())),
                         MeshField::Stress => {
-                            return Err("per-face stresses are not computed by the engine".into())
+                            // LIGGGHTS' two per-face averages: the force the particles exert
+                            // on the face, along the face normal and across it, per area.
+                            let mut normal = Vec::with_capacity(tris.len());
+                            let mut shear = Vec::with_capacity(tris.len());
+                            for (k, [a, b, c]) in tris.iter().enumerate() {
+                                let n = (b - a).cross(&(c - a));
+                                let n = if n.norm() > 0.0 { n.normalize() } else { n };
+                                let fnorm = force[k].dot(&n);
+                                normal.push(fnorm * per_area(k));
+                                shear.push((force[k] - n * fnorm).norm() * per_area(k));
+                            }
+                            arrays.push(VtkArray::Double("normal_stress_average", normal));
+                            arrays.push(VtkArray::Double("shear_stress_average", shear));
                         }
+                        MeshField::StressComponents => arrays.push(VtkArray::Vector(
+                            "stress",
+                            (0..tris.len()).map(|k| force[k] * per_area(k)).collect(),
+                        )),
                     }
                 }
                 Ok(mesh_vtk(step, &tris, &arrays))
             }
             DumpStyle::MeshStl { meshes } => {
-                let (tris, _, _) = self.mesh_triangles(meshes)?;
+                let tris = self.mesh_triangles(meshes)?.tris;
                 Ok(ascii_stl(&format!("mcdem_step_{step}"), &tris))
             }
         }
     }
 
     /// The value of per-atom column `c` for particle `i`.
-    fn column_value(&self, c: DumpColumn, i: usize) -> f64 {
+    pub(crate) fn column_value(&self, c: DumpColumn, i: usize) -> f64 {
         let p = self.parts();
         match c {
             DumpColumn::Id => p.id[i] as f64,
@@ -183,6 +204,7 @@ impl State {
             DumpColumn::Torque(k) => p.torque[i][k],
             DumpColumn::Radius => p.radius[i],
             DumpColumn::Diameter => 2.0 * p.radius[i],
+            DumpColumn::Heat(f) => self.heat().map_or(0.0, |h| h.value(f, p.id[i])),
         }
     }
 
@@ -206,31 +228,32 @@ impl State {
     /// Current triangles of the named meshes (all when empty), with the mesh index and velocity
     /// of each triangle.
     #[allow(clippy::type_complexity)]
-    fn mesh_triangles(
-        &self,
-        names: &[String],
-    ) -> Result<(Vec<[Vector3<f64>; 3]>, Vec<usize>, Vec<Vector3<f64>>), String> {
-        let mut tris = Vec::new();
-        let mut ids = Vec::new();
-        let mut vel = Vec::new();
+    fn mesh_triangles(&self, names: &[String]) -> Result<MeshFaces, String> {
+        let mut out = MeshFaces::default();
         let mut k = 0;
         for f in &self.fixes {
             let FixKind::Mesh(m) = &f.kind else { continue };
             if !names.is_empty() && !names.contains(&f.id) {
                 continue;
             }
-            let (corners, v) = match (&self.sim, m.handle) {
-                (Some(sim), Some(h)) => (sim.mesh_corners(h).to_vec(), sim.mesh_velocity(h)),
-                _ => (m.mesh.corners(), Vector3::zeros()),
+            let (corners, v, forces) = match (&self.sim, m.handle) {
+                (Some(sim), Some(h)) => (
+                    sim.mesh_corners(h).to_vec(),
+                    sim.mesh_velocity(h),
+                    sim.mesh_face_forces(h).to_vec(),
+                ),
+                _ => (m.mesh.corners(), Vector3::zeros(), Vec::new()),
             };
-            for c in corners {
-                tris.push(c);
-                ids.push(k);
-                vel.push(v);
+            for (t, c) in corners.into_iter().enumerate() {
+                out.tris.push(c);
+                out.ids.push(k);
+                out.vel.push(v);
+                out.force
+                    .push(forces.get(t).copied().unwrap_or_else(Vector3::zeros));
             }
             k += 1;
         }
-        Ok((tris, ids, vel))
+        Ok(out)
     }
 }
 
@@ -372,6 +395,10 @@ impl EvalContext for State {
                     _ => Err(format!("fix mesh/surface/stress {id} has 9 values, not {k}")),
                 }
             }
+            FixKind::Heat(h) => {
+                let p = self.parts();
+                Ok(h.energy(&p.id, &p.atom_type, &p.mass))
+            }
             FixKind::Mesh(_) => Err(format!(
                 "fix mesh/surface {id} has no output: use fix mesh/surface/stress for the force on the mesh"
             )),
@@ -460,6 +487,9 @@ impl EvalContext for State {
             ComputeStyle::ErotateSphere => {
                 Ok(rotational_ke(self.parts(), self.group_mask(&c.group)?))
             }
+            ComputeStyle::PropertyAtom(_) => Err(format!(
+                "compute {id} (property/atom) is per-atom: use c_{id} in an atom-style variable (LIGGGHTS: Compute used in variable is not global)"
+            )),
         }
     }
 
@@ -566,4 +596,14 @@ fn vtk_fields(cols: &[DumpColumn]) -> Vec<VtkField> {
         k += 1;
     }
     out
+}
+
+/// The triangles of the meshes a mesh dump writes, with each face's mesh index, velocity and
+/// the force the particles exert on it.
+#[derive(Default)]
+struct MeshFaces {
+    tris: Vec<[Vector3<f64>; 3]>,
+    ids: Vec<usize>,
+    vel: Vec<Vector3<f64>>,
+    force: Vec<Vector3<f64>>,
 }

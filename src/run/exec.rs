@@ -31,9 +31,11 @@ use super::progress::Reporter;
 use super::{RunOptions, RunSummary};
 
 mod adapt;
+mod adapt_atom;
 mod data_files;
 mod engine;
 mod fixes;
+mod heat;
 mod insert;
 mod output_cmds;
 mod reflect;
@@ -42,6 +44,7 @@ mod setup;
 mod stability;
 mod stages;
 mod state;
+mod stream;
 mod timestep_check;
 
 use state::*;

@@ -64,7 +64,7 @@ impl Properties {
         self.map.remove(name);
     }
 
-    fn per_type(&self, name: &str, t: usize, ntypes: usize) -> Result<f64, String> {
+    pub(crate) fn per_type(&self, name: &str, t: usize, ntypes: usize) -> Result<f64, String> {
         match self.map.get(name) {
             None => Err(format!(
                 "missing 'fix ID all property/global {name} peratomtype ...' ({ntypes} values)"
@@ -90,6 +90,20 @@ impl Properties {
             Some(PropertyValue::Scalar(v)) => Ok(*v),
             Some(_) => Err(format!("property/global {name} must be 'scalar'")),
         }
+    }
+
+    /// `cohesionEnergyDensity` for every type pair (row-major, n×n), J/m³, for `cohesion sjkr`.
+    pub(crate) fn cohesion_table(&self, ntypes: usize) -> Result<Vec<f64>, String> {
+        let mut t = Vec::with_capacity(ntypes * ntypes);
+        for a in 1..=ntypes {
+            for b in 1..=ntypes {
+                let k = self
+                    .per_pair("cohesionEnergyDensity", a, b, ntypes)?
+                    .ok_or("cohesion sjkr needs 'fix ID all property/global cohesionEnergyDensity peratomtypepair N ...'")?;
+                t.push(k);
+            }
+        }
+        Ok(t)
     }
 
     fn per_pair(
@@ -501,6 +515,7 @@ mod tests {
             normal,
             tangential: TangentialModel::History,
             rolling: RollingModel::Off,
+            cohesion_sjkr: false,
             settings: settings
                 .iter()
                 .map(|(a, b)| (a.to_string(), b.to_string()))

@@ -292,7 +292,7 @@ fn unsupported_uses_are_refused_with_the_line() {
     let cases = [
         ("run 10\npair_style gran model hertz\npair_coeff * *\n", n + 2, "cannot change the pair style"),
         ("run 10\nfix m5 all property/global coefficientFriction peratomtypepair 1 0.3\nrun 10\n", n + 3, "contact laws changed"),
-        ("dump d all mesh/vtk 10 m*.vtk stress\n", n + 1, "per-face stresses"),
+        ("dump d all custom/vtk 10 d*.vtk id f_Temp[0]\n", n + 1, "no fix heat/gran"),
         ("run 10\nunfix w\n", n + 2, "cannot remove a wall"),
         ("fix g2 all gravity 1 vector 0 0 1\n", n + 1, "one gravity field"),
         ("fix av all nve/sphere\n", n + 1, "already used by a fix ave/time"),

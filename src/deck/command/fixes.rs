@@ -111,6 +111,21 @@ pub enum FixStyle {
         /// The initial value of each column for every atom.
         defaults: Vec<f64>,
     },
+    /// `heat/gran initial_temperature T0`: heat conduction through the particle contacts
+    /// (LIGGGHTS' `heat/gran/conduction`), the temperatures starting at T0 (K).
+    HeatGran {
+        /// T0, K.
+        initial_temperature: f64,
+    },
+    /// `adapt N atom diameter v_NAME [reset no] [scale no]`: every N steps each atom of the
+    /// group gets the diameter the atom-style variable NAME gives for it (density kept, so
+    /// the mass follows the volume).
+    Adapt {
+        /// N, steps between changes (≥ 1).
+        every: u64,
+        /// The atom-style variable's name (without `v_`).
+        variable: String,
+    },
     // ---- filling (command/insert.rs) ----
     /// `particletemplate/sphere ...`
     ParticleTemplate(ParticleTemplate),
@@ -118,6 +133,8 @@ pub enum FixStyle {
     ParticleDistribution(ParticleDistribution),
     /// `insert/pack ...`
     InsertPack(InsertPack),
+    /// `insert/stream ...`
+    InsertStream(InsertStream),
 }
 
 impl FixStyle {
@@ -142,7 +159,10 @@ impl FixStyle {
             FixStyle::ParticleDistribution(d) if d.mass_based => "particledistribution/discrete",
             FixStyle::ParticleDistribution(_) => "particledistribution/discrete/numberbased",
             FixStyle::InsertPack(_) => "insert/pack",
+            FixStyle::InsertStream(_) => "insert/stream",
             FixStyle::CheckTimestep { .. } => "check/timestep/gran",
+            FixStyle::HeatGran { .. } => "heat/gran",
+            FixStyle::Adapt { .. } => "adapt",
         }
     }
 }
@@ -276,6 +296,9 @@ pub struct MeshSurface {
     pub stress: bool,
     /// `reference_point rx ry rz` (mesh/surface/stress), m.
     pub reference_point: [f64; 3],
+    /// `surface_vel vx vy vz`, m/s: the surface moves along itself at this velocity (a
+    /// conveyor belt) while the mesh stays in place; its contacts see it as the wall velocity.
+    pub surface_velocity: Option<[f64; 3]>,
 }
 
 /// `fix move/mesh` motions.

@@ -93,3 +93,55 @@ pub struct InsertPack {
     /// `verbose yes|no` (default yes): a line per insertion.
     pub verbose: bool,
 }
+
+/// How many particles `insert/stream` inserts in all.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StreamTotal {
+    /// `nparticles N`.
+    Particles(u64),
+    /// `mass M`, kg: ⌊M / m̄⌋ particles, m̄ the distribution's expected mass.
+    Mass(f64),
+    /// `nparticles INF` or `mass INF`: no limit.
+    Unlimited,
+}
+
+/// The insertion rate of `insert/stream`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StreamRate {
+    /// `particlerate R`, particles per second.
+    Particles(f64),
+    /// `massrate R`, kg/s.
+    Mass(f64),
+}
+
+/// `fix ID group insert/stream seed S distributiontemplate D nparticles N|mass M
+/// particlerate R|massrate R insertion_face MESH extrude_length L|insert_every N [keywords]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InsertStream {
+    /// `seed S`.
+    pub seed: u64,
+    /// `distributiontemplate D`.
+    pub distribution: String,
+    /// `maxattempt MA` (default 50).
+    pub maxattempt: u64,
+    /// `nparticles` or `mass`.
+    pub total: StreamTotal,
+    /// `particlerate` or `massrate`.
+    pub rate: StreamRate,
+    /// `insert_every N` (exclusive with `extrude_length`).
+    pub insert_every: Option<u64>,
+    /// `extrude_length L`, m (exclusive with `insert_every`).
+    pub extrude_length: Option<f64>,
+    /// `start TS`: the first insertion step (default: the step after the fix is defined).
+    pub start: Option<u64>,
+    /// `overlapcheck yes|no` (default yes).
+    pub overlapcheck: bool,
+    /// `vel ...` (default constant 0 0 0; its component along the face normal must not be 0).
+    pub velocity: InsertVelocity,
+    /// `omega constant wx wy wz`, rad/s.
+    pub omega: [f64; 3],
+    /// `insertion_face MESH`: a planar `fix mesh/surface`.
+    pub face: String,
+    /// `verbose yes|no` (default yes).
+    pub verbose: bool,
+}

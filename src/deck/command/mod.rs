@@ -254,6 +254,8 @@ pub struct Region {
     pub lattice_units: bool,
     /// `cylinder`: the axis, centre and radius; `None` for a block.
     pub cylinder: Option<RegionCylinder>,
+    /// `mesh/tet`: the tetrahedra (lo/hi hold their bounding box); `None` otherwise.
+    pub tets: Option<std::sync::Arc<crate::deck::tetmesh::TetRegion>>,
 }
 
 /// The round part of a `region ... cylinder dim c1 c2 radius lo hi`.
@@ -294,6 +296,14 @@ impl Region {
     /// block, or to the cylinder's mantle or end caps; negative outside (a lower bound on the
     /// distance). A sphere of radius r is wholly inside the shape when this is ≥ r.
     pub fn distance_inside(&self, x: &[f64; 3]) -> f64 {
+        if let Some(t) = &self.tets {
+            // inside or not: no distance (all_in insertion into a mesh/tet is refused)
+            return if t.contains(x) {
+                0.0
+            } else {
+                f64::NEG_INFINITY
+            };
+        }
         let axial = |k: usize| (x[k] - self.lo[k]).min(self.hi[k] - x[k]);
         match &self.cylinder {
             None => (0..3).map(axial).fold(f64::INFINITY, f64::min),
@@ -308,6 +318,13 @@ impl Region {
     /// How far `x` is outside the shape (≥ 0 outside, negative inside): a sphere of radius r is
     /// wholly outside when this is ≥ r (for `side out` regions with `all_in yes`).
     pub fn distance_outside(&self, x: &[f64; 3]) -> f64 {
+        if let Some(t) = &self.tets {
+            return if t.contains(x) {
+                f64::NEG_INFINITY
+            } else {
+                0.0
+            };
+        }
         let gap = |k: usize| (self.lo[k] - x[k]).max(x[k] - self.hi[k]);
         match &self.cylinder {
             None => {
@@ -343,6 +360,9 @@ impl Region {
 
     /// The shape's volume (m³) when it is finite, before `side out`.
     pub fn shape_volume(&self) -> f64 {
+        if let Some(t) = &self.tets {
+            return t.volume();
+        }
         match &self.cylinder {
             None => (0..3).map(|k| self.hi[k] - self.lo[k]).product(),
             Some(c) => {
@@ -472,6 +492,8 @@ pub enum SetValue {
     Velocity(usize, f64),
     /// Angular velocity component, rad/s.
     Omega(usize, f64),
+    /// `property/atom Temp|heatSource VALUE`: a property of `fix heat/gran` (K, W).
+    Heat(HeatField, f64),
 }
 
 /// `set STYLE ID keyword value ...`
@@ -623,7 +645,7 @@ pub enum RollingModel {
 }
 
 /// The model chain of `pair_style gran` and `fix wall/gran`:
-/// `model N [tangential T] [cohesion off] [rolling_friction R] [surface default]` followed by
+/// `model N [tangential T] [cohesion off|sjkr] [rolling_friction R] [surface default]` followed by
 /// model settings `key value ...`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GranularModel {
@@ -633,6 +655,8 @@ pub struct GranularModel {
     pub tangential: TangentialModel,
     /// `rolling_friction off|cdt`.
     pub rolling: RollingModel,
+    /// `cohesion sjkr` (true) or `off`: LIGGGHTS' simplified JKR cohesion (pair styles only).
+    pub cohesion_sjkr: bool,
     /// Model settings in deck order (`limitForce on`, `k2_mode constant`, …), for the engine to
     /// validate against the chosen model.
     pub settings: Vec<(String, String)>,

@@ -18,6 +18,9 @@ pub struct Compute {
 pub enum ComputeStyle {
     /// `erotate/sphere`: rotational kinetic energy of the group, J.
     ErotateSphere,
+    /// `property/atom ATTR`: one per-atom attribute (a dump column name), read per atom by
+    /// atom-style variables; 0 for atoms outside the group, as in LAMMPS.
+    PropertyAtom(DumpColumn),
 }
 
 /// One `thermo_style custom` column.
@@ -122,6 +125,41 @@ pub enum DumpColumn {
     Radius,
     /// `diameter`, m.
     Diameter,
+    /// `f_Temp[0]`, `f_heatFlux[0]`, `f_heatSource[0]`: the per-atom properties of `fix
+    /// heat/gran` (K, W, W).
+    Heat(HeatField),
+}
+
+/// A per-atom property of `fix heat/gran` (LIGGGHTS' `fix property/atom` names).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum HeatField {
+    /// `Temp`: the temperature, K.
+    Temp,
+    /// `heatFlux`: the heat flowing in through contacts in the last step, W.
+    HeatFlux,
+    /// `heatSource`: a heat source set by the deck (`set ... property/atom heatSource Q`), W.
+    HeatSource,
+}
+
+impl HeatField {
+    /// The property's LIGGGHTS name.
+    pub fn name(self) -> &'static str {
+        match self {
+            HeatField::Temp => "Temp",
+            HeatField::HeatFlux => "heatFlux",
+            HeatField::HeatSource => "heatSource",
+        }
+    }
+
+    /// The property named `w`, if it is one.
+    pub fn from_name(w: &str) -> Option<HeatField> {
+        Some(match w {
+            "Temp" => HeatField::Temp,
+            "heatFlux" => HeatField::HeatFlux,
+            "heatSource" => HeatField::HeatSource,
+            _ => return None,
+        })
+    }
 }
 
 impl DumpColumn {
@@ -146,13 +184,41 @@ impl DumpColumn {
             DumpColumn::Torque(k) => T[k],
             DumpColumn::Radius => "radius",
             DumpColumn::Diameter => "diameter",
+            DumpColumn::Heat(HeatField::Temp) => "f_Temp[0]",
+            DumpColumn::Heat(HeatField::HeatFlux) => "f_heatFlux[0]",
+            DumpColumn::Heat(HeatField::HeatSource) => "f_heatSource[0]",
         }
     }
 
     /// Every column name `dump custom` and `custom/vtk` accept.
     pub const NAMES: &'static [&'static str] = &[
-        "id", "type", "mass", "density", "x", "y", "z", "ix", "iy", "iz", "vx", "vy", "vz", "fx",
-        "fy", "fz", "omegax", "omegay", "omegaz", "tqx", "tqy", "tqz", "radius", "diameter",
+        "id",
+        "type",
+        "mass",
+        "density",
+        "x",
+        "y",
+        "z",
+        "ix",
+        "iy",
+        "iz",
+        "vx",
+        "vy",
+        "vz",
+        "fx",
+        "fy",
+        "fz",
+        "omegax",
+        "omegay",
+        "omegaz",
+        "tqx",
+        "tqy",
+        "tqz",
+        "radius",
+        "diameter",
+        "f_Temp[0]",
+        "f_heatFlux[0]",
+        "f_heatSource[0]",
     ];
 
     /// The column named `w`, if it is one.
@@ -171,6 +237,9 @@ impl DumpColumn {
             "tqx" | "tqy" | "tqz" => DumpColumn::Torque(k(w)),
             "radius" => DumpColumn::Radius,
             "diameter" => DumpColumn::Diameter,
+            "f_Temp[0]" => DumpColumn::Heat(HeatField::Temp),
+            "f_heatFlux[0]" => DumpColumn::Heat(HeatField::HeatFlux),
+            "f_heatSource[0]" => DumpColumn::Heat(HeatField::HeatSource),
             _ => return None,
         })
     }
@@ -192,6 +261,7 @@ impl DumpColumn {
             DumpColumn::Omega(k) => 17 + k,
             DumpColumn::Torque(k) => 20 + k,
             DumpColumn::Density => 23,
+            DumpColumn::Heat(f) => 24 + f as usize,
         }
     }
 
@@ -233,8 +303,11 @@ impl DumpColumn {
 /// Per-face fields of `dump mesh/vtk`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MeshField {
-    /// `stress`: normal and shear stress averages per face, Pa.
+    /// `stress`: normal and shear stress averages per face, Pa (the force the particles exert
+    /// on the face along its normal and across it, over its area).
     Stress,
+    /// `stresscomponents`: the force on each face over its area, a 3-vector, Pa.
+    StressComponents,
     /// `id`: the mesh's index.
     Id,
     /// `vel`: face velocity, m/s.

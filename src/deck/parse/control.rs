@@ -4,10 +4,7 @@ use super::*;
 
 pub(super) fn variable(a: &mut Args) -> Result<Command, String> {
     let name = a.id("the variable name")?;
-    let style = a.keyword(
-        "variable style",
-        &["index", "loop", "string", "equal", "delete"],
-    )?;
+    let style = a.keyword("variable style", VARIABLE_STYLES)?;
     let quote_hint = "(a value with spaces must be quoted)";
     let def = match style {
         "delete" => VariableDef::Delete,
@@ -57,7 +54,11 @@ pub(super) fn variable(a: &mut Args) -> Result<Command, String> {
             }
             let expr =
                 Expr::parse(&formula).map_err(|e| format!("variable {name}: {}", e.message))?;
-            VariableDef::Equal { formula, expr }
+            if style == "atom" {
+                VariableDef::Atom { formula, expr }
+            } else {
+                VariableDef::Equal { formula, expr }
+            }
         }
     };
     Ok(Command::Variable { name, def })

@@ -240,6 +240,58 @@ pub(super) fn fix(a: &mut Args) -> Result<Command, String> {
             }
             FixStyle::PropertyAtom { name, defaults }
         }
+        "adapt" => {
+            let every = a.count("N (change every N steps)")? as u64;
+            match a.word("the attribute kind (atom)")? {
+                "atom" => {}
+                "pair" | "kspace" => {
+                    return Err("fix adapt pair/kspace: only 'atom diameter' is supported".into())
+                }
+                w => {
+                    return Err(format!(
+                        "fix adapt: unknown attribute kind '{w}' (supported: atom)"
+                    ))
+                }
+            }
+            a.keyword("fix adapt atom attribute", &["diameter"])?;
+            let v = a.word("the atom-style variable (v_name)")?;
+            let variable = v
+                .strip_prefix("v_")
+                .filter(|n| !n.is_empty())
+                .ok_or_else(|| format!("fix adapt atom diameter: expected v_name, got '{v}'"))?
+                .to_string();
+            while !a.done() {
+                let kw = a.keyword("fix adapt keyword", &["reset", "scale"])?;
+                if a.yes_no(kw)? {
+                    return Err(format!(
+                        "fix adapt {kw} yes is not supported (the diameters keep their last values; {kw} no is LAMMPS' default)"
+                    ));
+                }
+            }
+            FixStyle::Adapt { every, variable }
+        }
+        "heat/gran" => {
+            let mut initial_temperature = None;
+            while !a.done() {
+                match a.keyword(
+                    "heat/gran keyword",
+                    &["initial_temperature", "area_correction"],
+                )? {
+                    "initial_temperature" => {
+                        initial_temperature = Some(a.f64("initial_temperature (K)")?)
+                    }
+                    _ => {
+                        if a.yes_no("area_correction")? {
+                            return Err("area_correction yes is not supported (it needs youngsModulusOriginal; mcdem conducts through the contact's own overlap)".into());
+                        }
+                    }
+                }
+            }
+            FixStyle::HeatGran {
+                initial_temperature: initial_temperature
+                    .ok_or("initial_temperature T0 is required (LIGGGHTS: Fix heat/gran needs initial_temperature)")?,
+            }
+        }
         // ---- filling (parse/insert.rs) ----
         "particletemplate/sphere" => particle_template(a)?,
         "particledistribution/discrete" | "particledistribution/discrete/massbased" => {
@@ -247,6 +299,7 @@ pub(super) fn fix(a: &mut Args) -> Result<Command, String> {
         }
         "particledistribution/discrete/numberbased" => particle_distribution(a, false)?,
         "insert/pack" => insert_pack(a)?,
+        "insert/stream" => insert_stream(a)?,
         w => return Err(unknown("fix style", w, FIX_STYLES)),
     };
     Ok(Command::Fix(Fix { id, group, style }))
@@ -322,6 +375,9 @@ pub(super) fn wall_gran(a: &mut Args) -> Result<FixStyle, String> {
         ));
     }
     let mut model = model_chain(a)?;
+    if model.cohesion_sjkr {
+        return Err("cohesion sjkr on a wall is not supported (mcdem applies it between particles only; walls take 'cohesion off')".into());
+    }
     let geometry =
         match a.peek() {
             Some("primitive") => {
@@ -431,6 +487,7 @@ pub(super) fn mesh_surface(a: &mut Args, stress: bool) -> Result<FixStyle, Strin
         precision: None,
         stress,
         reference_point: [0.0; 3],
+        surface_velocity: None,
     };
     let mut kw: Vec<&str> = vec![
         "type",
@@ -442,6 +499,7 @@ pub(super) fn mesh_surface(a: &mut Args, stress: bool) -> Result<FixStyle, Strin
         "precision",
         "heal",
         "verbose",
+        "surface_vel",
     ];
     if stress {
         kw.extend(["stress", "reference_point", "wear"]);
@@ -494,6 +552,7 @@ pub(super) fn mesh_surface(a: &mut Args, stress: bool) -> Result<FixStyle, Strin
                 }
             }
             "reference_point" => m.reference_point = a.vec3("reference_point")?,
+            "surface_vel" => m.surface_velocity = Some(a.vec3("surface_vel (m/s)")?),
             _ => {
                 a.keyword("wear", &["off"])?;
             }

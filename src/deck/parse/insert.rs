@@ -263,6 +263,158 @@ pub(super) fn insert_pack(a: &mut Args) -> Result<FixStyle, String> {
     Ok(FixStyle::InsertPack(p))
 }
 
+/// `vel constant|uniform|gaussian ...` (the keyword already read).
+fn insert_velocity(a: &mut Args) -> Result<InsertVelocity, String> {
+    let style = a.keyword("the vel style", &["constant", "uniform", "gaussian"])?;
+    let mean = a.vec3("the mean velocity (m/s)")?;
+    Ok(match style {
+        "constant" => InsertVelocity::Constant(mean),
+        s => {
+            let spread = a.vec3("the velocity fluctuation (m/s)")?;
+            if spread.iter().any(|v| *v < 0.0) {
+                return Err(format!("vel {s}: the fluctuation must be >= 0"));
+            }
+            if s == "uniform" {
+                InsertVelocity::Uniform(mean, spread)
+            } else {
+                InsertVelocity::Gaussian(mean, spread)
+            }
+        }
+    })
+}
+
+pub(super) fn insert_stream(a: &mut Args) -> Result<FixStyle, String> {
+    if a.word("'seed'")? != "seed" {
+        return Err("expected 'seed S distributiontemplate D' first".into());
+    }
+    let seed = seed(a, "the insertion seed")?;
+    if a.word("'distributiontemplate'")? != "distributiontemplate" {
+        return Err("expected 'distributiontemplate D' after the seed".into());
+    }
+    let distribution = a.id("the distribution fix ID")?;
+    let mut p = InsertStream {
+        seed,
+        distribution,
+        maxattempt: 50,
+        total: StreamTotal::Unlimited,
+        rate: StreamRate::Particles(0.0),
+        insert_every: None,
+        extrude_length: None,
+        start: None,
+        overlapcheck: true,
+        velocity: InsertVelocity::Constant([0.0; 3]),
+        omega: [0.0; 3],
+        face: String::new(),
+        verbose: true,
+    };
+    let (mut totals, mut rates) = (0, 0);
+    const KEYWORDS: &[&str] = &[
+        "verbose",
+        "maxattempt",
+        "nparticles",
+        "mass",
+        "particlerate",
+        "massrate",
+        "insert_every",
+        "start",
+        "overlapcheck",
+        "all_in",
+        "random_distribute",
+        "compress_tags",
+        "vel",
+        "omega",
+        "insertion_face",
+        "extrude_length",
+        "parallel",
+    ];
+    while let Some(w) = a.peek() {
+        a.i += 1;
+        match w {
+            "verbose" => p.verbose = a.yes_no("verbose (yes or no)")?,
+            "maxattempt" => {
+                p.maxattempt = a.u64("maxattempt")?;
+                if p.maxattempt == 0 {
+                    return Err("maxattempt must be a positive integer".into());
+                }
+            }
+            "nparticles" | "mass" => {
+                totals += 1;
+                p.total = if a.peek() == Some("INF") {
+                    a.i += 1;
+                    StreamTotal::Unlimited
+                } else if w == "nparticles" {
+                    StreamTotal::Particles(a.u64("nparticles (a count or INF)")?)
+                } else {
+                    StreamTotal::Mass(a.positive("mass (kg or INF)")?)
+                };
+            }
+            "particlerate" => {
+                rates += 1;
+                p.rate = StreamRate::Particles(a.positive("particlerate (1/s)")?);
+            }
+            "massrate" => {
+                rates += 1;
+                p.rate = StreamRate::Mass(a.positive("massrate (kg/s)")?);
+            }
+            "insert_every" => {
+                let n = a.u64("insert_every (steps)")?;
+                if n == 0 {
+                    return Err("'insert_every' must be > 0".into());
+                }
+                p.insert_every = Some(n);
+            }
+            "start" => p.start = Some(a.u64("start (a time step)")?),
+            "overlapcheck" => p.overlapcheck = a.yes_no("overlapcheck (yes or no)")?,
+            "all_in" => {
+                if a.yes_no("all_in (yes or no)")? {
+                    return Err("all_in yes is not supported for insert/stream (LIGGGHTS needs a fix mesh/surface/planar face for it)".into());
+                }
+            }
+            "random_distribute" => {
+                a.keyword("random_distribute", &["exact", "uncorrelated"])?;
+            }
+            "compress_tags" => {
+                if a.yes_no("compress_tags (yes or no)")? {
+                    return Err(
+                        "compress_tags yes is not supported (mcdem never reuses IDs)".into(),
+                    );
+                }
+            }
+            "parallel" => {
+                a.yes_no("parallel (yes or no)")?;
+            }
+            "vel" => p.velocity = insert_velocity(a)?,
+            "omega" => {
+                a.keyword("the omega style", &["constant"])?;
+                p.omega = a.vec3("the angular velocity (rad/s)")?;
+            }
+            "insertion_face" => p.face = a.id("the insertion face (a fix mesh/surface ID)")?,
+            "extrude_length" => p.extrude_length = Some(a.positive("extrude_length (m)")?),
+            "orientation" | "set_property" | "duration" => {
+                return Err(format!("insert/stream keyword '{w}' is not supported"))
+            }
+            _ => return Err(unknown("insert/stream keyword", w, KEYWORDS)),
+        }
+    }
+    if p.face.is_empty() {
+        return Err("must define an insertion face (insertion_face MESH)".into());
+    }
+    match (p.insert_every, p.extrude_length) {
+        (None, None) => return Err("must define either 'insert_every' or 'extrude_length'".into()),
+        (Some(_), Some(_)) => {
+            return Err("must not provide both 'insert_every' and 'extrude_length'".into())
+        }
+        _ => {}
+    }
+    if totals != 1 {
+        return Err("must define either 'nparticles' or 'mass' (one of them)".into());
+    }
+    if rates != 1 {
+        return Err("must define either 'massrate' or 'particlerate' (one of them)".into());
+    }
+    Ok(FixStyle::InsertStream(p))
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::tests::{e, fix};

@@ -23,6 +23,7 @@ mod model;
 mod output;
 mod run_fixes;
 mod setup;
+mod supported;
 #[cfg(test)]
 mod tests;
 
@@ -36,6 +37,7 @@ use output::*;
 use setup::*;
 
 pub use fixes::output_ref;
+pub use supported::supported_markdown;
 
 /// A command that could not be parsed: `command` is what the user wrote (`fix wall/gran`).
 #[derive(Clone, Debug, PartialEq)]
@@ -105,14 +107,34 @@ pub const COMMANDS: &[&str] = &[
     "write_data",
 ];
 
+/// Compute styles of the supported subset.
+pub const COMPUTE_STYLES: &[&str] = &["erotate/sphere", "property/atom"];
+/// Region styles of the supported subset.
+pub const REGION_STYLES: &[&str] = &["block", "cylinder", "mesh/tet"];
+/// Dump styles of the supported subset.
+pub const DUMP_STYLES: &[&str] = &["custom", "custom/vtk", "mesh/vtk", "mesh/stl"];
+/// Variable styles of the supported subset.
+pub const VARIABLE_STYLES: &[&str] = &["index", "loop", "string", "equal", "atom", "delete"];
+/// Normal models of `pair_style gran model ...` and `fix wall/gran model ...`.
+pub const NORMAL_MODELS: &[&str] = &["hertz", "hooke", "mcdem"];
+/// Tangential models (`tangential ...`).
+pub const TANGENTIAL_MODELS: &[&str] = &["history", "no_history", "off"];
+/// Cohesion models (`cohesion ...`; `sjkr` for pair styles only).
+pub const COHESION_MODELS: &[&str] = &["off", "sjkr"];
+/// Rolling-friction models (`rolling_friction ...`).
+pub const ROLLING_MODELS: &[&str] = &["cdt", "off"];
+
 /// Fix styles of the supported subset.
 pub const FIX_STYLES: &[&str] = &[
+    "adapt",
     "ave/time",
     "check/timestep/gran",
     "dt/adapt/mcdem",
     "gravity",
     "halt",
+    "heat/gran",
     "insert/pack",
+    "insert/stream",
     "mesh/surface",
     "mesh/surface/stress",
     "move",

@@ -18,6 +18,7 @@ pub(super) fn model_chain(a: &mut Args) -> Result<GranularModel, String> {
         normal: NormalModel::Hertz,
         tangential: TangentialModel::Off,
         rolling: RollingModel::Off,
+        cohesion_sjkr: false,
         settings: Vec::new(),
     };
     if a.peek() != Some("model") {
@@ -45,25 +46,24 @@ pub(super) fn model_chain(a: &mut Args) -> Result<GranularModel, String> {
         a.i += 1;
         match kw {
             "model" => {
-                m.normal = match a.keyword("normal model", &["hertz", "hooke", "mcdem"])? {
+                m.normal = match a.keyword("normal model", NORMAL_MODELS)? {
                     "hertz" => NormalModel::Hertz,
                     "hooke" => NormalModel::Hooke,
                     _ => NormalModel::Mcdem,
                 }
             }
             "tangential" => {
-                m.tangential =
-                    match a.keyword("tangential model", &["history", "no_history", "off"])? {
-                        "history" => TangentialModel::History,
-                        "no_history" => TangentialModel::NoHistory,
-                        _ => TangentialModel::Off,
-                    }
+                m.tangential = match a.keyword("tangential model", TANGENTIAL_MODELS)? {
+                    "history" => TangentialModel::History,
+                    "no_history" => TangentialModel::NoHistory,
+                    _ => TangentialModel::Off,
+                }
             }
             "cohesion" => {
-                a.keyword("cohesion model", &["off"])?;
+                m.cohesion_sjkr = a.keyword("cohesion model", COHESION_MODELS)? == "sjkr";
             }
             "rolling_friction" => {
-                m.rolling = match a.keyword("rolling_friction model", &["cdt", "off"])? {
+                m.rolling = match a.keyword("rolling_friction model", ROLLING_MODELS)? {
                     "cdt" => RollingModel::Cdt,
                     _ => RollingModel::Off,
                 }

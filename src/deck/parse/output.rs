@@ -8,7 +8,18 @@ pub(super) fn compute(a: &mut Args) -> Result<Command, String> {
     let group = a.id("the group ID")?;
     let style = match a.word("the compute style")? {
         "erotate/sphere" => ComputeStyle::ErotateSphere,
-        w => return Err(unknown("compute style", w, &["erotate/sphere"])),
+        "property/atom" => {
+            let w = a.word("the per-atom property")?;
+            let c = DumpColumn::from_name(w)
+                .ok_or_else(|| unknown("property/atom attribute", w, DumpColumn::NAMES))?;
+            if let Some(more) = a.peek() {
+                return Err(format!(
+                    "property/atom with more than one attribute ('{more}') is a per-atom array: mcdem supports one attribute (a per-atom vector)"
+                ));
+            }
+            ComputeStyle::PropertyAtom(c)
+        }
+        w => return Err(unknown("compute style", w, COMPUTE_STYLES)),
     };
     if let Some(w) = a.peek() {
         return Err(format!("compute option '{w}' is not supported"));
@@ -139,9 +150,10 @@ pub(super) fn dump(a: &mut Args) -> Result<Command, String> {
                     "id" => Some(MeshField::Id),
                     "vel" => Some(MeshField::Vel),
                     "area" => Some(MeshField::Area),
-                    "wear" | "stresscomponents" | "owner" | "aedges" | "acorners" | "nneigs" => {
+                    "stresscomponents" => Some(MeshField::StressComponents),
+                    "wear" | "owner" | "aedges" | "acorners" | "nneigs" => {
                         return Err(format!(
-                            "mesh/vtk field '{w}' is not supported (supported: stress id vel area)"
+                            "mesh/vtk field '{w}' is not supported (supported: stress stresscomponents id vel area)"
                         ))
                     }
                     _ => None,
@@ -170,13 +182,7 @@ pub(super) fn dump(a: &mut Args) -> Result<Command, String> {
             }
             DumpStyle::MeshStl { meshes }
         }
-        w => {
-            return Err(unknown(
-                "dump style",
-                w,
-                &["custom", "custom/vtk", "mesh/vtk", "mesh/stl"],
-            ))
-        }
+        w => return Err(unknown("dump style", w, DUMP_STYLES)),
     };
     Ok(Command::Dump(Dump {
         id,

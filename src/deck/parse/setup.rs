@@ -184,6 +184,7 @@ pub(super) fn region(a: &mut Args) -> Result<Command, String> {
         }
         Ok(())
     };
+    let mut tets = None;
     let cylinder = match style {
         "block" => {
             for (d, n) in ["x", "y", "z"].iter().enumerate() {
@@ -215,7 +216,38 @@ pub(super) fn region(a: &mut Args) -> Result<Command, String> {
             }
             Some(c)
         }
-        _ => return Err(unknown("region style", style, &["block", "cylinder"])),
+        "mesh/tet" => {
+            if a.word("'file'")? != "file" {
+                return Err("mesh/tet: expected 'file NAME' first".into());
+            }
+            let file = a.word("the VTK file")?.to_string();
+            let (mut scale, mut shift) = (1.0, [0.0; 3]);
+            while let Some(w) = a.peek() {
+                match w {
+                    "scale" => {
+                        a.i += 1;
+                        scale = a.positive("scale")?;
+                    }
+                    "move" => {
+                        a.i += 1;
+                        shift = a.vec3("move (m)")?;
+                    }
+                    "rotate" => {
+                        a.i += 1;
+                        if a.vec3("rotate (3 angles)")? != [0.0; 3] {
+                            return Err("mesh/tet: only 'rotate 0 0 0' is supported (rotate the mesh file instead)".into());
+                        }
+                    }
+                    _ => break,
+                }
+            }
+            let t =
+                crate::deck::tetmesh::TetRegion::read(std::path::Path::new(&file), scale, shift)?;
+            (lo, hi) = t.bounds();
+            tets = Some(std::sync::Arc::new(t));
+            None
+        }
+        _ => return Err(unknown("region style", style, REGION_STYLES)),
     };
     let mut outside = false;
     let mut lattice_units = false;
@@ -233,6 +265,7 @@ pub(super) fn region(a: &mut Args) -> Result<Command, String> {
         outside,
         lattice_units,
         cylinder,
+        tets,
     }))
 }
 
@@ -331,8 +364,20 @@ pub(super) fn id_range(w: &str, what: &str) -> Result<IdRange, String> {
 }
 
 pub(super) const SET_KEYWORDS: &[&str] = &[
-    "type", "diameter", "density", "mass", "x", "y", "z", "vx", "vy", "vz", "omegax", "omegay",
+    "type",
+    "diameter",
+    "density",
+    "mass",
+    "x",
+    "y",
+    "z",
+    "vx",
+    "vy",
+    "vz",
+    "omegax",
+    "omegay",
     "omegaz",
+    "property/atom",
 ];
 
 pub(super) fn set(a: &mut Args) -> Result<Command, String> {
@@ -355,6 +400,18 @@ pub(super) fn set(a: &mut Args) -> Result<Command, String> {
             "x" | "y" | "z" => SetValue::Position(axis(kw), a.f64(kw)?),
             "vx" | "vy" | "vz" => SetValue::Velocity(axis(kw), a.f64(kw)?),
             "omegax" | "omegay" | "omegaz" => SetValue::Omega(axis(kw), a.f64(kw)?),
+            "property/atom" => {
+                let name = a.word("the property name")?;
+                let field = HeatField::from_name(name).ok_or_else(|| {
+                    format!(
+                        "property/atom '{name}' is not one mcdem keeps (supported: Temp heatSource, the properties of fix heat/gran)"
+                    )
+                })?;
+                if field == HeatField::HeatFlux {
+                    return Err("property/atom heatFlux is computed by fix heat/gran at every step; set Temp or heatSource".into());
+                }
+                SetValue::Heat(field, a.f64(name)?)
+            }
             _ => return Err(unknown("set keyword", kw, SET_KEYWORDS)),
         };
         values.push(value);

@@ -137,6 +137,7 @@ fn region_and_box() {
             outside: false,
             lattice_units: false,
             cylinder: None,
+            tets: None,
         })
     );
     match p("region r block INF INF 0 1 0 1 side out") {
@@ -160,7 +161,7 @@ fn region_and_box() {
     assert!(e("region r block -INF 0 0 1 0 1").contains("'-INF' is not a bound"));
     assert!(e("region r block 0 1 0 1 1 0").contains("zhi (0) must be greater than zlo (1)"));
     assert!(e("region r sphere 0 0 0 1")
-        .contains("unknown region style 'sphere' (supported: block cylinder)"));
+        .contains("unknown region style 'sphere' (supported: block cylinder mesh/tet)"));
     match p("region r block 0 1 0 1 0 1 units lattice") {
         Command::Region(r) => assert!(r.lattice_units),
         c => panic!("{c:?}"),
@@ -439,9 +440,8 @@ fn simple_fixes() {
     assert!(e("fix s p2 move rotate 0 0 0 0 0 1 -1").contains("period (s) must be > 0"));
     assert!(e("fix m p1 move linear 1 0 0 units metres").contains("unknown units 'metres'"));
     assert!(e("fix m p1 move linear 1 0").contains("missing vz"));
-    assert!(
-        e("fix m all nvt 1").starts_with("fix nvt: unknown fix style 'nvt' (supported: ave/time")
-    );
+    assert!(e("fix m all nvt 1")
+        .starts_with("fix nvt: unknown fix style 'nvt' (supported: adapt ave/time"));
     assert!(e("fix m#x all nve/sphere").contains("letters, digits"));
     assert_eq!(
         fix("fix mcdemStressTrace all property/atom mcdemStressTrace vector yes yes yes 0. 0."),
@@ -504,8 +504,12 @@ fn pair_style_chain() {
         e("pair_style gran model hooke/hysteresis"),
         "pair_style: unknown normal model 'hooke/hysteresis' (supported: hertz hooke mcdem)"
     );
-    assert!(e("pair_style gran model hertz cohesion sjkr")
-        .contains("unknown cohesion model 'sjkr' (supported: off)"));
+    assert!(e("pair_style gran model hertz cohesion jkr")
+        .contains("unknown cohesion model 'jkr' (supported: off sjkr)"));
+    assert!(
+        e("fix w all wall/gran model hertz cohesion sjkr primitive type 1 zplane 0")
+            .contains("cohesion sjkr on a wall is not supported")
+    );
     assert!(e("pair_style gran model hertz limitForce")
         .contains("missing the value of model setting 'limitForce'"));
     assert!(e("pair_style gran").contains("missing 'model hertz|hooke|mcdem'"));
@@ -716,7 +720,7 @@ fn computes_and_thermo() {
     );
     assert_eq!(
         e("compute 1 all pe/atom"),
-        "compute pe/atom: unknown compute style 'pe/atom' (supported: erotate/sphere)"
+        "compute pe/atom: unknown compute style 'pe/atom' (supported: erotate/sphere property/atom)"
     );
     assert_eq!(
         p("compute_modify 1 dynamic yes"),
@@ -862,7 +866,14 @@ fn control_commands() {
     ));
     assert!(e("variable a equal 1 + 2").contains("quoted"));
     assert!(e("variable a string x y").contains("quoted"));
-    assert!(e("variable a atom x").contains("unknown variable style 'atom'"));
+    assert!(matches!(
+        p("variable a atom 2*c_r"),
+        Command::Variable {
+            def: VariableDef::Atom { .. },
+            ..
+        }
+    ));
+    assert!(e("variable a universe x").contains("unknown variable style 'universe'"));
     assert!(e("variable a index").contains("at least one value"));
     assert_eq!(
         p("variable a loop 2 5 pad"),

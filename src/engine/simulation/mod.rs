@@ -23,6 +23,7 @@ use super::stress::StressTrace;
 use super::team::Team;
 use super::walls::{CylinderWall, MeshHandle, MeshState, PlaneHandle, PlaneState, PlaneWall};
 
+mod cohesion;
 mod pass;
 mod queries;
 mod sort;
@@ -209,6 +210,8 @@ pub struct Simulation {
     reorder: Option<Vec<usize>>,
     /// Timers of the force evaluations ([`Simulation::pass_profile`]).
     profile: PassProfile,
+    /// `cohesion sjkr`: the energy density of each type pair, J/m³ (simulation/cohesion.rs).
+    cohesion: Option<Vec<f64>>,
 }
 
 impl Simulation {
@@ -263,6 +266,7 @@ impl Simulation {
             sorts: 0,
             reorder: None,
             profile: PassProfile::default(),
+            cohesion: None,
         })
     }
 
@@ -333,6 +337,22 @@ impl Simulation {
             ));
         }
         mesh.one_sided = on;
+        Ok(())
+    }
+
+    /// Give a mesh a surface velocity (`fix mesh/surface surface_vel`): its contacts see the
+    /// wall moving at `velocity` while the triangles stay in place (a conveyor belt).
+    pub fn set_mesh_surface_velocity(
+        &mut self,
+        h: MeshHandle,
+        velocity: Vector3<f64>,
+    ) -> Result<(), EngineError> {
+        let m = self
+            .meshes
+            .get_mut(h.0)
+            .ok_or_else(|| EngineError::Config(format!("no mesh {}", h.0)))?;
+        m.surface_velocity = velocity;
+        self.prepared = false;
         Ok(())
     }
 
@@ -551,6 +571,12 @@ impl Simulation {
             return Err(EngineError::Config(refusal.into()));
         }
         Ok(())
+    }
+
+    /// The particles' radii or masses were changed from outside (`fix adapt`, `set`): the next
+    /// step starts with a new set-up (neighbour lists rebuilt for the new sizes).
+    pub fn particles_changed(&mut self) {
+        self.prepared = false;
     }
 
     /// Change the time step. Refused while a `move linear` or `move rotate` fix exists (as

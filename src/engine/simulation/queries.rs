@@ -94,6 +94,13 @@ impl Simulation {
         self.meshes[h.0].force
     }
 
+    /// Force the particles exert on each triangle of a mesh in the last evaluation (in the
+    /// order of [`Simulation::mesh_corners`]), N: a contact's whole force goes to the triangle
+    /// of its closest point.
+    pub fn mesh_face_forces(&self, h: MeshHandle) -> &[Vector3<f64>] {
+        &self.meshes[h.0].face_force
+    }
+
     /// Contacts of a mesh (one per particle and flat region) in the last evaluation.
     pub fn mesh_contact_count(&self, h: MeshHandle) -> usize {
         self.meshes[h.0].contacts

@@ -2,8 +2,6 @@
 //! neighbour-list rebuilds, and the checks and choices made at set-up (scene, evaluation,
 //! stress extras, kernel combination, lanes).
 
-use nalgebra::Vector3;
-
 use crate::engine::error::EngineError;
 use crate::engine::fixes::{
     move_linear_final, move_linear_initial, move_rotate_initial, nve_final, nve_initial,
@@ -26,7 +24,7 @@ impl Simulation {
         let n = self.particles.len();
         self.stress.resize(n);
         for m in &mut self.meshes {
-            m.velocity = Vector3::zeros();
+            m.velocity = m.surface_velocity;
         }
         for fix in self.fixes.iter().flatten() {
             if let Fix::MoveMesh { mesh, velocity } = fix {
@@ -35,6 +33,7 @@ impl Simulation {
         }
         self.rebuild(true);
         (self.pass)(self, false)?;
+        self.add_cohesion();
         self.prepared = true;
         self.prepared_len = n;
         Ok(())
@@ -65,7 +64,7 @@ impl Simulation {
         self.time += self.dt;
         let dt = self.dt;
         for m in &mut self.meshes {
-            m.velocity = Vector3::zeros();
+            m.velocity = m.surface_velocity;
         }
         for fix in self.fixes.iter_mut().flatten() {
             match fix {
@@ -108,6 +107,7 @@ impl Simulation {
             self.rebuild(true);
         }
         (self.pass)(self, true)?;
+        self.add_cohesion();
         for fix in self.fixes.iter().flatten() {
             match fix {
                 Fix::NveSphere { group } => nve_final(&mut self.particles, *group, dt),

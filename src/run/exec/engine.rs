@@ -141,6 +141,10 @@ impl State {
         sim.set_threads(self.opts.threads)
             .map_err(|e| e.to_string())?;
         sim.set_lanes(self.opts.lanes);
+        if self.pair.as_ref().is_some_and(|m| m.cohesion_sjkr) {
+            let table = self.props.cohesion_table(b.ntypes)?;
+            sim.set_cohesion(Some(table)).map_err(|e| e.to_string())?;
+        }
         // and again every `sort.every` steps, at a neighbour rebuild (the engine re-sorts; the
         // per-particle arrays kept here follow it: `follow_reorder`)
         sim.set_sort(engine_sort(&self.sort));

@@ -297,10 +297,43 @@ impl Executor<'_> {
             .map_err(|m| err(s, m))?,
             FixStyle::DtAdapt(d) => self.adapt_kind(d).map_err(|m| err(s, m))?,
             FixStyle::Halt(h) => FixKind::Halt(h.clone()),
+            FixStyle::Adapt { every, variable } => {
+                if self.interp.variables().style(variable)
+                    != Some(crate::deck::vars::VariableStyle::Atom)
+                {
+                    return Err(err(
+                        s,
+                        format!("fix adapt: v_{variable} is not an atom-style variable (LIGGGHTS: Variable for fix adapt is invalid style)"),
+                    ));
+                }
+                FixKind::AdaptAtom {
+                    mask,
+                    every: *every,
+                    variable: variable.clone(),
+                }
+            }
+            FixStyle::HeatGran {
+                initial_temperature,
+            } => {
+                if self.st.heat().is_some() {
+                    return Err(err(s, "a second fix heat/gran (LIGGGHTS allows one)"));
+                }
+                let ntypes = self.st.box_spec.map(|b| b.ntypes).ok_or_else(|| {
+                    err(
+                        s,
+                        "fix heat/gran before the box exists (create_box or read_data first)",
+                    )
+                })?;
+                FixKind::Heat(Box::new(
+                    super::heat::HeatState::new(&self.st.props, ntypes, mask, *initial_temperature)
+                        .map_err(|m| err(s, format!("fix heat/gran: {m}")))?,
+                ))
+            }
             // ---- filling (exec/insert.rs) ----
             FixStyle::ParticleTemplate(_)
             | FixStyle::ParticleDistribution(_)
-            | FixStyle::InsertPack(_) => {
+            | FixStyle::InsertPack(_)
+            | FixStyle::InsertStream(_) => {
                 FixKind::Fill(Box::new(self.st.fill_kind(f, mask).map_err(|m| err(s, m))?))
             }
             FixStyle::Print(p) => {
@@ -394,6 +427,14 @@ impl Executor<'_> {
             }
             _ => {}
         }
+        // insert/stream: the particles still on their way to the face stay, moving at v_n
+        if matches!(&self.st.fixes[k].kind, FixKind::Fill(f) if matches!(&**f, super::insert::Fill::Stream(_)))
+        {
+            let next = self.st.step() + 1;
+            self.st
+                .stream_release(k, |_| true, next)
+                .map_err(|m| err(s, format!("unfix {id}: {m}")))?;
+        }
         let entry = self.st.fixes.remove(k);
         if let Some(sim) = &mut self.st.sim {
             match &entry.kind {
@@ -460,6 +501,10 @@ impl State {
                     .map_err(|e| e.to_string())?;
                 sim.set_mesh_one_sided(h, one_sided)
                     .map_err(|e| format!("mesh '{id}': {e}"))?;
+                if let Some(v) = entry.surface.surface_velocity {
+                    sim.set_mesh_surface_velocity(h, Vector3::from(v))
+                        .map_err(|e| e.to_string())?;
+                }
                 if let FixKind::Mesh(entry) = &mut self.fixes[j].kind {
                     entry.handle = Some(h);
                 }
@@ -553,7 +598,7 @@ impl State {
             | FixKind::Print(_)
             | FixKind::DtAdapt(_)
             | FixKind::Halt(_) => {}
-            FixKind::Fill(_) => {}
+            FixKind::Fill(_) | FixKind::Heat(_) | FixKind::AdaptAtom { .. } => {}
             FixKind::CheckTimestep { .. } => {}
         }
         Ok(())

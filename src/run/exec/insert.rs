@@ -26,6 +26,7 @@ pub(crate) enum Fill {
     Template { spec: ParticleTemplate, mask: u32 },
     Distribution(Box<DistributionState>),
     Pack(Box<PackState>),
+    Stream(Box<super::stream::StreamState>),
 }
 
 /// A discrete distribution with its templates resolved, largest particle volume first.
@@ -56,12 +57,12 @@ pub(crate) struct PackState {
     pub(crate) mass: f64,
 }
 
-fn seeded(seed: u64) -> ChaCha8Rng {
+pub(super) fn seeded(seed: u64) -> ChaCha8Rng {
     ChaCha8Rng::seed_from_u64(seed)
 }
 
 /// C's `%e`: 6 decimals and a signed two-digit exponent.
-fn printf_e(x: f64) -> String {
+pub(super) fn printf_e(x: f64) -> String {
     let s = format!("{x:.6e}");
     match s.split_once('e') {
         Some((m, e)) => {
@@ -73,14 +74,14 @@ fn printf_e(x: f64) -> String {
 }
 
 /// A standard normal number (Box–Muller).
-fn normal(rng: &mut impl Rng) -> f64 {
+pub(super) fn normal(rng: &mut impl Rng) -> f64 {
     let u: f64 = 1.0 - rng.gen::<f64>();
     let v: f64 = rng.gen();
     (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
 }
 
 impl State {
-    fn fill(&self, id: &str) -> Option<&Fill> {
+    pub(super) fn fill(&self, id: &str) -> Option<&Fill> {
         self.fixes.iter().find_map(|f| match &f.kind {
             FixKind::Fill(x) if f.id == id => Some(&**x),
             _ => None,
@@ -241,17 +242,70 @@ impl State {
                     mass: 0.0,
                 }))
             }
+            FixStyle::InsertStream(p) => self.stream_kind(p, mask)?,
             _ => unreachable!("not a filling fix"),
         })
     }
 }
 
 /// One particle to place.
-struct Draw {
-    radius: f64,
-    density: f64,
-    atom_type: usize,
-    mask: u32,
+pub(super) struct Draw {
+    pub(super) radius: f64,
+    pub(super) density: f64,
+    pub(super) atom_type: usize,
+    pub(super) mask: u32,
+}
+
+impl DistributionState {
+    /// The distribution's expected particle mass, kg.
+    pub(super) fn mass_expect(&self) -> f64 {
+        self.mass_expect
+    }
+
+    /// The largest particle radius of the distribution, m.
+    pub(super) fn max_radius(&self) -> f64 {
+        self.templates
+            .iter()
+            .map(|t| t.1.radius)
+            .fold(0.0, f64::max)
+    }
+
+    /// `wanted` particles split over the templates by number fraction (floors, then the rest
+    /// drawn in proportion to the remainders), largest first; `mask`: the inserting fix's
+    /// group bits.
+    pub(super) fn draws(&mut self, wanted: u64, mask: u32) -> Vec<Draw> {
+        // Split over the templates: floors, then the rest drawn in proportion to the remainders.
+        let exact: Vec<f64> = self.number.iter().map(|w| w * wanted as f64).collect();
+        let mut counts: Vec<u64> = exact.iter().map(|x| x.floor() as u64).collect();
+        let rest: Vec<f64> = exact
+            .iter()
+            .zip(&counts)
+            .map(|(x, c)| x - *c as f64)
+            .collect();
+        let gap = wanted - counts.iter().sum::<u64>();
+        let rest_sum: f64 = rest.iter().sum();
+        for _ in 0..gap {
+            let mut r = self.rng.gen::<f64>() * rest_sum;
+            let mut j = 0;
+            while j + 1 < rest.len() && r >= rest[j] {
+                r -= rest[j];
+                j += 1;
+            }
+            counts[j] += 1;
+        }
+        let mut draws = Vec::with_capacity(wanted as usize);
+        for ((_, t, tmask), &c) in self.templates.iter().zip(&counts) {
+            for _ in 0..c {
+                draws.push(Draw {
+                    radius: t.radius,
+                    density: t.density,
+                    atom_type: t.atom_type,
+                    mask: tmask | self.mask | mask,
+                });
+            }
+        }
+        draws
+    }
 }
 
 impl Executor<'_> {
@@ -259,6 +313,17 @@ impl Executor<'_> {
     pub(super) fn fill_before_step(&mut self, s: &Statement) -> Result<(), DeckError> {
         let next = self.st.step() + 1;
         for k in 0..self.st.fixes.len() {
+            if matches!(&self.st.fixes[k].kind, FixKind::Fill(f) if matches!(&**f, Fill::Stream(_)))
+            {
+                let lines = self.st.stream_before_step(k, next).map_err(|m| {
+                    let f = &self.st.fixes[k];
+                    err(s, format!("fix insert/stream {} ({}): {m}", f.id, f.origin))
+                })?;
+                for l in lines {
+                    self.say(&l);
+                }
+                continue;
+            }
             let due = match &self.st.fixes[k].kind {
                 FixKind::Fill(f) => match &**f {
                     Fill::Pack(p) => {
@@ -366,36 +431,7 @@ impl State {
             PackTarget::Mass(m) => ((m - mass_in) / dist.mass_expect + u).floor(),
         }
         .max(0.0) as u64;
-        // Split over the templates: floors, then the rest drawn in proportion to the remainders.
-        let exact: Vec<f64> = dist.number.iter().map(|w| w * wanted as f64).collect();
-        let mut counts: Vec<u64> = exact.iter().map(|x| x.floor() as u64).collect();
-        let rest: Vec<f64> = exact
-            .iter()
-            .zip(&counts)
-            .map(|(x, c)| x - *c as f64)
-            .collect();
-        let gap = wanted - counts.iter().sum::<u64>();
-        let rest_sum: f64 = rest.iter().sum();
-        for _ in 0..gap {
-            let mut r = dist.rng.gen::<f64>() * rest_sum;
-            let mut j = 0;
-            while j + 1 < rest.len() && r >= rest[j] {
-                r -= rest[j];
-                j += 1;
-            }
-            counts[j] += 1;
-        }
-        let mut draws = Vec::with_capacity(wanted as usize);
-        for ((_, t, tmask), &c) in dist.templates.iter().zip(&counts) {
-            for _ in 0..c {
-                draws.push(Draw {
-                    radius: t.radius,
-                    density: t.density,
-                    atom_type: t.atom_type,
-                    mask: tmask | dist.mask | pack.mask,
-                });
-            }
-        }
+        let draws = dist.draws(wanted, pack.mask);
         let r_new = draws.iter().map(|d| d.radius).fold(0.0, f64::max);
         // Place them, largest first (the distribution's order).
         let b = self.box_spec.expect("checked at the fix");

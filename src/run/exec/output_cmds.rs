@@ -32,9 +32,17 @@ impl Executor<'_> {
                 }
             }
         }
-        if let DumpStyle::MeshVtk { fields, .. } = &d.style {
-            if fields.contains(&MeshField::Stress) {
-                return Err(err(s, "dump mesh/vtk stress: the engine does not compute per-face stresses yet (supported fields: id vel area; the total mesh force is f_ID[1..3] of fix mesh/surface/stress)"));
+        if let DumpStyle::CustomVtk(cols) | DumpStyle::Custom(cols) = &d.style {
+            if let Some(c) = cols.iter().find(|c| matches!(c, DumpColumn::Heat(_))) {
+                if self.st.heat().is_none() {
+                    return Err(err(
+                        s,
+                        format!(
+                            "dump column {}: no fix heat/gran defines it (LIGGGHTS: Could not find dump custom/vtk fix ID)",
+                            c.name()
+                        ),
+                    ));
+                }
             }
         }
         if !d.file.contains('*') {

@@ -80,6 +80,7 @@ impl Executor<'_> {
         let sorts0 = self.st.sim.as_ref().map_or(0, |x| x.sorts());
         let profile0 = self.st.sim.as_ref().map(|x| x.pass_profile());
         let sweeps0 = self.st.sim.as_ref().map(|x| x.sweep_stats());
+        self.adapt_atoms(s, true)?;
         {
             let sim = self.st.sim.as_mut().expect("built above");
             sim.setup().map_err(|e| err(s, e.to_string()))?;
@@ -185,7 +186,9 @@ impl Executor<'_> {
                 }
             }
             self.fill_before_step(s)?;
+            self.adapt_atoms(s, false)?;
             self.advance(s)?;
+            self.st.heat_step();
             self.gain_warning();
             self.end_of_step(s, false)?;
             let halted = self.halt_check(s)?;

@@ -227,8 +227,23 @@ impl Executor<'_> {
     pub(super) fn set(&mut self, s: &Statement, set: &Set) -> Result<(), DeckError> {
         let selected = self.st.select(&set.target).map_err(|m| err(s, m))?;
         let ntypes = self.st.box_spec.map_or(0, |b| b.ntypes);
+        if set.values.iter().any(|v| matches!(v, SetValue::Heat(..))) && self.st.heat().is_none() {
+            return Err(err(
+                s,
+                "set property/atom: no fix heat/gran defines Temp and heatSource (LIGGGHTS: Fix property/atom not found)",
+            ));
+        }
         let st = &mut self.st;
         for v in &set.values {
+            if let SetValue::Heat(field, x) = *v {
+                let ids: Vec<u64> = selected.iter().map(|&i| st.parts().id[i]).collect();
+                if let Some(h) = st.heat_mut() {
+                    for id in ids {
+                        h.set(field, id, x);
+                    }
+                }
+                continue;
+            }
             for &i in &selected {
                 let density = st.density[i];
                 let p = st.parts_mut();
@@ -255,6 +270,7 @@ impl Executor<'_> {
                     SetValue::Position(k, x) => p.position[i][k] = x,
                     SetValue::Velocity(k, x) => p.velocity[i][k] = x,
                     SetValue::Omega(k, x) => p.omega[i][k] = x,
+                    SetValue::Heat(..) => {}
                 }
             }
         }

@@ -156,6 +156,14 @@ pub(crate) enum FixKind {
     /// `particletemplate/sphere`, `particledistribution/discrete`, `insert/pack`
     /// (exec/insert.rs).
     Fill(Box<super::insert::Fill>),
+    /// `adapt N atom diameter v_NAME` (exec/heat.rs' neighbour, exec/adapt_atom.rs).
+    AdaptAtom {
+        mask: u32,
+        every: u64,
+        variable: String,
+    },
+    /// `heat/gran` (exec/heat.rs).
+    Heat(Box<super::heat::HeatState>),
 }
 
 /// A `fix` of the deck.
@@ -271,6 +279,32 @@ impl State {
         match &self.sim {
             Some(s) => &s.particles,
             None => &self.particles,
+        }
+    }
+
+    /// The `heat/gran` fix's state, if there is one.
+    pub(crate) fn heat(&self) -> Option<&super::heat::HeatState> {
+        self.fixes.iter().find_map(|f| match &f.kind {
+            FixKind::Heat(h) => Some(&**h),
+            _ => None,
+        })
+    }
+
+    /// The same, to change.
+    pub(crate) fn heat_mut(&mut self) -> Option<&mut super::heat::HeatState> {
+        self.fixes.iter_mut().find_map(|f| match &mut f.kind {
+            FixKind::Heat(h) => Some(&mut **h),
+            _ => None,
+        })
+    }
+
+    /// The `heat/gran` step after the engine's step (exec/heat.rs).
+    pub(super) fn heat_step(&mut self) {
+        let Some(sim) = self.sim.as_ref() else { return };
+        for f in &mut self.fixes {
+            if let FixKind::Heat(h) = &mut f.kind {
+                h.step(sim);
+            }
         }
     }
 
