@@ -201,7 +201,7 @@ typedef struct mcdem_options {
 /** Per-atom-type material (LIGGGHTS per-type properties). */
 typedef struct mcdem_material {
     double youngs_modulus; /**< youngsModulus, Pa, > 0 */
-    double poissons_ratio; /**< poissonsRatio, [0, 0.5) */
+    double poissons_ratio; /**< poissonsRatio, [0, 0.5] (LIGGGHTS 3.8 accepts 0.5) */
 } mcdem_material;
 
 /** Per-type-pair coefficients (LIGGGHTS per-type-pair properties). */

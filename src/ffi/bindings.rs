@@ -226,7 +226,7 @@ const _: () = {
 pub struct mcdem_material {
     #[doc = "< youngsModulus, Pa, > 0"]
     pub youngs_modulus: f64,
-    #[doc = "< poissonsRatio, [0, 0.5)"]
+    #[doc = "< poissonsRatio, [0, 0.5] (LIGGGHTS 3.8 accepts 0.5)"]
     pub poissons_ratio: f64,
 }
 #[allow(clippy::unnecessary_operation, clippy::identity_op)]
