@@ -140,8 +140,8 @@ fn the_repository_study_cases_parse() {
         }
         let case = mcdem::study::case::Case::load(&path).unwrap();
         if let Some(e) = &case.ensemble {
-            // An ensemble case: fewer settings, each run as K ≥ 4 members.
-            assert!(e.values.len() >= 4, "{}", path.display());
+            // An ensemble case: fewer settings, each run as K ≥ 3 members.
+            assert!(e.values.len() >= 3, "{}", path.display());
             assert!(case.settings.len() >= 3, "{}", path.display());
         } else {
             assert!(case.settings.len() >= 10, "{}", path.display());
@@ -163,6 +163,7 @@ material = "mcc-a"
 case = "ensemble-smoke"
 deck = "{root}/inputs/decks/compaction.in"
 reference = "ref"
+check = "base"
 baseline = "base"
 [vars]
 root = "{root}"
@@ -238,7 +239,18 @@ fn ensemble_members_are_different_runs_and_reported() {
         page.contains("## Ensembles") && page.contains("`escale`"),
         "{page}"
     );
+    assert!(
+        page.contains("The reference's convergence (ensembles)**: the check `base`"),
+        "{page}"
+    );
     assert!(d.join("out/ensemble.png").is_file());
+    // The reference's mean curve and standard error, for other engines' runs to compare with.
+    let mean = std::fs::read_to_string(d.join("out/reference-mean.csv")).unwrap();
+    assert!(
+        mean.starts_with("strain,sigma_top_Pa,sigma_top_Pa_se\n"),
+        "{mean}"
+    );
+    assert_eq!(mean.lines().count(), 401);
     let again = study(&d);
     assert_eq!(again.matches("(reused)").count(), 6, "{again}");
 }

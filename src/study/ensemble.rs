@@ -18,6 +18,10 @@ use super::speed_error::{mark_front, run_setting, write_csv, Outcome, Row, GRID}
 /// standard errors (and by less than the tolerance).
 pub const Z_GOAL: f64 = 2.0;
 
+/// An ensemble reference counts as converged when its check's mean peak differs from it by less
+/// than this (results/speed-error/README.md: halving Δt from the check).
+pub const CONVERGED_PEAK: f64 = 3e-3;
+
 /// Mean and standard error of the mean (sample standard deviation over √K) of `v`; the error
 /// is NaN for fewer than two values.
 pub fn mean_se(v: &[f64]) -> (f64, f64) {
@@ -319,6 +323,7 @@ pub fn study(
         |d: &Done, f: fn(&Outcome) -> f64| mean_se(&d.outcomes.iter().map(f).collect::<Vec<_>>()).0;
     let base = &done[index(&case.baseline)];
     let (base_wall, base_cpu) = (mean_of(base, |o| o.wall_s), mean_of(base, |o| o.cpu_s));
+    write_reference_mean(case, &reference, &out.join("reference-mean.csv"))?;
     let mut rows = Vec::new();
     let mut vs = Vec::new();
     for (s, d) in case.settings.iter().zip(&done) {
@@ -452,6 +457,49 @@ fn write_ensemble_csv(
     w.flush().map_err(|err| err.to_string())
 }
 
+/// Write the reference's ensemble-mean loading curve and its standard error (`x_column`,
+/// `y_column`, `y_column` + `_se`): the curve other engines' runs are compared with
+/// (results/speed-error/engines.sh).
+fn write_reference_mean(case: &Case, r: &Stats, path: &Path) -> Result<(), String> {
+    let mut w = csv::Writer::from_path(path).map_err(|err| format!("{}: {err}", path.display()))?;
+    let se = format!("{}_se", case.y_column);
+    w.write_record([case.x_column.as_str(), case.y_column.as_str(), se.as_str()])
+        .map_err(|err| err.to_string())?;
+    for k in 0..r.x.len() {
+        w.write_record([f(r.x[k]), f(r.mean[k]), f(r.se[k])])
+            .map_err(|err| err.to_string())?;
+    }
+    w.flush().map_err(|err| err.to_string())
+}
+
+/// The page's sentence on the reference's convergence for ensembles: the check's mean peak
+/// against the reference's, in per cent and in combined standard errors. Converged when the
+/// difference is below [`CONVERGED_PEAK`] or within noise ([`Z_GOAL`] combined standard errors)
+/// while the noise itself is below the tolerance [`GOAL_PEAK`].
+pub fn convergence_sentence(check: &str, v: &Versus) -> String {
+    let within_noise = v.peak_z < Z_GOAL && Z_GOAL * v.peak_rel_se <= GOAL_PEAK;
+    let verdict = if v.peak_rel_err < CONVERGED_PEAK {
+        format!("converged (below {} %)", 100.0 * CONVERGED_PEAK)
+    } else if within_noise {
+        format!(
+            "converged within noise (above {} % but below 2 combined standard errors)",
+            100.0 * CONVERGED_PEAK
+        )
+    } else if v.peak_z < Z_GOAL {
+        "**not shown converged** (within 2 combined standard errors, but these exceed the tolerance: more members needed)".into()
+    } else {
+        "**not converged**".into()
+    };
+    format!(
+        "**The reference's convergence (ensembles)**: the check `{check}` has a mean peak {:.3} % from the reference's (combined standard error {:.3} %, z {:.2}); the largest difference of the mean loading curves at the studied strains is {:.3} % (largest combined se {:.3} %). The reference is {verdict}.",
+        100.0 * v.peak_rel_err,
+        100.0 * v.peak_rel_se,
+        v.peak_z,
+        100.0 * v.max_rel_err,
+        100.0 * v.max_rel_se,
+    )
+}
+
 fn append_page(
     case: &Case,
     e: &Ensemble,
@@ -474,6 +522,18 @@ fn append_page(
         s,
         "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|"
     );
+    if let Some((_, Some(v))) = case
+        .settings
+        .iter()
+        .zip(vs)
+        .find(|(st, _)| Some(st.name.as_str()) == case.check.as_deref())
+    {
+        let _ = writeln!(
+            s,
+            "{}\n",
+            convergence_sentence(case.check.as_deref().unwrap_or(""), v)
+        );
+    }
     let ref_peak = case
         .settings
         .iter()
@@ -718,5 +778,27 @@ mod tests {
         let a = [line(1.0, 0.9), line(2.0, 0.9), line(1.0, 0.9)];
         assert_eq!(identical(&a), Some((0, 2)));
         assert_eq!(identical(&a[..2]), None);
+    }
+
+    #[test]
+    fn the_convergence_sentence_weighs_the_noise() {
+        let v = |err: f64, se: f64| Versus {
+            peak: (1.0 + err, se),
+            peak_rel_err: err,
+            peak_z: err / se,
+            peak_rel_se: se,
+            max_rel_err: 2.0 * err,
+            max_z: 1.0,
+            max_rel_se: se,
+            r2_loading: 1.0,
+            residual: (0.0, 0.0),
+        };
+        assert!(convergence_sentence("c", &v(0.002, 0.001)).contains("converged (below 0.3 %)"));
+        // 0.5 % off, se 0.3 %: z 1.7, and 2 se = 0.6 % ≤ 1 %: within noise.
+        assert!(convergence_sentence("c", &v(0.005, 0.003)).contains("converged within noise"));
+        // 0.5 % off, se 0.1 %: z 5.
+        assert!(convergence_sentence("c", &v(0.005, 0.001)).contains("**not converged**"));
+        // 0.5 % off, se 0.6 %: too noisy to tell.
+        assert!(convergence_sentence("c", &v(0.005, 0.006)).contains("**not shown converged**"));
     }
 }
