@@ -259,6 +259,12 @@ fn command_words(case: &Case, s: &Setting, runs: &Path) -> Vec<String> {
     w
 }
 
+/// The file `NAME.ext` of a run in `runs`: the setting's name with the extension appended, never
+/// replacing a part of the name (`dt=0.5e-9` is not `dt=0` + `.5e-9`).
+fn run_file(runs: &Path, name: &str, ext: &str) -> PathBuf {
+    runs.join(format!("{name}.{ext}"))
+}
+
 /// Run (or reuse) one setting: `repeat` runs, the best wall time.
 pub(super) fn run_setting(case: &Case, exe: &Path, s: &Setting, runs: &Path) -> Outcome {
     let words = command_words(case, s, runs);
@@ -267,8 +273,9 @@ pub(super) fn run_setting(case: &Case, exe: &Path, s: &Setting, runs: &Path) -> 
         .collect::<Vec<_>>()
         .join(" ");
     let base = runs.join(&s.name);
-    let done = base.with_extension("done");
-    let csv = base.with_extension("csv");
+    let done = run_file(runs, &s.name, "done");
+    let csv = run_file(runs, &s.name, "csv");
+    let log_path = run_file(runs, &s.name, "log");
     let fail = |e: String, wall: f64| Outcome {
         name: s.name.clone(),
         command: command.clone(),
@@ -299,7 +306,7 @@ pub(super) fn run_setting(case: &Case, exe: &Path, s: &Setting, runs: &Path) -> 
             let mut best = f64::INFINITY;
             let mut best_cpu = f64::NAN;
             for _ in 0..case.repeat {
-                let log = match std::fs::File::create(base.with_extension("log")) {
+                let log = match std::fs::File::create(&log_path) {
                     Ok(f) => f,
                     Err(e) => {
                         return fail(
@@ -329,8 +336,7 @@ pub(super) fn run_setting(case: &Case, exe: &Path, s: &Setting, runs: &Path) -> 
                         }
                     }
                     Ok(st) => {
-                        let text =
-                            std::fs::read_to_string(base.with_extension("log")).unwrap_or_default();
+                        let text = std::fs::read_to_string(&log_path).unwrap_or_default();
                         let last = text
                             .lines()
                             .rev()
@@ -639,6 +645,19 @@ mod tests {
         assert!(r2u < 1.0);
         let [r2l, _, rel, peak, res] = errors(&a, &a, 0.1).unwrap();
         assert_eq!((r2l, rel, peak, res), (1.0, 0.0, 0.0, 0.0));
+    }
+
+    #[test]
+    fn run_files_keep_a_dotted_name() {
+        let r = Path::new("runs");
+        assert_eq!(
+            run_file(r, "dt=0.5e-9@m2", "done"),
+            Path::new("runs/dt=0.5e-9@m2.done")
+        );
+        assert_eq!(
+            run_file(r, "adapt=0.45", "csv"),
+            Path::new("runs/adapt=0.45.csv")
+        );
     }
 
     #[test]
