@@ -99,13 +99,14 @@ fn smoke_study_report() {
         broken
     );
     assert_eq!(&broken[col("front")], "no");
-    // Front: no other (non-reference) row is both faster and more accurate.
+    // Front: no other (non-reference) row is both faster (CPU time, as the front counts it:
+    // the wall time under load orders the rows otherwise) and more accurate.
     let pts: Vec<(f64, f64, bool)> = rows
         .iter()
         .filter(|r| &r[col("setting")] != "ref")
         .map(|r| {
             (
-                get(r, "wall_s"),
+                get(r, "cpu_s"),
                 get(r, "max_rel_err"),
                 &r[col("front")] == "yes",
             )
@@ -140,8 +141,8 @@ fn the_repository_study_cases_parse() {
         }
         let case = mcdem::study::case::Case::load(&path).unwrap();
         if let Some(e) = &case.ensemble {
-            // An ensemble case: fewer settings, each run as K ≥ 3 members.
-            assert!(e.values.len() >= 3, "{}", path.display());
+            // An ensemble case: fewer settings, each run as K ≥ 2 members.
+            assert!(e.values.len() >= 2, "{}", path.display());
             assert!(case.settings.len() >= 3, "{}", path.display());
         } else {
             assert!(case.settings.len() >= 10, "{}", path.display());

@@ -8,6 +8,9 @@
 #   REPEAT=2 CASEVARS="-var material mcc-a -var edge 0.8 -var beta 1.3 -var strain 0.57 -var reflect 1" \
 #     OUT=results/speed-error/engines results/speed-error/engines.sh ref.csv "1e-9 150000" "4e-9 37500"
 #
+# ENGINES="liggghts" runs one engine only (default "mcdem liggghts"); ESCALES="1 1.000000000001 ..."
+# makes repeat k an ensemble member with -var escale (the k-th value; REPEAT is then their count),
+# as the study's [ensemble] does, so REFERENCE.csv may be a study's reference-mean.csv.
 # (from the repository root). Writes OUT/engines.csv (engine, setting, repeat, wall_s, cpu_s,
 # peak_Pa, r2_loading, compare's output line) and keeps each run's curve in OUT/runs/. One
 # thread / one rank each; run it at nice 10 on a shared machine and compare CPU times.
@@ -15,6 +18,9 @@ set -euo pipefail
 ref=$1
 shift
 repeat=${REPEAT:-2}
+engines=${ENGINES:-mcdem liggghts}
+read -r -a escales <<< "${ESCALES:-}"
+[ ${#escales[@]} -gt 0 ] && repeat=${#escales[@]}
 out=${OUT:-results/speed-error/engines}
 casevars=${CASEVARS:--var material mcc-a -var edge 0.8 -var beta 1.3 -var strain 0.57 -var reflect 1}
 mcdem=${MCDEM:-target/release/mcdem}
@@ -33,18 +39,19 @@ lastx() { awk -F'[ ,]+' 'NR==1 { for (i = 1; i <= NF; i++) if ($i == "strain") c
 one() { # engine dt nload k
     local engine=$1 dt=$2 nload=$3 k=$4 name=$1-dt$2-n$3-r$4 t curve
     local base=$out/runs/$name
-    local load1
+    local load1 vars=$casevars
+    [ ${#escales[@]} -gt 0 ] && vars="$casevars -var escale ${escales[$((k - 1))]}"
     load1=$(cut -d' ' -f1 /proc/loadavg)
     # shellcheck disable=SC2086
     if [ -s "$base.time" ] && { [ -s "$base.csv" ] || [ -s "$base.print.txt" ]; }; then
         : # finished earlier (rerun after a stop): reuse its time and curve
     elif [ "$engine" = mcdem ]; then
         /usr/bin/time -f "%e %U %S" -o "$base.time" "$mcdem" run inputs/decks/compaction.in \
-            --progress off --threads 1 --compaction-csv "$base.csv" $casevars \
+            --progress off --threads 1 --compaction-csv "$base.csv" $vars \
             -var dt "$dt" -var nload "$nload" -var out "$base" > "$base.log" 2>&1
     else
         /usr/bin/time -f "%e %U %S" -o "$base.time" "$liggghts" -in inputs/decks/compaction.in \
-            -log none $casevars \
+            -log none $vars \
             -var dt "$dt" -var nload "$nload" -var out "$base" > "$base.log" 2>&1
     fi
     if [ "$engine" = mcdem ]; then curve=$base.csv; else curve=$base.print.txt; fi
@@ -60,8 +67,8 @@ for k in $(seq "$repeat"); do
     for s in "$@"; do
         read -r dt nload <<< "$s"
         # alternate which engine goes first
-        if [ $((k % 2)) -eq 1 ]; then one mcdem "$dt" "$nload" "$k"; one liggghts "$dt" "$nload" "$k";
-        else one liggghts "$dt" "$nload" "$k"; one mcdem "$dt" "$nload" "$k"; fi
+        if [ $((k % 2)) -eq 1 ]; then order=$engines; else order=$(echo "$engines" | tr ' ' '\n' | tac | tr '\n' ' '); fi
+        for e in $order; do one "$e" "$dt" "$nload" "$k"; done
     done
 done
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
