@@ -106,13 +106,8 @@ fn main() {
     .unwrap();
     let mut sim = Simulation::new(domain, laws, 5e-9, NeighborSettings { skin: 0.1 * r }).unwrap();
     sim.set_threads(threads).unwrap();
-    let mut state = 99u64;
-    let mut rnd = || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut uniform = common::uniform(99);
+    let mut rnd = || uniform() - 0.5;
     let mut id = 1;
     for k in 0..nz {
         for j in 0..nx {
@@ -183,13 +178,8 @@ fn run_fcc(n: usize, steps: usize, threads: usize, laws: LawTable) {
     let domain = Domain::new(Vector3::zeros(), Vector3::repeat(l), [true; 3]).unwrap();
     let mut sim = Simulation::new(domain, laws, 1e-8, NeighborSettings { skin: 2e-5 }).unwrap();
     sim.set_threads(threads).unwrap();
-    let mut state = 123457u64;
-    let mut rnd = || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut uniform = common::uniform(123457);
+    let mut rnd = || uniform() - 0.5;
     let mut id = 1;
     for k in 0..n {
         for j in 0..n {

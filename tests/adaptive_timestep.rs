@@ -19,7 +19,7 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
-use common::{repo, scratch};
+use common::{log_slope, repo, scratch};
 
 struct Out {
     ok: bool,
@@ -193,16 +193,6 @@ fn adaptive_step_runs_where_the_fixed_one_goes_unstable() {
         rel < 0.03,
         "adaptive {sa} Pa against the 0.5 ns reference {sr} Pa"
     );
-}
-
-fn log_slope(x: &[f64], y: &[f64]) -> f64 {
-    let lx: Vec<f64> = x.iter().map(|v| v.ln()).collect();
-    let ly: Vec<f64> = y.iter().map(|v| v.ln()).collect();
-    let n = lx.len() as f64;
-    let (mx, my) = (lx.iter().sum::<f64>() / n, ly.iter().sum::<f64>() / n);
-    let sxy: f64 = lx.iter().zip(&ly).map(|(a, b)| (a - mx) * (b - my)).sum();
-    let sxx: f64 = lx.iter().map(|a| (a - mx) * (a - mx)).sum();
-    sxy / sxx
 }
 
 #[test]

@@ -54,11 +54,7 @@ fn target() -> &'static Path {
         c.args(["-var", "beta", "1.0", "-var", "out"])
             .arg(dir.join("beta1"));
         let out = c.output().unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        common::assert_ran(&out, "mcdem run (the target)");
         csv
     })
 }
@@ -79,11 +75,7 @@ fn calibrate(case: &Path, out: &Path) -> (bool, String, String) {
         .arg(out)
         .output()
         .unwrap();
-    (
-        o.status.success(),
-        String::from_utf8_lossy(&o.stdout).into_owned(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
+    common::outcome(&o)
 }
 
 fn result(out: &Path) -> toml::Table {
@@ -167,11 +159,7 @@ fn beta_from_one_point_by_root_finding_and_a_cached_rerun() {
         .output()
         .unwrap();
     let stdout3 = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        o.status.success(),
-        "{stdout3}\n{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    common::assert_ran(&o, "mcdem calibrate (cached rerun)");
     let r3 = result(&out);
     assert_eq!(int(&r3, "runs"), 0);
     let confirm = r3["confirm_liggghts"].as_table().unwrap();

@@ -5,14 +5,13 @@
 //! recovery and the work of the loop computed here by hand, and write SVG plots; bad input stops
 //! with one line naming the file and the column.
 
+mod common;
+
 use std::path::PathBuf;
 use std::process::Command;
 
 fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("mcdem-analyze-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("analyze", name)
 }
 
 const H0: f64 = 1.0e-3;
@@ -81,11 +80,7 @@ fn analysis_of_a_synthetic_compaction() {
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{stdout}{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_ran(&out, "mcdem analyze");
     assert_eq!(value(&stdout, "Heckel yield pressure P_y (D_nom)"), 72.50);
     assert_eq!(value(&stdout, "Heckel A (D_nom)"), 0.6100);
     assert_eq!(value(&stdout, "Kawakita a"), 0.4120);
@@ -157,8 +152,7 @@ fn missing_column_and_bad_option_are_one_line_errors() {
         .arg(&csv)
         .output()
         .unwrap();
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = common::failure(&out);
     assert!(
         err.contains("no-density.csv") && err.contains("no column 'D_nom'"),
         "{err}"

@@ -38,11 +38,7 @@ fn readme_example_writes_the_loop() {
         .arg(&png)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_ran(&out, "mcdem contact");
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("options: exponent=3/2"), "{stdout}");
     let mut reader = csv::Reader::from_path(&csv).unwrap();
@@ -83,11 +79,7 @@ fn wall_contact_and_svg() {
         .arg(dir.join("w.svg"))
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_ran(&out, "mcdem contact --wall");
     let svg = std::fs::read_to_string(dir.join("w.svg")).unwrap();
     assert!(svg.contains("<svg"));
     let csv = std::fs::read_to_string(dir.join("w.csv")).unwrap();
@@ -110,8 +102,7 @@ fn bad_arguments_fail_clearly_and_write_nothing() {
         .arg(&csv)
         .output()
         .unwrap();
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--radius"));
+    assert!(common::failure(&out).contains("--radius"));
     // A bad material value names the parameter and its range.
     let bad = dir.join("bad.toml");
     let text = std::fs::read_to_string(&material).unwrap().replace(
@@ -148,8 +139,7 @@ fn bad_arguments_fail_clearly_and_write_nothing() {
         .arg(&csv)
         .output()
         .unwrap();
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("beyond the law's range"));
+    assert!(common::failure(&out).contains("beyond the law's range"));
     let left: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -165,6 +155,5 @@ fn bad_arguments_fail_clearly_and_write_nothing() {
         .arg(&csv)
         .output()
         .unwrap();
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("foo"));
+    assert!(common::failure(&out).contains("foo"));
 }

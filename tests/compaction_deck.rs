@@ -53,11 +53,6 @@ fn gain_lines(screen: &str) -> Vec<(f64, u64, f64)> {
         .collect()
 }
 
-fn col(t: &Table, name: &str) -> Vec<f64> {
-    let k = t.column(name, "table").unwrap();
-    t.rows.iter().map(|r| r[k]).collect()
-}
-
 #[test]
 fn compaction_deck_in_both_engines() {
     let dir = scratch("compaction", "deck");
@@ -72,22 +67,17 @@ fn compaction_deck_in_both_engines() {
     deck_args(&mut cmd, &dir.join("mcdem"));
     let out_mcdem = cmd.output().expect("run mcdem");
     let out = &out_mcdem;
-    assert!(
-        out.status.success(),
-        "mcdem run failed:\n{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_ran(out, "mcdem run");
 
     let t = Table::load(&csv).unwrap();
     assert_eq!(t.columns, mcdem::run::compaction::COLUMNS);
-    let (h0, h) = (col(&t, "H0_m"), col(&t, "H_m"));
+    let (h0, h) = (common::column(&t, "H0_m"), common::column(&t, "H_m"));
     let (eps, eng, tru) = (
-        col(&t, "strain"),
-        col(&t, "eng_strain"),
-        col(&t, "true_strain"),
+        common::column(&t, "strain"),
+        common::column(&t, "eng_strain"),
+        common::column(&t, "true_strain"),
     );
-    let dnom = col(&t, "D_nom");
+    let dnom = common::column(&t, "D_nom");
     assert!((h0[0] - 0.6e-3).abs() < 1e-12 && (h[0] - 0.6e-3).abs() < 1e-12);
     assert!(
         (dnom[0] - 0.59).abs() < 1e-6,
@@ -103,12 +93,14 @@ fn compaction_deck_in_both_engines() {
     }
     let peak = eps.iter().cloned().fold(0.0, f64::max);
     assert!((peak - 0.1).abs() < 1e-6, "peak strain {peak}");
-    let top = col(&t, "sigma_top_Pa");
+    let top = common::column(&t, "sigma_top_Pa");
     assert!(*top.last().unwrap() <= 0.0, "the run ends unloaded");
     assert!(top.iter().cloned().fold(0.0, f64::max) > 1e5);
     for name in ["D_corr", "coordination", "gain_max", "dt_over_2_omega"] {
         assert!(
-            col(&t, name).iter().all(|v| v.is_finite() && *v >= 0.0),
+            common::column(&t, name)
+                .iter()
+                .all(|v| v.is_finite() && *v >= 0.0),
             "{name}"
         );
     }
@@ -130,12 +122,7 @@ fn compaction_deck_in_both_engines() {
         .args(["-log", "log.liggghts"]);
     deck_args(&mut cmd, &dir.join("liggghts"));
     let out = cmd.output().expect("run liggghts-mcdem");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success() && !stdout.contains("ERROR"),
-        "liggghts-mcdem failed:\n{stdout}{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let stdout = common::assert_ran_clean(&out, "liggghts-mcdem");
     // The plugin reports the gain as mcdem does: the same line at the set-up and at every
     // thermo step of the loading run (1 + nload/every lines; the unloading may take a chunk more
     // in one engine). Step 0 is the same packing in both: the same figures and particle.

@@ -46,17 +46,8 @@ fn run_mcdem(dir: &Path, mode: &str) -> (Table, String) {
         .arg(dir.join(mode));
     let out = cmd.output().expect("run mcdem");
     let stdout = String::from_utf8_lossy(&out.stdout).to_string();
-    assert!(
-        out.status.success(),
-        "mcdem run ({mode}) failed:\n{stdout}{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_ran(&out, &format!("mcdem run ({mode})"));
     (Table::load(&csv).unwrap(), stdout)
-}
-
-fn col(t: &Table, name: &str) -> Vec<f64> {
-    let k = t.column(name, "table").unwrap();
-    t.rows.iter().map(|r| r[k]).collect()
 }
 
 #[test]
@@ -84,10 +75,13 @@ fn quasi_static_loading_consistent_agrees_with_lagged() {
     assert!((1.0..=20.0).contains(&mean));
 
     let (sa, sb) = (
-        col(&lagged, "sigma_top_Pa"),
-        col(&consistent, "sigma_top_Pa"),
+        common::column(&lagged, "sigma_top_Pa"),
+        common::column(&consistent, "sigma_top_Pa"),
     );
-    assert_eq!(col(&lagged, "strain"), col(&consistent, "strain"));
+    assert_eq!(
+        common::column(&lagged, "strain"),
+        common::column(&consistent, "strain")
+    );
     assert_eq!(sa.len(), sb.len());
     assert!(sa.len() >= 12);
     let peak = sa.iter().cloned().fold(0.0, f64::max);

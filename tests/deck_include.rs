@@ -30,11 +30,7 @@ fn committed_material_includes_are_generated_from_the_material_files() {
             .args(["--scale-variable", "escale"])
             .output()
             .expect("run mcdem deck-include");
-        assert!(
-            out.status.success(),
-            "mcdem deck-include {toml} failed: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        common::assert_ran(&out, &format!("mcdem deck-include {toml}"));
         let generated = String::from_utf8(out.stdout).unwrap();
         assert!(generated.contains(&format!("#   mcdem deck-include {toml} --wall")));
         let path = repo().join(format!("inputs/decks/{m}-material.in"));
@@ -69,8 +65,7 @@ fn committed_material_includes_are_generated_from_the_material_files() {
 
 #[test]
 fn deck_include_reports_a_bad_material_file() {
-    let dir = std::env::temp_dir().join(format!("mcdem-deck-include-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("deck-include", "bad");
     let bad = dir.join("bad.toml");
     std::fs::write(
         &bad,
@@ -82,8 +77,7 @@ fn deck_include_reports_a_bad_material_file() {
         .arg(&bad)
         .output()
         .unwrap();
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = common::failure(&out);
     assert!(
         err.contains("bad.toml") && err.contains("youngsModulus"),
         "{err}"

@@ -4,6 +4,7 @@
 //! the inserted count against the target, the split over the templates against the mass
 //! fractions, every sphere inside the region and the box, and no overlaps with `overlapcheck yes`.
 
+#[macro_use]
 mod common;
 
 use std::path::Path;
@@ -20,7 +21,8 @@ fn opts() -> RunOptions {
 }
 
 /// Material and model lines of LIGGGHTS' tutorials (packing, cohesion).
-const HEAD: &str = "atom_style granular
+const HEAD: &str = concat!(
+    "atom_style granular
 atom_modify map array
 boundary f f f
 newton off
@@ -30,14 +32,12 @@ region reg block -0.02 0.02 -0.02 0.02 0. 0.06 units box
 create_box 1 reg
 neighbor 0.002 bin
 neigh_modify delay 0
-fix m1 all property/global youngsModulus peratomtype 5.e6
-fix m2 all property/global poissonsRatio peratomtype 0.45
-fix m3 all property/global coefficientRestitution peratomtypepair 1 0.3
-fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
-pair_style gran model hertz tangential history
-pair_coeff * *
+",
+    hertz_materials!("5.e6", "0.45", "0.3", "0.5"),
+    "\
 timestep 0.00001
-";
+"
+);
 
 /// Positions, radii and masses of a VTK dump (mcdem's `dump custom/vtk`).
 fn read_dump(path: &Path) -> (Vec<[f64; 3]>, Vec<f64>, Vec<f64>) {

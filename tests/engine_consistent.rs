@@ -13,7 +13,7 @@
 mod engine_support;
 
 use engine_support::*;
-use mcdem::engine::{EngineError, Gravity, LawTable, PlaneWall, Simulation, GROUP_ALL};
+use mcdem::engine::{EngineError, LawTable, Simulation, GROUP_ALL};
 use mcdem::law::stability::{consistent_amplification, lagged_amplification};
 use mcdem::law::{
     EvalMode, Evaluation, Material, Options, PairCoefficients, PairKind, PairLaw, WallMode,
@@ -207,13 +207,7 @@ fn unequal_cluster_on_a_mirror_wall_matches_the_direct_solve() {
         ))
         .unwrap();
     }
-    sim.add_plane(PlaneWall {
-        axis: 2,
-        position: 0.0,
-        wall_type: 2,
-        group: GROUP_ALL,
-    })
-    .unwrap();
+    add_floor(&mut sim);
     sim.setup().unwrap();
     assert_eq!(sim.contact_count(), 6);
 
@@ -311,17 +305,8 @@ fn sphere_on_plate(g_target: f64, omega_dt: f64, ev: Evaluation) -> (Simulation,
     );
     sim.add_particle(&sphere(1, R, [0.0, 0.0, R - 1.02 * delta], [0.0; 3]))
         .unwrap();
-    sim.add_plane(PlaneWall {
-        axis: 2,
-        position: 0.0,
-        wall_type: 2,
-        group: GROUP_ALL,
-    })
-    .unwrap();
-    sim.set_gravity(Some(Gravity {
-        acceleration: nalgebra::Vector3::new(0.0, 0.0, -weight / mass),
-        group: GROUP_ALL,
-    }));
+    add_floor(&mut sim);
+    gravity_down(&mut sim, weight / mass);
     (sim, delta, dt)
 }
 
@@ -461,14 +446,7 @@ fn gain_limit_stops_before_the_sweeps() {
 
 #[test]
 fn settings_are_checked() {
-    let law = PairLaw::new(
-        &particle_material(),
-        &particle_material(),
-        &paper_coefficients(0.352, 1.0),
-        &Options::default(),
-        PairKind::Particle,
-    )
-    .unwrap();
+    let law = law(paper_coefficients(0.352, 1.0), Options::default());
     for (ev, name) in [
         (consistent(0.0, 20, 1.0), "mc_tol"),
         (consistent(1e-2, 20, 1.0), "mc_tol"),

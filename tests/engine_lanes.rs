@@ -8,8 +8,8 @@ mod engine_support;
 
 use engine_support::*;
 use mcdem::engine::{
-    sphere_mass, Gravity, LaneChoice, Lanes, LawTable, ParticleSpec, PlaneWall, Simulation,
-    TriMesh, GROUP_ALL,
+    sphere_mass, LaneChoice, Lanes, LawTable, ParticleSpec, PlaneWall, Simulation, TriMesh,
+    GROUP_ALL,
 };
 use mcdem::law::{Material, Options, PairCoefficients, PairKind, PairLaw, Rolling};
 use nalgebra::Vector3;
@@ -100,10 +100,7 @@ fn packing(lanes: LaneChoice, threads: usize, options: &Options, hertz: bool) ->
         }
     }
     sim.add_nve_sphere(GROUP_ALL);
-    sim.set_gravity(Some(Gravity {
-        acceleration: Vector3::new(0.0, 0.0, -9.81),
-        group: GROUP_ALL,
-    }));
+    gravity_down(&mut sim, 9.81);
     sim.run(1500).unwrap();
     // A mesh plate touching the top layer, pressing it 32 µm down and moving back up.
     let plate = TriMesh::rectangle(2, R + 7.0 * 1.9e-4 + R, [0.0, 0.0], [l, l]);

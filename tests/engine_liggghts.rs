@@ -11,7 +11,7 @@ use std::path::Path;
 use std::process::Command;
 
 use engine_support::*;
-use mcdem::engine::{Gravity, PlaneWall, TriMesh, GROUP_ALL};
+use mcdem::engine::{TriMesh, GROUP_ALL};
 use nalgebra::Vector3;
 
 const MATERIALS: &str = "\
@@ -50,11 +50,7 @@ fn run_liggghts(dir: &Path, deck: &str, output: &str) -> Vec<Vec<f64>> {
         .current_dir(dir)
         .output()
         .expect("run liggghts");
-    assert!(
-        out.status.success(),
-        "liggghts failed:\n{}",
-        String::from_utf8_lossy(&out.stdout)
-    );
+    assert_ran(&out, "liggghts");
     std::fs::read_to_string(dir.join(output))
         .unwrap()
         .lines()
@@ -129,12 +125,9 @@ run 3000
     s2.omega = Vector3::new(0.0, 0.0, 50.0);
     sim.add_particle(&s2).unwrap();
     sim.add_nve_sphere(GROUP_ALL);
-    sim.setup().unwrap();
-    let mut ours = Vec::new();
-    for _ in 0..3000 {
-        sim.step().unwrap();
+    let ours = record(&mut sim, 3000, |sim| {
         let p = &sim.particles;
-        ours.push(vec![
+        vec![
             sim.current_step() as f64,
             p.force[0].x,
             p.force[0].y,
@@ -142,8 +135,8 @@ run 3000
             p.torque[1].z,
             p.velocity[1].x,
             p.omega[0].z,
-        ]);
-    }
+        ]
+    });
     compare("pair", &reference, &ours, 1e-9);
     std::fs::remove_dir_all(dir).ok();
 }
@@ -199,13 +192,7 @@ run 6000
         1e-8,
         2e-5,
     );
-    sim.add_plane(PlaneWall {
-        axis: 2,
-        position: 0.0,
-        wall_type: 2,
-        group: GROUP_ALL,
-    })
-    .unwrap();
+    add_floor(&mut sim);
     let mesh = TriMesh::read_stl(dir.join("plate.stl")).unwrap();
     let plate = sim.add_mesh(&mesh, 2, GROUP_ALL).unwrap();
     sim.add_move_mesh_linear(plate, Vector3::new(0.0, 0.0, -0.2))
@@ -215,16 +202,10 @@ run 6000
     sim.add_particle(&sphere(2, R, [2e-4, 3.1e-4, 3.25e-4], [0.3, 0.0, 0.1]))
         .unwrap();
     sim.add_nve_sphere(GROUP_ALL);
-    sim.set_gravity(Some(Gravity {
-        acceleration: Vector3::new(0.0, 0.0, -9.81),
-        group: GROUP_ALL,
-    }));
-    sim.setup().unwrap();
-    let mut ours = Vec::new();
-    for _ in 0..6000 {
-        sim.step().unwrap();
+    gravity_down(&mut sim, 9.81);
+    let ours = record(&mut sim, 6000, |sim| {
         let p = &sim.particles;
-        ours.push(vec![
+        vec![
             sim.current_step() as f64,
             p.force[0].x,
             p.force[0].z,
@@ -233,8 +214,8 @@ run 6000
             sim.mesh_force(plate).z,
             p.position[1].z,
             p.omega[0].y,
-        ]);
-    }
+        ]
+    });
     compare("walls", &reference, &ours, 1e-9);
     std::fs::remove_dir_all(dir).ok();
 }

@@ -71,10 +71,7 @@ fn resting_sphere_weighs_on_the_plane() {
         .unwrap();
     sim.add_nve_sphere(GROUP_ALL);
     let g = 9.81;
-    sim.set_gravity(Some(Gravity {
-        acceleration: Vector3::new(0.0, 0.0, -g),
-        group: GROUP_ALL,
-    }));
+    gravity_down(&mut sim, g);
     sim.run(60_000).unwrap();
     let weight = sim.particles.mass[0] * g;
     let f = sim.plane_force(floor);
@@ -183,14 +180,10 @@ fn periodic_image_contact_equals_interior_contact() {
         sim.add_particle(&a).unwrap();
         sim.add_particle(&b).unwrap();
         sim.add_nve_sphere(GROUP_ALL);
-        sim.setup().unwrap();
-        let mut out = Vec::new();
-        for _ in 0..300 {
-            sim.step().unwrap();
+        record(&mut sim, 300, |sim| {
             let p = &sim.particles;
-            out.push([p.force[0], p.force[1], p.torque[0], p.torque[1]]);
-        }
-        out
+            [p.force[0], p.force[1], p.torque[0], p.torque[1]]
+        })
     };
     let offset = [1.75e-4, 2e-5, -1e-5];
     let interior = run(
@@ -237,13 +230,10 @@ fn history_survives_neighbour_rebuilds() {
         sim.add_particle(&moving).unwrap();
         sim.particles.group[i] |= 4;
         sim.add_move_linear(2, [Some(-0.01), Some(0.5), Some(0.0)]);
-        sim.setup().unwrap();
-        let mut out = Vec::new();
-        for _ in 0..600 {
-            sim.step().unwrap();
+        let out = record(&mut sim, 600, |sim| {
             let c = sim.pair_contacts();
-            out.push((sim.particles.force[0], c.first().map(|c| c.history)));
-        }
+            (sim.particles.force[0], c.first().map(|c| c.history))
+        });
         (out, sim.neighbor_builds())
     };
     let (wide, builds_wide) = run(1e-3);
@@ -291,10 +281,7 @@ fn settling_packing(threads: usize, steps: usize) -> Simulation {
         }
     }
     sim.add_nve_sphere(GROUP_ALL);
-    sim.set_gravity(Some(Gravity {
-        acceleration: Vector3::new(0.0, 0.0, -9.81),
-        group: GROUP_ALL,
-    }));
+    gravity_down(&mut sim, 9.81);
     sim.run(steps as u64).unwrap();
     sim
 }

@@ -9,8 +9,7 @@
 mod engine_support;
 
 use engine_support::*;
-use mcdem::engine::{Fix, FixHandle, Gravity, ReflectFace, Simulation, GROUP_ALL};
-use nalgebra::Vector3;
+use mcdem::engine::{Fix, FixHandle, ReflectFace, Simulation, GROUP_ALL};
 
 const DT: f64 = 1e-6;
 
@@ -186,10 +185,7 @@ fn a_sphere_resting_on_a_face_loads_it_with_its_weight() {
     const G: f64 = 9.81;
     const N: usize = 1000;
     let mut sim = free_sphere(0.0, 0.0);
-    sim.set_gravity(Some(Gravity {
-        acceleration: Vector3::new(0.0, 0.0, -G),
-        group: GROUP_ALL,
-    }));
+    gravity_down(&mut sim, G);
     let h = sim
         .add_wall_reflect(GROUP_ALL, vec![face(2, false, 0.0), face(2, true, 1e-3)])
         .unwrap();

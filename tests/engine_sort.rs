@@ -8,7 +8,7 @@
 mod engine_support;
 
 use engine_support::*;
-use mcdem::engine::{PlaneWall, Simulation, SortSettings, TriMesh, GROUP_ALL};
+use mcdem::engine::{Simulation, SortSettings, TriMesh, GROUP_ALL};
 use mcdem::law::{Options, Rolling};
 use nalgebra::Vector3;
 
@@ -53,13 +53,7 @@ fn scene(sort: SortSettings) -> Simulation {
             }
         }
     }
-    sim.add_plane(PlaneWall {
-        axis: 2,
-        position: 0.0,
-        wall_type: 2,
-        group: GROUP_ALL,
-    })
-    .unwrap();
+    add_floor(&mut sim);
     let top = n as f64 * spacing + 0.1 * R;
     let plate = TriMesh::new(
         vec![

@@ -49,11 +49,7 @@ fn both_engines_report_the_same_gain() {
         .output()
         .expect("run mcdem");
     let ours = String::from_utf8_lossy(&out.stdout).to_string();
-    assert!(
-        out.status.success(),
-        "mcdem run failed:\n{ours}{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_ran(&out, "mcdem run");
     // the set-up and the thermo lines of steps 10 (the run's last)
     assert_eq!(ours.matches(LINE).count(), 2, "{ours}");
     let g_ours = printed_gain(&ours);
@@ -70,12 +66,7 @@ fn both_engines_report_the_same_gain() {
         .arg(&tests)
         .output()
         .expect("run liggghts-mcdem");
-    let theirs = String::from_utf8_lossy(&out.stdout).to_string();
-    assert!(
-        out.status.success() && !theirs.contains("ERROR"),
-        "liggghts-mcdem failed:\n{theirs}{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let theirs = common::assert_ran_clean(&out, "liggghts-mcdem");
     assert_eq!(theirs.matches(LINE).count(), 2, "{theirs}");
     let g_theirs = printed_gain(&theirs);
     assert!(

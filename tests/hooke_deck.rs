@@ -30,11 +30,7 @@ fn hooke_matches_liggghts() {
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_ran(&out, "mcdem run hooke.in");
     let reference =
         std::fs::read_to_string(common::repo().join("tests/reference/hooke.txt")).unwrap();
     let (got, want) = (table(&stdout), table(&reference));

@@ -13,6 +13,8 @@
 //! The last test checks that the scanner finds these patterns where they belong (src/law/), so
 //! that a pattern that stopped matching anything fails here instead of passing silently.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 /// What the engine and the runner must not contain.
@@ -175,8 +177,7 @@ fn the_patterns_find_the_formulas_where_they_are() {
         );
     }
     // and a C++ pattern in C++ code, comments and strings ignored
-    let dir = std::env::temp_dir().join(format!("mcdem-house-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("house", "cpp");
     let file = dir.join("x.h");
     std::fs::write(
         &file,

@@ -8,7 +8,7 @@ use common::*;
 use mcdem::law::lanes::{LaneContact, LaneInput, LaneOutput, LANES};
 use mcdem::law::{
     Branch, ContactConstants, ContactHistory, ContactInput, ContactOutput, LawError, Options,
-    PairCoefficients, PairKind, PairLaw, Tangential,
+    PairCoefficients, PairLaw, Tangential,
 };
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -189,11 +189,6 @@ fn case(
             theta.sin() * phi.sin(),
             theta.cos(),
         ),
-        overlap,
-        radius_i: ri,
-        radius_j: rj,
-        mass_i: mass(ri),
-        mass_j: mass(rj),
         velocity_i: Vector3::from(v),
         velocity_j: Vector3::new(0.01, 0.0, -0.02),
         omega_i: Vector3::from(w),
@@ -206,7 +201,7 @@ fn case(
         trace_j: tj,
         dt: 1e-7,
         update_history: update,
-        ..Default::default()
+        ..contact_input(overlap, ri, rj)
     };
     Case {
         constants: law.contact_constants(ri, rj, mass(ri), mass(rj)),
@@ -230,8 +225,7 @@ proptest! {
         contacts in prop::array::uniform4(contact()),
     ) {
         let options = if cdt { Options::DEFAULT_CDT } else { Options::DEFAULT };
-        let law = PairLaw::new(&particle(), &particle(), &coefficients(k2, beta, pull_off),
-                               &options, PairKind::Particle).unwrap();
+        let law = law(coefficients(k2, beta, pull_off), options);
         prop_assert!(law.supports_lanes());
         let cases: Vec<Case> = contacts.iter().map(|&c| case(&law, update, c)).collect();
         let out = law.evaluate_lanes(&lane_input(&cases), 1e-7, update);
@@ -255,8 +249,7 @@ proptest! {
         let options = if cdt { Options::DEFAULT_CDT } else { Options::DEFAULT };
         let mut coef = PairCoefficients::hertz(restitution, 0.5);
         coef.coefficient_rolling_friction = 0.1;
-        let law = PairLaw::new(&particle(), &particle(), &coef, &options, PairKind::Particle)
-            .unwrap();
+        let law = law(coef, options);
         prop_assert!(law.supports_lanes());
         let cases: Vec<Case> = contacts.iter().chain(more.iter())
             .map(|&c| case(&law, update, c)).collect();
@@ -283,14 +276,7 @@ fn laws_the_lanes_do_not_serve_hand_every_lane_back() {
             ..o
         },
     );
-    let wall = PairLaw::new(
-        &particle(),
-        &wall(),
-        &coefficients(120.0, 0.0, 0.0),
-        &o,
-        PairKind::Wall,
-    )
-    .unwrap();
+    let wall = wall_law(coefficients(120.0, 0.0, 0.0), o);
     for l in [&no_history, &wall] {
         assert!(!l.supports_lanes());
         let out = l.evaluate_lanes(&LaneInput::default(), 1e-7, true);
@@ -335,11 +321,6 @@ fn follow_cycles(law: &PairLaw, adhesive: bool) {
                 let ri = radii[l];
                 let input = ContactInput {
                     normal: Vector3::new(0.6, 0.0, 0.8),
-                    overlap,
-                    radius_i: ri,
-                    radius_j: R,
-                    mass_i: mass(ri),
-                    mass_j: mass(R),
                     velocity_i: Vector3::new(0.003 * (t * 3.0).sin(), 0.002, -0.01),
                     velocity_j: Vector3::zeros(),
                     omega_i: Vector3::new(0.0, 5.0 * t.cos(), 1.0),
@@ -348,7 +329,7 @@ fn follow_cycles(law: &PairLaw, adhesive: bool) {
                     trace_j: 3e7 * t.sin(),
                     dt: 1e-7,
                     update_history: true,
-                    ..Default::default()
+                    ..contact_input(overlap, ri, R)
                 };
                 Case {
                     constants: law.contact_constants(ri, R, mass(ri), mass(R)),

@@ -12,19 +12,6 @@ use mcdem::law::{
 use nalgebra::Vector3;
 use proptest::prelude::*;
 
-fn input(overlap: f64, ri: f64, rj: f64) -> ContactInput<'static> {
-    ContactInput {
-        normal: Vector3::x(),
-        overlap,
-        radius_i: ri,
-        radius_j: rj,
-        mass_i: mass(ri),
-        mass_j: mass(rj),
-        dt: 1e-8,
-        ..Default::default()
-    }
-}
-
 /// A random overlap path: `legs` turning points (fractions of `span`) visited in steps of `step`.
 fn path(turns: &[f64], span: f64, steps_per_leg: usize) -> Vec<f64> {
     let mut out = vec![0.0];
@@ -61,12 +48,11 @@ proptest! {
     #[test]
     fn elastic_limit_is_hertz(turns in prop::collection::vec(0.0f64..1.0, 1..6),
                               kc in 0.0f64..2.0, ri in 2e-5f64..2e-4, rj in 2e-5f64..2e-4) {
-        let law = PairLaw::new(&particle(), &particle(), &coefficients(1.0, kc, 0.5, 0.0),
-                               &Options::default(), PairKind::Particle).unwrap();
+        let law = law(coefficients(1.0, kc, 0.5, 0.0), Options::default());
         let c = law.contact_constants(ri, rj, mass(ri), mass(rj));
         let mut h = ContactHistory::default();
         for d in path(&turns, 0.5 * ri.min(rj), 50) {
-            let out = law.evaluate(&input(d, ri, rj), &mut h).unwrap();
+            let out = law.evaluate(&contact_input(d, ri, rj), &mut h).unwrap();
             let kn = 4.0 / 3.0 * law.effective_youngs_modulus * (c.effective_radius * d).sqrt();
             let expected = if d > 0.0 { kn * d } else { 0.0 };
             prop_assert_eq!(out.normal_force, expected);
@@ -87,15 +73,14 @@ proptest! {
             reset: if self_consistent { ResetMode::SelfConsistent } else { ResetMode::Liggghts },
             ..Options::default()
         };
-        let law = PairLaw::new(&particle(), &particle(), &coefficients(k2, kc, phi, 0.0), &o,
-                               PairKind::Particle).unwrap();
+        let law = law(coefficients(k2, kc, phi, 0.0), o);
         let mut turns = turns;
         turns.push(0.0);
         let mut h = ContactHistory::default();
         let (mut work, mut last_d, mut last_f) = (0.0, 0.0, 0.0);
         let mut scale = 0.0f64;
         for d in path(&turns, 0.2 * R, 400) {
-            let f = law.evaluate(&input(d, R, R), &mut h).unwrap().normal_force;
+            let f = law.evaluate(&contact_input(d, R, R), &mut h).unwrap().normal_force;
             work += 0.5 * (f + last_f) * (d - last_d);
             scale = scale.max(f.abs() * d.abs());
             last_d = d;
@@ -110,15 +95,14 @@ proptest! {
     fn force_is_continuous_across_branches(turns in prop::collection::vec(0.0f64..1.0, 1..8),
                                            k2 in 1.0f64..200.0, kc in 0.0f64..1.0,
                                            phi in 0.005f64..0.99) {
-        let law = PairLaw::new(&particle(), &particle(), &coefficients(k2, kc, phi, 0.0),
-                               &Options::default(), PairKind::Particle).unwrap();
+        let law = law(coefficients(k2, kc, phi, 0.0), Options::default());
         let c = law.contact_constants(R, R, mass(R), mass(R));
         let span = 0.2 * R;
         let steepest = 1.5 * c.unloading_stiffness_max.max(c.adhesion_stiffness) * span.sqrt();
         let mut h = ContactHistory::default();
         let (mut last_d, mut last_f, mut last_branch) = (0.0, 0.0, Branch::None);
         for d in path(&turns, span, 300) {
-            let out = law.evaluate(&input(d, R, R), &mut h).unwrap();
+            let out = law.evaluate(&contact_input(d, R, R), &mut h).unwrap();
             if last_branch != Branch::Adhesive {
                 let bound = steepest * (d - last_d).abs() * (1.0 + 1e-9) + 1e-15;
                 prop_assert!((out.normal_force - last_f).abs() <= bound,
@@ -147,7 +131,7 @@ proptest! {
         let span = if wall { 0.999 * ri } else { 2.0 * c.effective_radius };
         let mut h = ContactHistory::default();
         for d in path(&turns, span, 40) {
-            let mut inp = input(d, ri, rj);
+            let mut inp = contact_input(d, ri, rj);
             inp.trace_i = trace;
             inp.trace_j = trace;
             inp.omega_i = Vector3::new(0.0, 0.0, 1.0);
@@ -165,37 +149,45 @@ proptest! {
 fn overlap_beyond_the_range_is_an_error() {
     let law = law(paper_coefficients(0.352, 1.3), Options::default());
     let err = law
-        .evaluate(&input(2.0 * R, R, R), &mut ContactHistory::default())
+        .evaluate(
+            &contact_input(2.0 * R, R, R),
+            &mut ContactHistory::default(),
+        )
         .unwrap_err();
     assert!(
         err.message.contains("beyond the law's range"),
         "{}",
         err.message
     );
-    let wall_law = PairLaw::new(
-        &particle(),
-        &wall(),
-        &paper_coefficients(0.352, 0.0),
-        &Options::default(),
-        PairKind::Wall,
-    )
-    .unwrap();
+    let wall_law = wall_law(paper_coefficients(0.352, 0.0), Options::default());
     // a wall's range is δ < 2R (a one-sided wall gives R < δ < 2R while the centre is behind
     // its plane): evaluated there, with no stress (the branch length is clamped at 0)
     let behind = wall_law
-        .evaluate(&input(1.5 * R, R, R), &mut ContactHistory::default())
+        .evaluate(
+            &contact_input(1.5 * R, R, R),
+            &mut ContactHistory::default(),
+        )
         .unwrap();
     let front = wall_law
-        .evaluate(&input(0.9 * R, R, R), &mut ContactHistory::default())
+        .evaluate(
+            &contact_input(0.9 * R, R, R),
+            &mut ContactHistory::default(),
+        )
         .unwrap();
     assert!(behind.force_i.norm() > front.force_i.norm() && front.force_i.norm() > 0.0);
     assert_eq!(behind.stress_i, 0.0);
     assert!(front.stress_i > 0.0);
     assert!(wall_law
-        .evaluate(&input(2.0 * R, R, R), &mut ContactHistory::default())
+        .evaluate(
+            &contact_input(2.0 * R, R, R),
+            &mut ContactHistory::default()
+        )
         .is_err());
     assert!(law
-        .evaluate(&input(f64::NAN, R, R), &mut ContactHistory::default())
+        .evaluate(
+            &contact_input(f64::NAN, R, R),
+            &mut ContactHistory::default()
+        )
         .is_err());
 }
 
@@ -209,7 +201,7 @@ fn an_embedded_fine_keeps_the_force_of_full_embedding() {
     let (rf, rb) = (12.8e-6, 159e-6);
     let law = law(paper_coefficients(0.352, 1.3), Options::default());
     let at = |h: &mut ContactHistory, d: f64| {
-        let mut inp = input(d, rf, rb);
+        let mut inp = contact_input(d, rf, rb);
         inp.trace_i = 3.0e7;
         inp.trace_j = 1.5e7;
         law.evaluate(&inp, h).unwrap()
@@ -239,7 +231,10 @@ fn an_embedded_fine_keeps_the_force_of_full_embedding() {
     // Centres meeting (δ = R_f + R_b) is still an error; so are equal spheres at δ = 2R (their
     // centres meet there).
     let err = law
-        .evaluate(&input(rf + rb, rf, rb), &mut ContactHistory::default())
+        .evaluate(
+            &contact_input(rf + rb, rf, rb),
+            &mut ContactHistory::default(),
+        )
         .unwrap_err();
     assert!(
         err.message.contains("centres would meet"),
@@ -252,7 +247,7 @@ fn an_embedded_fine_keeps_the_force_of_full_embedding() {
 fn evaluation_without_history_update_has_no_side_effects() {
     let law = law(paper_coefficients(0.352, 0.0), Options::default());
     let mut h = ContactHistory::default();
-    let mut inp = input(5e-6, R, R);
+    let mut inp = contact_input(5e-6, R, R);
     inp.velocity_j = Vector3::new(0.0, 0.01, 0.0);
     law.evaluate(&inp, &mut h).unwrap();
     let before = h;
@@ -351,10 +346,12 @@ fn plastic_overlap_matches_the_zero_force_point() {
     let law = law(paper_coefficients(1.0, 0.0), Options::default());
     let c = law.contact_constants(R, R, mass(R), mass(R));
     let mut h = ContactHistory::default();
-    law.evaluate(&input(8e-6, R, R), &mut h).unwrap();
+    law.evaluate(&contact_input(8e-6, R, R), &mut h).unwrap();
     let d0 = mcdem::law::normal::plastic_overlap(Exponent::ThreeHalves, &c, h.max_overlap);
     let k2s = mcdem::law::normal::unloading_coefficient(&c, h.max_overlap);
-    let f = law.evaluate(&input(d0, R, R), &mut h.clone()).unwrap();
+    let f = law
+        .evaluate(&contact_input(d0, R, R), &mut h.clone())
+        .unwrap();
     assert!(f.normal_force.abs() <= 1e-12 * k2s * pow_n(Exponent::ThreeHalves, 8e-6));
 }
 
@@ -384,11 +381,6 @@ proptest! {
         let normal = Vector3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
         let input = ContactInput {
             normal,
-            overlap,
-            radius_i: ri,
-            radius_j: rj,
-            mass_i: mass(ri),
-            mass_j: mass(rj),
             velocity_i: Vector3::from(v),
             velocity_j: Vector3::new(0.01, 0.0, -0.02),
             omega_i: Vector3::from(w),
@@ -397,7 +389,7 @@ proptest! {
             trace_j: traces[1],
             dt: 1e-7,
             update_history: update,
-            ..Default::default()
+            ..contact_input(overlap, ri, rj)
         };
         let start = ContactHistory {
             max_overlap: max_fraction * overlap,

@@ -9,21 +9,12 @@ use mcdem::law::stability::{consistent_amplification, lagged_amplification, simu
 use mcdem::law::stress::{branch_length, particle_volume, trace_contribution};
 use mcdem::law::{
     multicontact, Branch, ContactHistory, ContactInput, Exponent, K2Mode, Options,
-    PairCoefficients, PairKind, PairLaw, PressureMode, ResetMode, Rolling,
+    PairCoefficients, PairLaw, PressureMode, ResetMode, Rolling,
 };
 use nalgebra::Vector3;
 
 fn input(overlap: f64) -> ContactInput<'static> {
-    ContactInput {
-        normal: Vector3::x(),
-        overlap,
-        radius_i: R,
-        radius_j: R,
-        mass_i: mass(R),
-        mass_j: mass(R),
-        dt: 1e-8,
-        ..Default::default()
-    }
+    contact_input(overlap, R, R)
 }
 
 #[test]
@@ -353,14 +344,7 @@ fn t6_multicontact_term() {
         pressure: PressureMode::Lateral,
         ..Options::default()
     };
-    let law_lat = PairLaw::new(
-        &particle(),
-        &particle(),
-        &coefficients,
-        &o,
-        PairKind::Particle,
-    )
-    .unwrap();
+    let law_lat = common::law(coefficients, o);
     let mut inp = input(2e-6);
     inp.normal = Vector3::z();
     inp.stress = Some((&s, &s));
@@ -458,14 +442,7 @@ fn t8_fcc_lattice_explicit_lag() {
 #[test]
 fn t9_wall() {
     let c = paper_coefficients(1.0, 0.0);
-    let law = PairLaw::new(
-        &particle(),
-        &wall(),
-        &c,
-        &Options::default(),
-        PairKind::Wall,
-    )
-    .unwrap();
+    let law = wall_law(c, Options::default());
     assert_printed(law.effective_youngs_modulus, "2.825662e8");
     let k = law.contact_constants(R, 0.0, mass(R), 0.0);
     assert_printed(k.loading_stiffness, "3.767549e6");
@@ -478,14 +455,7 @@ fn t9_wall() {
     assert_rel(out.stress_i, (R - 2e-6) * out.elastic_normal_force, 1e-15);
     assert_eq!(out.stress_j, 0.0);
     let c = paper_coefficients(1.0, 1.3);
-    let law = PairLaw::new(
-        &particle(),
-        &wall(),
-        &c,
-        &Options::default(),
-        PairKind::Wall,
-    )
-    .unwrap();
+    let law = wall_law(c, Options::default());
     inp.trace_i = 3e7;
     let out = law.evaluate(&inp, &mut ContactHistory::default()).unwrap();
     assert_eq!(out.multicontact_force, 0.0);
@@ -494,7 +464,7 @@ fn t9_wall() {
         mc_wall: mcdem::law::WallMode::Mirror,
         ..Options::default()
     };
-    let law = PairLaw::new(&particle(), &wall(), &c, &o, PairKind::Wall).unwrap();
+    let law = wall_law(c, o);
     let out = law.evaluate(&inp, &mut ContactHistory::default()).unwrap();
     assert_printed(law.poisson_eq, "0.304918");
     assert_rel(

@@ -14,16 +14,9 @@ use nalgebra::Vector3;
 
 fn input(overlap: f64, ri: f64, rj: f64) -> ContactInput<'static> {
     ContactInput {
-        normal: Vector3::x(),
-        overlap,
-        radius_i: ri,
-        radius_j: rj,
-        mass_i: mass(ri),
-        mass_j: mass(rj),
         trace_i: 3.0 * 10e6,
         trace_j: 3.0 * 20e6,
-        dt: 1e-8,
-        ..Default::default()
+        ..contact_input(overlap, ri, rj)
     }
 }
 
@@ -126,14 +119,7 @@ fn gain_numerators_are_beta_nu_area_branch() {
     assert_rel(out.gain_i, bn * area * branch_length(ri, d, false), 1e-13);
     assert_rel(out.gain_j, bn * area * branch_length(rj, d, false), 1e-13);
     // Without β, no gain.
-    let plain = PairLaw::new(
-        &particle(),
-        &particle(),
-        &PairCoefficients::hertz(1.0, 0.5),
-        &Options::default(),
-        PairKind::Particle,
-    )
-    .unwrap();
+    let plain = common::law(PairCoefficients::hertz(1.0, 0.5), Options::default());
     let o = plain
         .evaluate(&input(d, ri, rj), &mut ContactHistory::default())
         .unwrap();

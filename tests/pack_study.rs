@@ -5,6 +5,8 @@
 //! After an intended change of the packing algorithm, regenerate the committed packings with
 //! `inputs/packings/generate.sh` (all edges, both materials) and commit them with the change.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -14,9 +16,7 @@ fn root() -> PathBuf {
 
 /// Run `mcdem pack` for `name` with `args` into a fresh folder; returns the folder.
 fn regenerate(name: &str, material: &str, args: &[&str]) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("mcdem-pack-study-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("pack-study", name);
     let material = root()
         .join("inputs/materials")
         .join(format!("{material}.toml"));
@@ -30,11 +30,7 @@ fn regenerate(name: &str, material: &str, args: &[&str]) -> PathBuf {
         .args(args)
         .output()
         .expect("run mcdem pack");
-    assert!(
-        out.status.success(),
-        "mcdem pack failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_ran(&out, "mcdem pack");
     dir
 }
 

@@ -15,12 +15,9 @@ use std::path::Path;
 use std::process::Command;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use common::{launcher, repo};
+use common::{launcher, law, repo, wall_law};
 use mcdem::law::stress::particle_volume;
-use mcdem::law::{
-    ContactHistory, ContactInput, Material, Options, PairCoefficients, PairKind, PairLaw, Rolling,
-    Tangential,
-};
+use mcdem::law::{ContactHistory, ContactInput, Options, PairCoefficients, Rolling, Tangential};
 use nalgebra::Vector3;
 
 const RADIUS: f64 = 1e-4;
@@ -48,19 +45,9 @@ fn run_deck(launcher: &Path, deck: &str, vars: &[(&str, &str)], output: &str) ->
         cmd.args(["-var", name, value]);
     }
     let out = cmd.output().expect("run liggghts-mcdem");
-    assert!(
-        out.status.success(),
-        "{deck}: liggghts-mcdem failed:\n{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_ran(&out, &format!("{deck}: liggghts-mcdem"));
     let text = std::fs::read_to_string(dir.join(output)).unwrap();
-    let rows = text
-        .lines()
-        .skip(1)
-        .filter(|l| !l.trim().is_empty())
-        .map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect())
-        .collect();
+    let rows = common::table_rows(&text);
     let _ = std::fs::remove_dir_all(&dir);
     rows
 }
@@ -74,20 +61,6 @@ fn sphere_mass(radius: f64) -> f64 {
 /// f0 0, e 0.352, mu 0.561, mur 0.3), overridable like the deck's -var.
 fn coefficients(restitution: f64, beta: f64) -> PairCoefficients {
     common::paper_coefficients(restitution, beta)
-}
-
-fn particle() -> Material {
-    Material {
-        youngs_modulus: 2.58e8,
-        poissons_ratio: 0.3,
-    }
-}
-
-fn wall() -> Material {
-    Material {
-        youngs_modulus: 7.62e10,
-        poissons_ratio: 0.31,
-    }
 }
 
 /// |a - b| <= 1e-9 max(|a|, |b|, 1e-6 * scale), with a message naming the row.
@@ -166,14 +139,7 @@ fn two_particle_case(restitution: f64) {
         },
     ];
     let path = prescribed_path(&[-RADIUS, RADIUS], &segments);
-    let law = PairLaw::new(
-        &particle(),
-        &particle(),
-        &coefficients(restitution, 0.0),
-        &Options::default(),
-        PairKind::Particle,
-    )
-    .unwrap();
+    let law = law(coefficients(restitution, 0.0), Options::default());
     let m = sphere_mass(RADIUS);
     let meff = m * m / (m + m);
     let mut history = ContactHistory::default();
@@ -244,14 +210,7 @@ fn wall_case(wall_style: &str) {
         },
     ];
     let path = prescribed_path(&[RADIUS], &segments);
-    let law = PairLaw::new(
-        &particle(),
-        &wall(),
-        &coefficients(0.352, 0.0),
-        &Options::default(),
-        PairKind::Wall,
-    )
-    .unwrap();
+    let law = wall_law(coefficients(0.352, 0.0), Options::default());
     let m = sphere_mass(RADIUS);
     let volume = particle_volume(RADIUS);
     let mut history = ContactHistory::default();
@@ -305,14 +264,7 @@ fn oblique_sliding_tangential_and_rolling() {
         rolling: Rolling::Cdt,
         ..Options::default()
     };
-    let law = PairLaw::new(
-        &particle(),
-        &particle(),
-        &coefficients(0.352, 0.0),
-        &options,
-        PairKind::Particle,
-    )
-    .unwrap();
+    let law = law(coefficients(0.352, 0.0), options);
     let m = sphere_mass(RADIUS);
     let meff = m * m / (m + m);
     let mut history = ContactHistory::default();
@@ -368,14 +320,7 @@ fn fcc_lattice_explicit_lagged_trace() {
         return;
     };
     let rows = run_deck(&launcher, "fcc_affine", &[], "fcc_affine.txt");
-    let law = PairLaw::new(
-        &particle(),
-        &particle(),
-        &coefficients(0.352, 1.3),
-        &Options::default(),
-        PairKind::Particle,
-    )
-    .unwrap();
+    let law = law(coefficients(0.352, 1.3), Options::default());
     let m = sphere_mass(RADIUS);
     let volume = particle_volume(RADIUS);
     let overlap = 2.0 * RADIUS - 1.9e-4;
@@ -424,14 +369,7 @@ fn contact_constants_follow_a_radius_change() {
         &[("nrun", &nrun.to_string())],
         "radius_change.txt",
     );
-    let law = PairLaw::new(
-        &particle(),
-        &particle(),
-        &coefficients(0.352, 0.0),
-        &Options::default(),
-        PairKind::Particle,
-    )
-    .unwrap();
+    let law = law(coefficients(0.352, 0.0), Options::default());
     // fix print writes steps 1..=nrun of each run (the history advances at every step, not
     // in the setup pass of a run)
     assert_eq!(rows.len(), 3 * nrun, "rows printed");

@@ -41,12 +41,10 @@ fn run_sided(
     sided: &str,
     inelastic: &str,
 ) -> Vec<Vec<f64>> {
-    let dir = std::env::temp_dir().join(format!(
-        "mcdem-reflect-{name}-{engine}-{reflect}-{sided}-{inelastic}-{}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch(
+        "reflect",
+        &format!("{name}-{engine}-{reflect}-{sided}-{inelastic}"),
+    );
     let decks = repo().join("tests/liggghts");
     let deck = decks.join(format!("{name}.in"));
     let mut cmd = match engine {
@@ -69,19 +67,10 @@ fn run_sided(
         .args(["-var", "reflect", reflect, "-var", "sided", sided])
         .args(["-var", "inelastic", inelastic]);
     let out = cmd.output().expect("run the engine");
-    assert!(
-        out.status.success(),
-        "{engine} failed:\n{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_ran(&out, engine);
     let text = std::fs::read_to_string(dir.join(format!("{name}_{reflect}.txt"))).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
-    text.lines()
-        .skip(1)
-        .filter(|l| !l.trim().is_empty())
-        .map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect())
-        .collect()
+    common::table_rows(&text)
 }
 
 // Columns: step z1 vz1 z2 vz2 ztop fz_bottom fz_top.
@@ -138,19 +127,7 @@ fn fines_pushed_at_the_plates_stay_between_them_in_both_engines() {
     let theirs = run("liggghts", "1");
     assert!(inside(&theirs), "LIGGGHTS: a fine passed a plate");
     assert_eq!(theirs.len(), ours.len(), "number of rows");
-    for c in 1..ours[0].len() {
-        let range = ours.iter().map(|r| r[c].abs()).fold(0.0, f64::max);
-        for (a, b) in ours.iter().zip(&theirs) {
-            assert_eq!(a[0], b[0], "steps");
-            assert!(
-                (a[c] - b[c]).abs() <= 1e-9 * range,
-                "column {c} at step {}: mcdem {} vs LIGGGHTS {} (range {range})",
-                a[0],
-                a[c],
-                b[c]
-            );
-        }
-    }
+    assert_tables_agree(&ours, &theirs, 1e-9);
 }
 
 // Columns of embedded_fine.in: step z_fine z_large ztop fz_bottom fz_top fz_bottom_face
@@ -228,19 +205,7 @@ fn a_fine_swallowed_by_a_large_particle_stays_above_the_plate_in_both_engines() 
         theirs.iter().all(|r| r[FINE] >= 0.0 && r[LARGE] <= r[TOP]),
         "LIGGGHTS: a centre passed a plate"
     );
-    for c in 1..ours[0].len() {
-        let range = ours.iter().map(|r| r[c].abs()).fold(0.0, f64::max);
-        for (a, b) in ours.iter().zip(&theirs) {
-            assert_eq!(a[0], b[0], "steps");
-            assert!(
-                (a[c] - b[c]).abs() <= 1e-9 * range,
-                "column {c} at step {}: mcdem {} vs LIGGGHTS {} (range {range})",
-                a[0],
-                a[c],
-                b[c]
-            );
-        }
-    }
+    assert_tables_agree(&ours, &theirs, 1e-9);
 }
 
 /// Runs inputs/decks/compaction.in (MCC-A 0.6 mm, strain 0.75 in 20 000 steps, no unloading,
@@ -250,12 +215,7 @@ fn compaction(
     engine: &str,
     escale: &str,
 ) -> (Vec<Vec<f64>>, Option<mcdem::analysis::curve::Table>) {
-    let dir = std::env::temp_dir().join(format!(
-        "mcdem-reflect-compaction-{engine}-{escale}-{}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("reflect", &format!("compaction-{engine}-{escale}"));
     let deck = repo().join("inputs/decks/compaction.in");
     let mut cmd = match engine {
         "mcdem" => {
@@ -291,19 +251,9 @@ fn compaction(
     }
     cmd.arg("-var").arg("out").arg(dir.join("run"));
     let out = cmd.output().expect("run the engine");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success() && !stdout.contains("ERROR"),
-        "{engine} failed:\n{stdout}{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_ran_clean(&out, engine);
     let text = std::fs::read_to_string(dir.join("run.print.txt")).unwrap();
-    let rows = text
-        .lines()
-        .skip(1)
-        .filter(|l| !l.trim().is_empty())
-        .map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect())
-        .collect();
+    let rows = common::table_rows(&text);
     let csv = (engine == "mcdem")
         .then(|| mcdem::analysis::curve::Table::load(&dir.join("run.csv")).unwrap());
     let _ = std::fs::remove_dir_all(&dir);

@@ -2,22 +2,23 @@
 //! order among mcdem's own options; the `echo` and `log` commands; `region block` bounds `INF`
 //! and `EDGE` with LIGGGHTS' meaning (INF is −∞ as a lower bound; both need the box).
 
+#[macro_use]
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const DECK: &str = "\
+const DECK: &str = concat!(
+    "\
 units si
 atom_style granular
 boundary f f f
 region box block -5e-4 5e-4 -5e-4 5e-4 -5e-4 5e-4 units box
 create_box 1 box
 region left block INF 0 EDGE EDGE INF INF units box
-fix m1 all property/global youngsModulus peratomtype 5e6
-fix m2 all property/global poissonsRatio peratomtype 0.3
-fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
-fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
-pair_style gran model hertz tangential history
-pair_coeff * *
+",
+    hertz_materials!("5e6", "0.3", "0.5", "0.5"),
+    "\
 timestep 1e-7
 create_atoms 1 single -2e-4 0 0 units box
 create_atoms 1 single 2e-4 0 0 units box
@@ -27,7 +28,8 @@ variable n equal count(lefties)
 print \"left: ${n} of ${m}\"
 echo none
 print \"after echo none\"
-";
+"
+);
 
 fn dir(name: &str) -> PathBuf {
     let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
@@ -42,11 +44,7 @@ fn mcdem(d: &Path, args: &[&str]) -> (bool, String, String) {
         .args(args)
         .output()
         .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    common::outcome(&out)
 }
 
 #[test]
@@ -169,18 +167,16 @@ fn region_bounds_refused_as_liggghts_refuses_them() {
 }
 
 /// Three free spheres; `temp` before and after `compute_modify thermo_temp extra/dof 0`.
-const TEMP_DECK: &str = "\
+const TEMP_DECK: &str = concat!(
+    "\
 units si
 atom_style granular
 boundary f f f
 region box block -5e-3 5e-3 -5e-3 5e-3 -5e-3 5e-3 units box
 create_box 1 box
-fix m1 all property/global youngsModulus peratomtype 5e6
-fix m2 all property/global poissonsRatio peratomtype 0.3
-fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
-fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
-pair_style gran model hertz tangential history
-pair_coeff * *
+",
+    hertz_materials!("5e6", "0.3", "0.5", "0.5"),
+    "\
 timestep 1e-7
 create_atoms 1 single -2e-3 0 0 units box
 create_atoms 1 single 2e-3 0 0 units box
@@ -196,7 +192,8 @@ thermo 10
 run 10
 compute_modify thermo_temp extra/dof 0
 run 10
-";
+"
+);
 
 #[test]
 fn temp_keyword_and_thermo_temp_as_liggghts() {

@@ -57,6 +57,16 @@ fn line_of(text: &str, start: &str) -> String {
     format!("deck.in:{n}")
 }
 
+/// [`fails`] without inputs, at the first line of `text` that starts with `at`.
+fn fails_at(name: &str, text: &str, at: &str, needle: &str) -> String {
+    fails(name, text, &[], &line_of(text, at), needle)
+}
+
+/// [`fails_at`] for the deck with `extra` (ν = 0.3, dt = 1e-8 s).
+fn fails_at_line(name: &str, extra: &str, at: &str, needle: &str) -> String {
+    fails_at(name, &deck("0.3", "1e-8", extra), at, needle)
+}
+
 fn files(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
@@ -124,11 +134,7 @@ fn the_good_deck_runs_and_writes_its_output() {
         .current_dir(&dir)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_ran(&out, "mcdem run (the good deck)");
     assert_eq!(files(&dir), ["deck.in", "out.txt"]);
     let rows = std::fs::read_to_string(dir.join("out.txt")).unwrap();
     assert_eq!(rows.lines().count(), 1 + 20, "{rows}");
@@ -142,30 +148,25 @@ fn unsupported_command() {
         "1e-8",
         "displace_atoms all random 1e-6 1e-6 1e-6 123457 units box",
     );
-    let m = fails(
+    let m = fails_at(
         "unsupported",
         &text,
-        &[],
-        &line_of(&text, "displace_atoms"),
+        "displace_atoms",
         "displace_atoms: unknown command",
     );
     assert!(m.contains("mcdem runs this LIGGGHTS subset"), "{m}");
     // A lattice command needs a lattice: `create_atoms box` before `lattice` names its line.
-    let text = deck("0.3", "1e-8", "create_atoms 1 box");
-    fails(
+    fails_at_line(
         "no-lattice",
-        &text,
-        &[],
-        &line_of(&text, "create_atoms 1 box"),
+        "create_atoms 1 box",
+        "create_atoms 1 box",
         "create_atoms box|region needs a lattice",
     );
     // A known command with an unsupported style names its line too.
-    let text = deck("0.3", "1e-8", "fix spin all move wiggle 1e-5 0 0 1e-3");
-    fails(
+    fails_at_line(
         "unsupported-style",
-        &text,
-        &[],
-        &line_of(&text, "fix spin"),
+        "fix spin all move wiggle 1e-5 0 0 1e-3",
+        "fix spin",
         "move style 'wiggle' is not supported",
     );
 }
@@ -175,20 +176,17 @@ fn bad_value() {
     // Out of range: checked when the laws are built at the first run, reported at the line
     // that gave the value.
     let text = deck("0.7", "1e-8", "");
-    fails(
+    fails_at(
         "bad-range",
         &text,
-        &[],
-        &line_of(&text, "fix m2"),
+        "fix m2",
         "poissonsRatio = 0.7 is out of range",
     );
     // Not a valid value at all: reported when the line is read.
-    let text = deck("0.3", "1e-8", "set atom 2 diameter -2e-4");
-    fails(
+    fails_at_line(
         "bad-number",
-        &text,
-        &[],
-        &line_of(&text, "set atom 2"),
+        "set atom 2 diameter -2e-4",
+        "set atom 2",
         "diameter (m) must be > 0",
     );
 }
@@ -200,21 +198,8 @@ fn missing_file() {
         "1e-8",
         "fix plate all mesh/surface file plate.stl type 1",
     );
-    fails(
-        "missing-mesh",
-        &text,
-        &[],
-        &line_of(&text, "fix plate"),
-        "plate.stl",
-    );
-    let text = deck("0.3", "1e-8", "include more.in");
-    fails(
-        "missing-include",
-        &text,
-        &[],
-        &line_of(&text, "include"),
-        "more.in",
-    );
+    fails_at("missing-mesh", &text, "fix plate", "plate.stl");
+    fails_at_line("missing-include", "include more.in", "include", "more.in");
     // A line of an included file is named by that file.
     let text = deck("0.3", "1e-8", "include more.in");
     fails(
@@ -230,20 +215,17 @@ fn missing_file() {
 fn too_large_time_step() {
     // 1e-4 s is several times the Rayleigh time step of these spheres (1.3e-5 s).
     let text = deck("0.3", "1e-4", "");
-    fails(
+    fails_at(
         "large-dt",
         &text,
-        &[],
-        &line_of(&text, "timestep"),
+        "timestep",
         "larger than the Rayleigh time step",
     );
     // A time step changed between runs is checked at the next run.
-    let text = deck("0.3", "1e-8", "timestep 5e-5");
-    fails(
+    fails_at_line(
         "large-dt-later",
-        &text,
-        &[],
-        &line_of(&text, "timestep 5e-5"),
+        "timestep 5e-5",
+        "timestep 5e-5",
         "larger than the Rayleigh time step",
     );
 }
@@ -292,15 +274,14 @@ fn wall_reflect_errors() {
         ),
     ] {
         let text = deck("0.3", "1e-8", fix);
-        fails(name, &text, &[], &line_of(&text, "fix keep"), needle);
+        fails_at(name, &text, "fix keep", needle);
     }
     let text = deck("0.3", "1e-8", "fix keep all wall/reflect xlo EDGE")
         .replace("boundary f f f", "boundary p f f");
-    fails(
+    fails_at(
         "reflect-periodic",
         &text,
-        &[],
-        &line_of(&text, "fix keep"),
+        "fix keep",
         "the x boundary is periodic",
     );
     let last_run = |t: &str| format!("deck.in:{}", t.lines().count());

@@ -2,6 +2,7 @@
 //! the run stopped and exit with 128 + the signal; `kill -9` (no chance to react) still leaves
 //! every table readable, whole lines up to the last output step, under its final name.
 
+#[macro_use]
 mod common;
 
 use std::path::{Path, PathBuf};
@@ -10,7 +11,8 @@ use std::time::{Duration, Instant};
 
 /// One sphere bouncing on a plane for far longer than the test waits; a fix print row (the
 /// step) every 200 steps and a fix ave/time row every 500.
-const DECK: &str = "\
+const DECK: &str = concat!(
+    "\
 units si
 atom_style granular
 boundary f f f
@@ -18,12 +20,9 @@ newton off
 region box block -1e-3 1e-3 -1e-3 1e-3 -1e-3 1e-3 units box
 create_box 1 box
 neighbor 2e-5 bin
-fix m1 all property/global youngsModulus peratomtype 2.58e8
-fix m2 all property/global poissonsRatio peratomtype 0.3
-fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
-fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
-pair_style gran model hertz tangential history
-pair_coeff * *
+",
+    hertz_materials!("2.58e8", "0.3", "0.5", "0.5"),
+    "\
 timestep 1e-8
 create_atoms 1 single 0 0 1.5e-4 units box
 set atom * diameter 2e-4 density 1500
@@ -36,7 +35,8 @@ fix pr all print 200 \"${s} ${z}\" file pr.txt screen no title \"step z\"
 fix av all ave/time 500 1 500 v_z file av.txt
 thermo 100000
 run 1000000000
-";
+"
+);
 
 fn scratch(name: &str) -> PathBuf {
     let dir = common::scratch("signal", name);

@@ -39,13 +39,7 @@ fn args(cmd: &mut Command, volume: &str, pressure: &str, out: &Path) {
 }
 
 fn check(out: std::process::Output, what: &str) -> String {
-    let stdout = String::from_utf8_lossy(&out.stdout).to_string();
-    assert!(
-        out.status.success() && !stdout.contains("ERROR"),
-        "{what} failed:\n{stdout}{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    stdout
+    common::assert_ran_clean(&out, what)
 }
 
 fn mcdem(dir: &Path, volume: &str, pressure: &str) -> Table {

@@ -1,14 +1,14 @@
 //! The C++ client (abi_test.cpp) gets, through the C ABI, exactly what the Rust law gives when
 //! called directly, and the docs/model.md §17 values.
 
-use mcdem::law::{Branch, ContactHistory, ContactInput, NormalInput, Options, PairKind, PairLaw};
+use mcdem::law::{Branch, ContactHistory, NormalInput, Options};
 use mcdem_abi_test::*;
 use nalgebra::Vector3;
 
 #[path = "../../tests/common/mod.rs"]
 mod common;
 
-use common::{mass, particle, R};
+use common::{contact_input, law, mass, R};
 
 fn close(a: f64, b: f64, rel: f64) -> bool {
     (a - b).abs() <= rel * a.abs().max(b.abs())
@@ -61,26 +61,10 @@ fn t3_path_equals_the_rust_law() {
         )
     };
     assert_eq!(status, 0, "{}", message(&buf));
-    let law = PairLaw::new(
-        &particle(),
-        &particle(),
-        &common::paper_coefficients(1.0, 0.0),
-        &Options::default(),
-        PairKind::Particle,
-    )
-    .unwrap();
+    let law = law(common::paper_coefficients(1.0, 0.0), Options::default());
     let mut h = ContactHistory::default();
     for k in 0..n {
-        let inp = ContactInput {
-            normal: Vector3::x(),
-            overlap: path[k],
-            radius_i: R,
-            radius_j: R,
-            mass_i: mass(R),
-            mass_j: mass(R),
-            dt: 1e-8,
-            ..Default::default()
-        };
+        let inp = contact_input(path[k], R, R);
         let out = law.evaluate(&inp, &mut h).unwrap();
         assert_eq!(f[k], out.normal_force, "force at step {k}");
         assert_eq!(b[k], out.branch as i32);
@@ -236,14 +220,7 @@ fn lean_normal_call_equals_the_rust_law_and_keeps_its_constants_current() {
         message(&buf)
     );
     let coefficients = common::paper_coefficients(0.352, 1.3);
-    let law = PairLaw::new(
-        &particle(),
-        &particle(),
-        &coefficients,
-        &Options::default(),
-        PairKind::Particle,
-    )
-    .unwrap();
+    let law = law(coefficients, Options::default());
     let mut delta_max = 0.0;
     for k in 0..n {
         let rj = if k < change { R } else { 0.8 * R };

@@ -1,7 +1,7 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
-use mcdem::law::{Material, Options, PairCoefficients, PairKind, PairLaw};
+use mcdem::law::{ContactInput, Material, Options, PairCoefficients, PairKind, PairLaw};
 
 /// docs/model.md §17 common set-up: E = 2.58e8 Pa, ν = 0.3, ρ = 1541.1 kg/m³, R = 100 µm.
 pub const E: f64 = 2.58e8;
@@ -111,6 +111,37 @@ pub fn launcher(skipped: &str) -> Option<std::path::PathBuf> {
     None
 }
 
+/// The material and pair lines of a one-type LIGGGHTS deck with the Hertz model (`fix m1`…`m4`,
+/// `pair_style`, `pair_coeff`), from Young's modulus, Poisson's ratio, the restitution and the
+/// friction as they are written in the deck: a string literal, for `concat!` in a deck constant.
+#[allow(unused_macros)]
+macro_rules! hertz_materials {
+    ($youngs:literal, $poisson:literal, $restitution:literal, $friction:literal) => {
+        concat!(
+            "fix m1 all property/global youngsModulus peratomtype ",
+            $youngs,
+            "\nfix m2 all property/global poissonsRatio peratomtype ",
+            $poisson,
+            "\nfix m3 all property/global coefficientRestitution peratomtypepair 1 ",
+            $restitution,
+            "\nfix m4 all property/global coefficientFriction peratomtypepair 1 ",
+            $friction,
+            "\npair_style gran model hertz tangential history\npair_coeff * *\n",
+        )
+    };
+}
+
+/// A seeded uniform [0, 1) generator (64-bit LCG, top 53 bits) for reproducible test scenes.
+pub fn uniform(seed: u64) -> impl FnMut() -> f64 {
+    let mut state = seed;
+    move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 /// The four sites of a face-centred cubic cell, in units of the lattice constant.
 pub const FCC_BASIS: [[f64; 3]; 4] = [
     [0.0, 0.0, 0.0],
@@ -118,3 +149,118 @@ pub const FCC_BASIS: [[f64; 3]; 4] = [
     [0.5, 0.0, 0.5],
     [0.0, 0.5, 0.5],
 ];
+
+/// A contact along x of two spheres of radii `ri`, `rj` (m) and density [`RHO`] overlapping by
+/// `overlap` (m), at rest, with dt = 1e-8 s; the other fields are `ContactInput`'s defaults.
+pub fn contact_input(overlap: f64, ri: f64, rj: f64) -> ContactInput<'static> {
+    ContactInput {
+        normal: nalgebra::Vector3::x(),
+        overlap,
+        radius_i: ri,
+        radius_j: rj,
+        mass_i: mass(ri),
+        mass_j: mass(rj),
+        dt: 1e-8,
+        ..Default::default()
+    }
+}
+
+/// The law between a particle and a wall of the common set-up ([`particle`], [`wall`]).
+pub fn wall_law(c: PairCoefficients, o: Options) -> PairLaw {
+    PairLaw::new(&particle(), &wall(), &c, &o, PairKind::Wall).expect("valid law")
+}
+
+/// Least-squares slope of ln y against ln x.
+pub fn log_slope(x: &[f64], y: &[f64]) -> f64 {
+    let lx: Vec<f64> = x.iter().map(|v| v.ln()).collect();
+    let ly: Vec<f64> = y.iter().map(|v| v.ln()).collect();
+    let n = lx.len() as f64;
+    let (mx, my) = (lx.iter().sum::<f64>() / n, ly.iter().sum::<f64>() / n);
+    let sxy: f64 = lx.iter().zip(&ly).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = lx.iter().map(|a| (a - mx) * (a - mx)).sum();
+    sxy / sxx
+}
+
+/// The column `name` of a loaded table.
+pub fn column(t: &mcdem::analysis::curve::Table, name: &str) -> Vec<f64> {
+    let k = t.column(name, "table").unwrap();
+    t.rows.iter().map(|r| r[k]).collect()
+}
+
+/// A finished command's success, stdout and stderr.
+pub fn outcome(out: &std::process::Output) -> (bool, String, String) {
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// The numbers of a whitespace-separated table after its header line (blank lines skipped).
+pub fn table_rows(text: &str) -> Vec<Vec<f64>> {
+    text.lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect())
+        .collect()
+}
+
+/// Assert that the finished command `out` succeeded; the message names `what` and shows its
+/// stdout and stderr.
+#[track_caller]
+pub fn assert_ran(out: &std::process::Output, what: &str) {
+    assert!(
+        out.status.success(),
+        "{what} failed:\n{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Assert that the finished LIGGGHTS run `out` succeeded and printed no `ERROR` (LIGGGHTS can
+/// exit 0 after one); its stdout.
+#[track_caller]
+pub fn assert_ran_clean(out: &std::process::Output, what: &str) -> String {
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(
+        out.status.success() && !stdout.contains("ERROR"),
+        "{what} failed:\n{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    stdout
+}
+
+/// Assert that the finished command `out` failed; its stderr.
+#[track_caller]
+pub fn failure(out: &std::process::Output) -> String {
+    assert!(
+        !out.status.success(),
+        "expected a failure, got success:\n{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// Whether the section of the generated document `doc` between the markers `begin` and `end`
+/// differs from `table` (one row a line); with `MCDEM_BLESS=1` it is rewritten instead (false).
+pub fn doc_section_is_stale(
+    doc: &std::path::Path,
+    begin: &str,
+    end: &str,
+    table: &[String],
+) -> bool {
+    let text = std::fs::read_to_string(doc).unwrap();
+    let name = doc.display();
+    let (head, rest) = text
+        .split_once(begin)
+        .unwrap_or_else(|| panic!("{name}: begin marker"));
+    let (_, tail) = rest
+        .split_once(end)
+        .unwrap_or_else(|| panic!("{name}: end marker"));
+    let fresh = format!("{head}{begin}\n{}\n{end}{tail}", table.join("\n"));
+    if std::env::var_os("MCDEM_BLESS").is_some() {
+        std::fs::write(doc, &fresh).unwrap();
+        return false;
+    }
+    fresh != text
+}

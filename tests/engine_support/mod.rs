@@ -1,8 +1,11 @@
 //! Helpers shared by the engine tests (`tests/engine_*.rs`).
 #![allow(dead_code)]
 
-use mcdem::engine::{sphere_mass, Domain, LawTable, NeighborSettings, ParticleSpec, Simulation};
-use mcdem::law::{Material, Options, PairCoefficients, PairKind, PairLaw};
+use mcdem::engine::{
+    sphere_mass, Domain, Gravity, LawTable, NeighborSettings, ParticleSpec, PlaneWall, Simulation,
+    GROUP_ALL,
+};
+use mcdem::law::{Material, Options, PairCoefficients};
 use nalgebra::Vector3;
 
 #[path = "../common/mod.rs"]
@@ -11,7 +14,7 @@ mod common;
 /// docs/model.md §17 common set-up (tests/common): particles E = 2.58e8 Pa, ν = 0.3,
 /// ρ = 1541.1 kg/m³, R = 100 µm; walls E = 7.62e10 Pa, ν = 0.31.
 #[allow(unused_imports)]
-pub use common::{scratch, E, FCC_BASIS, NU, R, RHO};
+pub use common::{assert_ran, law, scratch, uniform, wall_law, E, FCC_BASIS, NU, R, RHO};
 
 pub fn particle_material() -> Material {
     common::particle()
@@ -26,24 +29,8 @@ pub fn laws(pair: &PairCoefficients, wall: &PairCoefficients, options: &Options)
     let mut t = LawTable::new(2);
     t.set_material(1, particle_material()).unwrap();
     t.set_material(2, wall_material()).unwrap();
-    let p = PairLaw::new(
-        &particle_material(),
-        &particle_material(),
-        pair,
-        options,
-        PairKind::Particle,
-    )
-    .unwrap();
-    t.set_pair(1, 1, p).unwrap();
-    let w = PairLaw::new(
-        &particle_material(),
-        &wall_material(),
-        wall,
-        options,
-        PairKind::Wall,
-    )
-    .unwrap();
-    t.set_wall(1, 2, w).unwrap();
+    t.set_pair(1, 1, common::law(*pair, *options)).unwrap();
+    t.set_wall(1, 2, common::wall_law(*wall, *options)).unwrap();
     t
 }
 
@@ -80,17 +67,6 @@ pub fn close(a: f64, b: f64, tol: f64, scale: f64) -> bool {
     (a - b).abs() <= tol * scale
 }
 
-/// A seeded uniform [0, 1) generator (64-bit LCG, top 53 bits) for reproducible test scenes.
-pub fn uniform(seed: u64) -> impl FnMut() -> f64 {
-    let mut state = seed;
-    move || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// Spheres of radius R on `cells`³ face-centred cubic cells of lattice constant `a` from the
 /// origin, ids from 1 in the order cell x, y, z, site, at rest.
 pub fn add_fcc(sim: &mut Simulation, cells: usize, a: f64) {
@@ -110,4 +86,38 @@ pub fn add_fcc(sim: &mut Simulation, cells: usize, a: f64) {
             }
         }
     }
+}
+
+/// The floor: a type-2 plane wall at z = 0 acting on every particle.
+pub fn add_floor(sim: &mut Simulation) {
+    sim.add_plane(PlaneWall {
+        axis: 2,
+        position: 0.0,
+        wall_type: 2,
+        group: GROUP_ALL,
+    })
+    .unwrap();
+}
+
+/// Gravity of `g` (m/s²) along −z on every particle.
+pub fn gravity_down(sim: &mut Simulation, g: f64) {
+    sim.set_gravity(Some(Gravity {
+        acceleration: Vector3::new(0.0, 0.0, -g),
+        group: GROUP_ALL,
+    }));
+}
+
+/// Set `sim` up, then step it `steps` times and keep `row(sim)` after each step.
+pub fn record<T>(
+    sim: &mut Simulation,
+    steps: usize,
+    mut row: impl FnMut(&Simulation) -> T,
+) -> Vec<T> {
+    sim.setup().unwrap();
+    (0..steps)
+        .map(|_| {
+            sim.step().unwrap();
+            row(sim)
+        })
+        .collect()
 }
