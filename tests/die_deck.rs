@@ -9,19 +9,6 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
-fn liggghts_available() -> bool {
-    let found = Command::new("liggghts")
-        .args(["-log", "none", "-h"])
-        .current_dir(std::env::temp_dir())
-        .output()
-        .map(|o| o.status.success() || !o.stdout.is_empty())
-        .unwrap_or(false);
-    if !found && std::env::var("MCDEM_REQUIRE_LIGGGHTS").as_deref() == Ok("1") {
-        panic!("liggghts is not installed and MCDEM_REQUIRE_LIGGGHTS=1");
-    }
-    found
-}
-
 fn mcdem(dir: &Path, deck: &Path, vars: &[(&str, &str)]) -> String {
     let mut c = Command::new(env!("CARGO_BIN_EXE_mcdem"));
     c.current_dir(dir)
@@ -93,7 +80,7 @@ fn write_data_files_cross_between_engines_unchanged() {
     );
     let text = std::fs::read_to_string(dir.join("mcdem.data")).unwrap();
     assert!(text.contains(" 0 0 1\n"), "the image flag in z: {text}");
-    if !liggghts_available() {
+    if !common::liggghts_available() {
         eprintln!("skipped: liggghts not installed");
         return;
     }
@@ -229,7 +216,7 @@ fn die_press_curves_agree_across_engines_from_one_filled_state() {
             ("eject", "0.0001"),
         ]
     };
-    if !liggghts_available() {
+    if !common::liggghts_available() {
         eprintln!("skipped: liggghts not installed");
         let screen = mcdem(&dir, &decks.join("in.press"), &vars("mcdem"));
         assert!(

@@ -30,19 +30,6 @@ communicate single vel yes
 hard_particles yes
 ";
 
-fn liggghts_available() -> bool {
-    let found = Command::new("liggghts")
-        .args(["-log", "none", "-h"])
-        .current_dir(std::env::temp_dir())
-        .output()
-        .map(|o| o.status.success() || !o.stdout.is_empty())
-        .unwrap_or(false);
-    if !found && std::env::var("MCDEM_REQUIRE_LIGGGHTS").as_deref() == Ok("1") {
-        panic!("liggghts is not installed and MCDEM_REQUIRE_LIGGGHTS=1");
-    }
-    found
-}
-
 fn run_liggghts(dir: &Path, deck: &str, output: &str) -> Vec<Vec<f64>> {
     std::fs::write(dir.join("deck.in"), deck).unwrap();
     let out = Command::new("liggghts")

@@ -111,6 +111,21 @@ pub fn launcher(skipped: &str) -> Option<std::path::PathBuf> {
     None
 }
 
+/// Whether stock Debian `liggghts` runs here (for decks without the plugin); when it does not,
+/// a panic if MCDEM_REQUIRE_LIGGGHTS=1 (CI), else false.
+pub fn liggghts_available() -> bool {
+    let found = std::process::Command::new("liggghts")
+        .args(["-log", "none", "-h"])
+        .current_dir(std::env::temp_dir())
+        .output()
+        .map(|o| o.status.success() || !o.stdout.is_empty())
+        .unwrap_or(false);
+    if !found && std::env::var("MCDEM_REQUIRE_LIGGGHTS").as_deref() == Ok("1") {
+        panic!("liggghts is not installed and MCDEM_REQUIRE_LIGGGHTS=1");
+    }
+    found
+}
+
 /// The material and pair lines of a one-type LIGGGHTS deck with the Hertz model (`fix m1`…`m4`,
 /// `pair_style`, `pair_coeff`), from Young's modulus, Poisson's ratio, the restitution and the
 /// friction as they are written in the deck: a string literal, for `concat!` in a deck constant.

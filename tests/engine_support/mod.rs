@@ -14,7 +14,9 @@ mod common;
 /// docs/model.md §17 common set-up (tests/common): particles E = 2.58e8 Pa, ν = 0.3,
 /// ρ = 1541.1 kg/m³, R = 100 µm; walls E = 7.62e10 Pa, ν = 0.31.
 #[allow(unused_imports)]
-pub use common::{assert_ran, law, scratch, uniform, wall_law, E, FCC_BASIS, NU, R, RHO};
+pub use common::{
+    assert_ran, law, liggghts_available, scratch, uniform, wall_law, E, FCC_BASIS, NU, R, RHO,
+};
 
 pub fn particle_material() -> Material {
     common::particle()
