@@ -568,3 +568,31 @@ fn one_sided_plate_pushes_a_centre_behind_it_back() {
     assert!(e.contains("flat mesh"), "{e}");
     sim.set_mesh_one_sided(h, false).unwrap();
 }
+
+/// The simulated time is LAMMPS' `atime + (step − atimestep)·dt`: after 40 001 steps of 1 µs it
+/// is the product 40001·1e-6 exactly (0.040000999999999995, what LIGGGHTS 3.8 prints; summing
+/// the steps gave 0.040001000000019347), and after a change of dt it goes on from there.
+#[test]
+fn time_is_steps_times_dt_as_in_lammps() {
+    let mut sim = simulation(
+        domain([-1e-3; 3], [1e-3; 3], [false; 3]),
+        hertz_laws(0.5, 0.5, 0.5, 0.5),
+        1e-6,
+        1e-5,
+    );
+    sim.add_particle(&sphere(1, R, [0.0; 3], [0.0; 3])).unwrap();
+    sim.run(40001).unwrap();
+    assert_eq!(sim.time(), 40001.0 * 1e-6);
+    assert_eq!(sim.time(), 0.040000999999999995);
+    sim.set_timestep(1.2e-6).unwrap();
+    sim.run(3).unwrap();
+    assert_eq!(sim.time(), 40001.0 * 1e-6 + 3.0 * 1.2e-6);
+    sim.set_current_step(0);
+    assert_eq!(
+        sim.time(),
+        40001.0 * 1e-6 + 3.0 * 1.2e-6,
+        "reset_timestep keeps the time"
+    );
+    sim.run(2).unwrap();
+    assert_eq!(sim.time(), 40001.0 * 1e-6 + 3.0 * 1.2e-6 + 2.0 * 1.2e-6);
+}

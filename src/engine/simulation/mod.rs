@@ -176,7 +176,12 @@ pub struct Simulation {
     laws: LawTable,
     dt: f64,
     step: u64,
+    /// Simulated time at step `time_step` (LAMMPS `atime`): the time is
+    /// `time + (step − time_step)·dt`, rebased whenever dt or the step counter changes, so with a
+    /// constant dt it is one product, as LAMMPS/LIGGGHTS print it, not a sum of rounded steps.
     time: f64,
+    /// The step of `time` (LAMMPS `atimestep`).
+    time_step: u64,
     neighbor: NeighborList,
     planes: Vec<PlaneState>,
     meshes: Vec<MeshState>,
@@ -240,6 +245,7 @@ impl Simulation {
             dt,
             step: 0,
             time: 0.0,
+            time_step: 0,
             neighbor: NeighborList::new(neighbor.skin),
             planes: Vec::new(),
             meshes: Vec::new(),
@@ -586,9 +592,17 @@ impl Simulation {
             dt,
             "resetting the time step is not allowed with a 'move linear' or 'move rotate' fix",
         )?;
+        self.rebase_time();
         self.dt = dt;
         self.prepared = false;
         Ok(())
+    }
+
+    /// Fold the time elapsed since the last rebase into `time` (LAMMPS `update_time`), before
+    /// dt or the step counter changes.
+    fn rebase_time(&mut self) {
+        self.time = self.time();
+        self.time_step = self.step;
     }
 
     /// Change the time step between two steps without a new set-up (LAMMPS `fix dt/reset`
@@ -606,13 +620,18 @@ impl Simulation {
             dt,
             "an adaptive time step is not allowed with a 'move linear' or 'move rotate' fix (their prescribed positions count elapsed steps)",
         )?;
+        if dt != self.dt {
+            self.rebase_time();
+        }
         self.dt = dt;
         Ok(())
     }
 
     /// Set the step counter (LIGGGHTS `reset_timestep`).
     pub fn set_current_step(&mut self, step: u64) {
+        self.rebase_time();
         self.step = step;
+        self.time_step = step;
         self.prepared = false;
     }
 

@@ -37,9 +37,10 @@ impl Simulation {
         self.step
     }
 
-    /// Simulated time since creation, s.
+    /// Simulated time since creation, s: the time at the last change of dt or of the step
+    /// counter plus the steps since then times dt (LAMMPS `atime + (ntimestep − atimestep)·dt`).
     pub fn time(&self) -> f64 {
-        self.time
+        self.time + (self.step - self.time_step) as f64 * self.dt
     }
 
     /// The kernel combination chosen at the last set-up.

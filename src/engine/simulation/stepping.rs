@@ -61,7 +61,6 @@ impl Simulation {
             self.setup()?;
         }
         self.step += 1;
-        self.time += self.dt;
         let dt = self.dt;
         for m in &mut self.meshes {
             m.velocity = m.surface_velocity;
