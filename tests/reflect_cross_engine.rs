@@ -143,6 +143,12 @@ const DT: f64 = 1e-9;
 const RF: f64 = 1.28e-5;
 const RB: f64 = 1.59e-4;
 
+/// Every row of embedded_fine.in: the fine's centre above the bottom plate, the large
+/// particle's below the top plate.
+fn both_between_plates(rows: &[Vec<f64>]) -> bool {
+    rows.iter().all(|r| r[FINE] >= 0.0 && r[LARGE] <= r[TOP])
+}
+
 /// The overlap of the fine with the large particle (they stay on one vertical line).
 fn fine_overlap(r: &[f64]) -> f64 {
     RF + RB - (r[LARGE] - r[FINE])
@@ -157,10 +163,7 @@ fn a_fine_swallowed_by_a_large_particle_stays_above_the_plate_in_both_engines() 
     );
     let ours = run_deck("embedded_fine", "mcdem", "1");
     assert_eq!(ours.len(), 600, "rows every 100 steps of 60000");
-    assert!(
-        ours.iter().all(|r| r[FINE] >= 0.0 && r[LARGE] <= r[TOP]),
-        "mcdem: a centre passed a plate"
-    );
+    assert!(both_between_plates(&ours), "mcdem: a centre passed a plate");
     // The fine ends wholly inside the large particle (overlap 3.7·R_f at the end, > 2·R_f),
     // and the large particle rests on the plate itself (overlap beyond R_f).
     let last = ours.last().unwrap();
@@ -202,7 +205,7 @@ fn a_fine_swallowed_by_a_large_particle_stays_above_the_plate_in_both_engines() 
     let theirs = run_deck("embedded_fine", "liggghts", "1");
     assert_eq!(theirs.len(), ours.len(), "number of rows");
     assert!(
-        theirs.iter().all(|r| r[FINE] >= 0.0 && r[LARGE] <= r[TOP]),
+        both_between_plates(&theirs),
         "LIGGGHTS: a centre passed a plate"
     );
     assert_tables_agree(&ours, &theirs, 1e-9);
@@ -388,10 +391,7 @@ fn one_sided_plates_push_a_centre_back_in_both_engines() {
 fn inelastic_faces_and_one_sided_plates_hold_the_fine_in_both_engines() {
     let ours = run_sided("embedded_fine", "mcdem", "1", "on", "yes");
     assert_eq!(ours.len(), 600, "rows every 100 steps of 60000");
-    assert!(
-        ours.iter().all(|r| r[FINE] >= 0.0 && r[LARGE] <= r[TOP]),
-        "mcdem: a centre passed a plate"
-    );
+    assert!(both_between_plates(&ours), "mcdem: a centre passed a plate");
     let last = ours.last().unwrap();
     assert!(fine_overlap(last) > 2.3 * RF, "{}", fine_overlap(last));
     assert!(
@@ -408,7 +408,7 @@ fn inelastic_faces_and_one_sided_plates_hold_the_fine_in_both_engines() {
     };
     let theirs = run_sided("embedded_fine", "liggghts", "1", "on", "yes");
     assert!(
-        theirs.iter().all(|r| r[FINE] >= 0.0 && r[LARGE] <= r[TOP]),
+        both_between_plates(&theirs),
         "LIGGGHTS: a centre passed a plate"
     );
     assert_tables_agree(&ours, &theirs, 1e-9);
