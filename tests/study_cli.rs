@@ -48,9 +48,15 @@ fn dir(name: &str) -> PathBuf {
 }
 
 fn study(d: &Path) -> String {
+    study_jobs(d, 1)
+}
+
+/// The study with `--jobs jobs` (runs at a time).
+fn study_jobs(d: &Path, jobs: usize) -> String {
     let out = Command::new(env!("CARGO_BIN_EXE_mcdem"))
         .current_dir(d)
         .args(["study", "speed-error", "case.toml", "--out", "out"])
+        .args(["--jobs", &jobs.to_string()])
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
@@ -154,7 +160,7 @@ fn the_repository_study_cases_parse() {
         }
         n += 1;
     }
-    assert_eq!(n, 5);
+    assert_eq!(n, 9);
 }
 
 /// A tiny ensemble: two settings, three members each that differ in `escale` by 10⁻¹² (far too
@@ -199,8 +205,13 @@ fn ensemble_members_are_different_runs_and_reported() {
     let root = env!("CARGO_MANIFEST_DIR");
     let case = ENSEMBLE.replace("{root}", root).replace("{var}", "escale");
     std::fs::write(d.join("case.toml"), case).unwrap();
-    let first = study(&d);
-    assert!(first.contains("study 6/6: base@m3"), "{first}");
+    // Two runs at a time: the members finish in any order, each with its own CPU time.
+    let first = study_jobs(&d, 2);
+    assert!(first.contains("study 6/6: "), "{first}");
+    for k in 1..=3 {
+        assert!(first.contains(&format!("ref@m{k} ")), "{first}");
+        assert!(first.contains(&format!("base@m{k} ")), "{first}");
+    }
     // The members are different runs: their commands and their curves differ.
     let member =
         |k: usize| std::fs::read_to_string(d.join(format!("out/runs/ref@m{k}.csv"))).unwrap();

@@ -29,19 +29,23 @@ pub enum StudyKind {
         /// Output folder; finished runs in DIR/runs/ are reused when their command is the same
         #[arg(long)]
         out: PathBuf,
+        /// Runs at a time (each one thread of its own with the case's `threads = 1`) [1]
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=64))]
+        jobs: u16,
     },
 }
 
 /// Run `mcdem study`.
 pub fn run(args: &StudyArgs) -> Result<(), String> {
     match &args.kind {
-        StudyKind::SpeedError { case, out } => {
+        StudyKind::SpeedError { case, out, jobs } => {
             let case = Case::load(case)?;
             let rows = study(
                 &case,
                 &Options {
                     out: out.clone(),
                     exe: None,
+                    jobs: usize::from(*jobs),
                 },
             )?;
             match fastest_within_goal(&case, &rows) {

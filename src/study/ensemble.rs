@@ -12,7 +12,7 @@ use crate::plot::{save_styled, Figure, Series, Style};
 
 use super::case::{Case, Ensemble, Setting};
 use super::report::GOAL_PEAK;
-use super::speed_error::{mark_front, run_setting, write_csv, Outcome, Row, GRID};
+use super::speed_error::{mark_front, run_all, write_csv, Outcome, Row, GRID};
 
 /// A setting is as good as the reference when its mean differs by less than this many combined
 /// standard errors (and by less than the tolerance).
@@ -256,32 +256,20 @@ pub fn study(
     runs: &Path,
     out: &Path,
     load_before: f64,
+    jobs: usize,
 ) -> Result<Vec<Row>, String> {
     let count = |s: &Setting| s.members.unwrap_or(e.values.len());
-    let total: usize = case.settings.iter().map(count).sum();
-    let mut all: Vec<Vec<Outcome>> = Vec::new();
-    let mut started = 0;
-    for s in &case.settings {
-        let mut members = Vec::new();
-        for k in 0..count(s) {
-            let m = member(s, e, k);
-            let o = run_setting(case, exe, &m, runs);
-            started += 1;
-            println!(
-                "study {}/{}: {:<32} {}",
-                started,
-                total,
-                m.name,
-                match (&o.error, o.reused) {
-                    (Some(err), _) => format!("FAILED: {err}"),
-                    (None, true) => format!("{:.2} s, CPU {:.2} s (reused)", o.wall_s, o.cpu_s),
-                    (None, false) => format!("{:.2} s, CPU {:.2} s", o.wall_s, o.cpu_s),
-                }
-            );
-            members.push(o);
-        }
-        all.push(members);
-    }
+    let runs_list: Vec<Setting> = case
+        .settings
+        .iter()
+        .flat_map(|s| (0..count(s)).map(move |k| member(s, e, k)))
+        .collect();
+    let mut outcomes = run_all(case, exe, &runs_list, runs, jobs).into_iter();
+    let all: Vec<Vec<Outcome>> = case
+        .settings
+        .iter()
+        .map(|s| outcomes.by_ref().take(count(s)).collect())
+        .collect();
     let load_after = super::speed_error::load_average();
     let curves: Vec<&Curve> = all
         .iter()

@@ -4,6 +4,8 @@
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 use std::time::Instant;
 
 use crate::analysis::compare::{compare_branch, compare_curves};
@@ -166,6 +168,8 @@ pub struct Options {
     pub out: PathBuf,
     /// The mcdem executable (default: this one).
     pub exe: Option<PathBuf>,
+    /// Runs at a time (1 to 64): each run's CPU time is its own child's, so it stays exact.
+    pub jobs: usize,
 }
 
 /// The errors of `b` against the reference `a`: (R² loading, R² unloading, max relative error
@@ -319,23 +323,23 @@ pub(super) fn run_setting(case: &Case, exe: &Path, s: &Setting, runs: &Path) -> 
                     Ok(f) => f,
                     Err(e) => return fail(format!("cannot open the log: {e}"), f64::NAN),
                 };
-                let cpu_before = children_cpu_s();
                 let start = Instant::now();
                 let status = Command::new(exe)
                     .args(&words)
                     .stdin(Stdio::null())
                     .stdout(log)
                     .stderr(err_log)
-                    .status();
+                    .spawn()
+                    .and_then(wait_with_cpu);
                 let wall = start.elapsed().as_secs_f64();
                 match status {
-                    Ok(st) if st.success() => {
+                    Ok((st, cpu)) if st.success() => {
                         if wall < best {
                             best = wall;
-                            best_cpu = children_cpu_s() - cpu_before;
+                            best_cpu = cpu;
                         }
                     }
-                    Ok(st) => {
+                    Ok((st, _)) => {
                         let text = std::fs::read_to_string(&log_path).unwrap_or_default();
                         let last = text
                             .lines()
@@ -402,24 +406,9 @@ pub fn study(case: &Case, opts: &Options) -> Result<Vec<Row>, String> {
     std::fs::create_dir_all(&runs).map_err(|e| format!("cannot create {}: {e}", runs.display()))?;
     let load_before = load_average();
     if let Some(e) = &case.ensemble {
-        return super::ensemble::study(case, e, &exe, &runs, &opts.out, load_before);
+        return super::ensemble::study(case, e, &exe, &runs, &opts.out, load_before, opts.jobs);
     }
-    let mut outcomes = Vec::new();
-    for (k, s) in case.settings.iter().enumerate() {
-        let o = run_setting(case, &exe, s, &runs);
-        println!(
-            "study {}/{}: {:<28} {}",
-            k + 1,
-            case.settings.len(),
-            s.name,
-            match (&o.error, o.reused) {
-                (Some(e), _) => format!("FAILED: {e}"),
-                (None, true) => format!("{:.2} s, CPU {:.2} s (reused)", o.wall_s, o.cpu_s),
-                (None, false) => format!("{:.2} s, CPU {:.2} s", o.wall_s, o.cpu_s),
-            }
-        );
-        outcomes.push(o);
-    }
+    let outcomes = run_all(case, &exe, &case.settings, &runs, opts.jobs);
     let load_after = load_average();
     let find = |name: &str| {
         outcomes
@@ -493,15 +482,72 @@ pub fn study(case: &Case, opts: &Options) -> Result<Vec<Row>, String> {
     Ok(rows)
 }
 
-/// CPU time (user + system) of this process's finished children, s.
-fn children_cpu_s() -> f64 {
-    // SAFETY: getrusage only writes the struct it is given.
+/// Run (or reuse) every setting, `jobs` at a time, in the order given (a worker takes the next
+/// one when its run ends); prints a line per finished run. The outcomes are in `settings`' order.
+pub(super) fn run_all(
+    case: &Case,
+    exe: &Path,
+    settings: &[Setting],
+    runs: &Path,
+    jobs: usize,
+) -> Vec<Outcome> {
+    let next = AtomicUsize::new(0);
+    let finished = AtomicUsize::new(0);
+    let slots: Mutex<Vec<Option<Outcome>>> = Mutex::new(vec![None; settings.len()]);
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.clamp(1, settings.len().max(1)) {
+            scope.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::SeqCst);
+                let Some(s) = settings.get(k) else { break };
+                let o = run_setting(case, exe, s, runs);
+                let n = finished.fetch_add(1, Ordering::SeqCst) + 1;
+                println!(
+                    "study {n}/{}: {:<32} {}",
+                    settings.len(),
+                    s.name,
+                    match (&o.error, o.reused) {
+                        (Some(e), _) => format!("FAILED: {e}"),
+                        (None, true) => format!("{:.2} s, CPU {:.2} s (reused)", o.wall_s, o.cpu_s),
+                        (None, false) => format!("{:.2} s, CPU {:.2} s", o.wall_s, o.cpu_s),
+                    }
+                );
+                slots.lock().unwrap_or_else(|p| p.into_inner())[k] = Some(o);
+            });
+        }
+    });
+    slots
+        .into_inner()
+        .unwrap_or_else(|p| p.into_inner())
+        .into_iter()
+        .map(|o| o.expect("every setting ran"))
+        .collect()
+}
+
+/// Wait for a child and return its exit status with its own CPU time (user + system, s), from
+/// wait4's resource usage: exact when several runs go at once, where the difference of
+/// getrusage(RUSAGE_CHILDREN) would mix them.
+fn wait_with_cpu(child: std::process::Child) -> std::io::Result<(std::process::ExitStatus, f64)> {
+    use std::os::unix::process::ExitStatusExt;
+    let pid = child.id() as libc::pid_t;
+    let mut status: libc::c_int = 0;
+    // SAFETY: wait4 only writes the status and the struct it is given; the child is ours and
+    // is reaped here once (std's Child does not wait on drop).
     let mut u: libc::rusage = unsafe { std::mem::zeroed() };
-    if unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut u) } != 0 {
-        return f64::NAN;
+    loop {
+        let r = unsafe { libc::wait4(pid, &mut status, 0, &mut u) };
+        if r == pid {
+            break;
+        }
+        let e = std::io::Error::last_os_error();
+        if e.kind() != std::io::ErrorKind::Interrupted {
+            return Err(e);
+        }
     }
     let t = |v: libc::timeval| v.tv_sec as f64 + v.tv_usec as f64 * 1e-6;
-    t(u.ru_utime) + t(u.ru_stime)
+    Ok((
+        std::process::ExitStatus::from_raw(status),
+        t(u.ru_utime) + t(u.ru_stime),
+    ))
 }
 
 /// The 1-minute load average (Linux), NaN elsewhere.
