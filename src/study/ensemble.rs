@@ -505,11 +505,6 @@ fn append_page(
         e.values.iter().map(|v| format!("`{v}`")).collect::<Vec<_>>().join(", "),
         100.0 * GOAL_PEAK
     );
-    let _ = writeln!(s, "| setting | members | CPU ratio | peak mean (MPa) | peak se (MPa) | peak mean − reference's | combined se | peak z | largest diff of means (ε ≥ {}) | largest z | largest combined se | residual strain diff | residual z | verdict |", case.error_from);
-    let _ = writeln!(
-        s,
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|"
-    );
     if let Some((_, Some(v))) = case
         .settings
         .iter()
@@ -522,6 +517,11 @@ fn append_page(
             convergence_sentence(case.check.as_deref().unwrap_or(""), v)
         );
     }
+    let _ = writeln!(s, "| setting | members | CPU ratio | peak mean (MPa) | peak se (MPa) | peak mean − reference's | combined se | peak z | largest diff of means (ε ≥ {}) | largest z | largest combined se | residual strain diff | residual z | verdict |", case.error_from);
+    let _ = writeln!(
+        s,
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|"
+    );
     let ref_peak = case
         .settings
         .iter()
