@@ -5,6 +5,7 @@
 use crate::engine::error::EngineError;
 use crate::law::cohesion::sjkr_normal_force;
 
+use super::queries::touching_pairs;
 use super::Simulation;
 
 impl Simulation {
@@ -38,25 +39,15 @@ impl Simulation {
         let p = &mut self.particles;
         let per = self.domain.periodicity();
         let list = &self.neighbor.pairs;
-        for i in 0..list.rows().min(p.len()) {
-            for k in list.row_start[i] as usize..list.row_start[i + 1] as usize {
-                let j = list.partner[k] as usize;
-                let mut d = p.position[i] - p.position[j];
-                per.minimum_image(&mut d);
-                let r = d.norm();
-                let (ri, rj) = (p.radius[i], p.radius[j]);
-                if r >= ri + rj || r <= 0.0 {
-                    continue;
-                }
-                let (ti, tj) = (p.atom_type[i] as usize, p.atom_type[j] as usize);
-                let coh = table[(ti - 1) * n + (tj - 1)];
-                if coh == 0.0 {
-                    continue;
-                }
-                let f = d * (sjkr_normal_force(coh, ri, rj, r) / r);
-                p.force[i] += f;
-                p.force[j] -= f;
+        for (i, j, _, d, r) in touching_pairs(list, &p.position, &p.radius, per) {
+            let (ti, tj) = (p.atom_type[i] as usize, p.atom_type[j] as usize);
+            let coh = table[(ti - 1) * n + (tj - 1)];
+            if r <= 0.0 || coh == 0.0 {
+                continue;
             }
+            let f = d * (sjkr_normal_force(coh, p.radius[i], p.radius[j], r) / r);
+            p.force[i] += f;
+            p.force[j] -= f;
         }
     }
 }

@@ -4,9 +4,10 @@
 use nalgebra::Vector3;
 
 use crate::engine::consistent::SweepStats;
-use crate::engine::domain::Domain;
+use crate::engine::domain::{Domain, Periodicity};
 use crate::engine::kernel::region_contact;
 use crate::engine::laws::LawTable;
+use crate::engine::neighbor::PairList;
 use crate::engine::stress::GainStats;
 use crate::engine::timestep::{rayleigh_timestep, ContactStability, TimestepReport};
 use crate::engine::walls::{MeshHandle, PlaneHandle, PlaneWall};
@@ -182,28 +183,16 @@ impl Simulation {
     /// Touching particle pairs with their geometry and history.
     pub fn pair_contacts(&self) -> Vec<PairContact> {
         let p = &self.particles;
-        let per = self.domain.periodicity();
         let list = &self.neighbor.pairs;
-        let mut out = Vec::new();
-        for i in 0..list.rows().min(p.len()) {
-            for k in list.row_start[i] as usize..list.row_start[i + 1] as usize {
-                let j = list.partner[k] as usize;
-                let mut d = p.position[i] - p.position[j];
-                per.minimum_image(&mut d);
-                let r = d.norm();
-                let overlap = p.radius[i] + p.radius[j] - r;
-                if overlap > 0.0 {
-                    out.push(PairContact {
-                        id_i: p.id[i],
-                        id_j: p.id[j],
-                        overlap,
-                        normal: d / r,
-                        history: list.history[k],
-                    });
-                }
-            }
-        }
-        out
+        touching_pairs(list, &p.position, &p.radius, self.domain.periodicity())
+            .map(|(i, j, k, d, r)| PairContact {
+                id_i: p.id[i],
+                id_j: p.id[j],
+                overlap: p.radius[i] + p.radius[j] - r,
+                normal: d / r,
+                history: list.history[k],
+            })
+            .collect()
     }
 
     /// Smallest Rayleigh time step over the particles whose type has a material, s.
@@ -344,4 +333,23 @@ impl Simulation {
             contact: self.contact_timestep(),
         }
     }
+}
+
+/// The touching pairs of `list` (centre distance r < R_i + R_j), in list order: (i, j, the
+/// list entry, d = x_i − x_j by the minimum image, r = |d|).
+pub(super) fn touching_pairs<'a>(
+    list: &'a PairList,
+    position: &'a [Vector3<f64>],
+    radius: &'a [f64],
+    per: Periodicity,
+) -> impl Iterator<Item = (usize, usize, usize, Vector3<f64>, f64)> + 'a {
+    (0..list.rows().min(position.len())).flat_map(move |i| {
+        (list.row_start[i] as usize..list.row_start[i + 1] as usize).filter_map(move |k| {
+            let j = list.partner[k] as usize;
+            let mut d = position[i] - position[j];
+            per.minimum_image(&mut d);
+            let r = d.norm();
+            (r < radius[i] + radius[j]).then_some((i, j, k, d, r))
+        })
+    })
 }
