@@ -106,8 +106,8 @@ pub(super) fn particle_distribution(a: &mut Args, mass_based: bool) -> Result<Fi
     }))
 }
 
-/// `insert/pack seed S distributiontemplate D [general keywords] [pack keywords]`.
-pub(super) fn insert_pack(a: &mut Args) -> Result<FixStyle, String> {
+/// `seed S distributiontemplate D`, which insert/pack and insert/stream begin with.
+fn seed_and_distribution(a: &mut Args) -> Result<(u64, String), String> {
     if a.word("'seed'")? != "seed" {
         return Err("expected 'seed S distributiontemplate D' first".into());
     }
@@ -115,7 +115,47 @@ pub(super) fn insert_pack(a: &mut Args) -> Result<FixStyle, String> {
     if a.word("'distributiontemplate'")? != "distributiontemplate" {
         return Err("expected 'distributiontemplate D' after the seed".into());
     }
-    let distribution = a.id("the distribution fix ID")?;
+    Ok((seed, a.id("the distribution fix ID")?))
+}
+
+/// The keywords insert/pack and insert/stream read alike (`w` already read): verbose,
+/// maxattempt, random_distribute, compress_tags and omega; false: `w` is none of them.
+fn general_keyword(
+    a: &mut Args,
+    w: &str,
+    verbose: &mut bool,
+    maxattempt: &mut u64,
+    omega: &mut [f64; 3],
+) -> Result<bool, String> {
+    match w {
+        "verbose" => *verbose = a.yes_no("verbose (yes or no)")?,
+        "maxattempt" => {
+            *maxattempt = a.u64("maxattempt")?;
+            if *maxattempt == 0 {
+                return Err("maxattempt must be a positive integer".into());
+            }
+        }
+        // one process: exact and uncorrelated give the same statistics (LIGGGHTS docs)
+        "random_distribute" => {
+            a.keyword("random_distribute", &["exact", "uncorrelated"])?;
+        }
+        "compress_tags" => {
+            if a.yes_no("compress_tags (yes or no)")? {
+                return Err("compress_tags yes is not supported (mcdem never reuses IDs)".into());
+            }
+        }
+        "omega" => {
+            a.keyword("the omega style", &["constant"])?;
+            *omega = a.vec3("the angular velocity (rad/s)")?;
+        }
+        _ => return Ok(false),
+    }
+    Ok(true)
+}
+
+/// `insert/pack seed S distributiontemplate D [general keywords] [pack keywords]`.
+pub(super) fn insert_pack(a: &mut Args) -> Result<FixStyle, String> {
+    let (seed, distribution) = seed_and_distribution(a)?;
     let mut p = InsertPack {
         seed,
         distribution,
@@ -153,14 +193,10 @@ pub(super) fn insert_pack(a: &mut Args) -> Result<FixStyle, String> {
     ];
     while let Some(w) = a.peek() {
         a.i += 1;
+        if general_keyword(a, w, &mut p.verbose, &mut p.maxattempt, &mut p.omega)? {
+            continue;
+        }
         match w {
-            "verbose" => p.verbose = a.yes_no("verbose (yes or no)")?,
-            "maxattempt" => {
-                p.maxattempt = a.u64("maxattempt")?;
-                if p.maxattempt == 0 {
-                    return Err("maxattempt must be a positive integer".into());
-                }
-            }
             "insert_every" => {
                 every = true;
                 p.insert_every = match a.peek() {
@@ -182,42 +218,10 @@ pub(super) fn insert_pack(a: &mut Args) -> Result<FixStyle, String> {
             "start" => p.start = Some(a.u64("start (a time step)")?),
             "overlapcheck" => p.overlapcheck = a.yes_no("overlapcheck (yes or no)")?,
             "all_in" => p.all_in = a.yes_no("all_in (yes or no)")?,
-            // one process: exact and uncorrelated give the same statistics (LIGGGHTS docs)
-            "random_distribute" => {
-                a.keyword("random_distribute", &["exact", "uncorrelated"])?;
-            }
-            "compress_tags" => {
-                if a.yes_no("compress_tags (yes or no)")? {
-                    return Err(
-                        "compress_tags yes is not supported (mcdem never reuses IDs)".into(),
-                    );
-                }
-            }
             "check_dist_from_subdomain_border" => {
                 a.yes_no("check_dist_from_subdomain_border (yes or no)")?;
             }
-            "vel" => {
-                let style = a.keyword("the vel style", &["constant", "uniform", "gaussian"])?;
-                let mean = a.vec3("the mean velocity (m/s)")?;
-                p.velocity = match style {
-                    "constant" => InsertVelocity::Constant(mean),
-                    s => {
-                        let spread = a.vec3("the velocity fluctuation (m/s)")?;
-                        if spread.iter().any(|v| *v < 0.0) {
-                            return Err(format!("vel {s}: the fluctuation must be >= 0"));
-                        }
-                        if s == "uniform" {
-                            InsertVelocity::Uniform(mean, spread)
-                        } else {
-                            InsertVelocity::Gaussian(mean, spread)
-                        }
-                    }
-                };
-            }
-            "omega" => {
-                a.keyword("the omega style", &["constant"])?;
-                p.omega = a.vec3("the angular velocity (rad/s)")?;
-            }
+            "vel" => p.velocity = insert_velocity(a)?,
             "region" => p.region = a.id("the region ID")?,
             "volumefraction_region" => {
                 let v = a.f64("volumefraction_region")?;
@@ -284,14 +288,7 @@ fn insert_velocity(a: &mut Args) -> Result<InsertVelocity, String> {
 }
 
 pub(super) fn insert_stream(a: &mut Args) -> Result<FixStyle, String> {
-    if a.word("'seed'")? != "seed" {
-        return Err("expected 'seed S distributiontemplate D' first".into());
-    }
-    let seed = seed(a, "the insertion seed")?;
-    if a.word("'distributiontemplate'")? != "distributiontemplate" {
-        return Err("expected 'distributiontemplate D' after the seed".into());
-    }
-    let distribution = a.id("the distribution fix ID")?;
+    let (seed, distribution) = seed_and_distribution(a)?;
     let mut p = InsertStream {
         seed,
         distribution,
@@ -329,14 +326,10 @@ pub(super) fn insert_stream(a: &mut Args) -> Result<FixStyle, String> {
     ];
     while let Some(w) = a.peek() {
         a.i += 1;
+        if general_keyword(a, w, &mut p.verbose, &mut p.maxattempt, &mut p.omega)? {
+            continue;
+        }
         match w {
-            "verbose" => p.verbose = a.yes_no("verbose (yes or no)")?,
-            "maxattempt" => {
-                p.maxattempt = a.u64("maxattempt")?;
-                if p.maxattempt == 0 {
-                    return Err("maxattempt must be a positive integer".into());
-                }
-            }
             "nparticles" | "mass" => {
                 totals += 1;
                 p.total = if a.peek() == Some("INF") {
@@ -370,24 +363,10 @@ pub(super) fn insert_stream(a: &mut Args) -> Result<FixStyle, String> {
                     return Err("all_in yes is not supported for insert/stream (LIGGGHTS needs a fix mesh/surface/planar face for it)".into());
                 }
             }
-            "random_distribute" => {
-                a.keyword("random_distribute", &["exact", "uncorrelated"])?;
-            }
-            "compress_tags" => {
-                if a.yes_no("compress_tags (yes or no)")? {
-                    return Err(
-                        "compress_tags yes is not supported (mcdem never reuses IDs)".into(),
-                    );
-                }
-            }
             "parallel" => {
                 a.yes_no("parallel (yes or no)")?;
             }
             "vel" => p.velocity = insert_velocity(a)?,
-            "omega" => {
-                a.keyword("the omega style", &["constant"])?;
-                p.omega = a.vec3("the angular velocity (rad/s)")?;
-            }
             "insertion_face" => p.face = a.id("the insertion face (a fix mesh/surface ID)")?,
             "extrude_length" => p.extrude_length = Some(a.positive("extrude_length (m)")?),
             "orientation" | "set_property" | "duration" => {
