@@ -108,23 +108,15 @@ fn main() {
     sim.set_threads(threads).unwrap();
     let mut uniform = common::uniform(99);
     let mut rnd = || uniform() - 0.5;
-    let mut id = 1;
-    for k in 0..nz {
-        for j in 0..nx {
-            for i in 0..nx {
-                for b in common::FCC_BASIS {
-                    let x = Vector3::new(
-                        (i as f64 + b[0]) * a + 0.004 * r * rnd(),
-                        (j as f64 + b[1]) * a + 0.004 * r * rnd(),
-                        r - overlap + (k as f64 + b[2]) * a + 0.004 * r * rnd(),
-                    );
-                    let radius = r * (1.0 + 0.004 * rnd());
-                    let spec = ParticleSpec::new(id, 1, radius, sphere_mass(radius, 1541.1), x);
-                    sim.add_particle(&spec).unwrap();
-                    id += 1;
-                }
-            }
-        }
+    for (id, s) in (1..).zip(fcc_sites(nx, nz)) {
+        let x = Vector3::new(
+            s[0] * a + 0.004 * r * rnd(),
+            s[1] * a + 0.004 * r * rnd(),
+            r - overlap + s[2] * a + 0.004 * r * rnd(),
+        );
+        let radius = r * (1.0 + 0.004 * rnd());
+        let spec = ParticleSpec::new(id, 1, radius, sphere_mass(radius, 1541.1), x);
+        sim.add_particle(&spec).unwrap();
     }
     let lower = TriMesh::rectangle(2, bottom, [0.0, 0.0], [lx, lx]);
     let upper = TriMesh::rectangle(2, top, [0.0, 0.0], [lx, lx]);
@@ -171,6 +163,18 @@ fn main() {
     println!("{}", sim.timestep_report());
 }
 
+/// The sites of `nx` × `nx` × `nz` face-centred cubic cells in units of the lattice constant,
+/// z outermost, then y, x and the cell's site.
+fn fcc_sites(nx: usize, nz: usize) -> impl Iterator<Item = [f64; 3]> {
+    (0..nz).flat_map(move |k| {
+        (0..nx).flat_map(move |j| {
+            (0..nx).flat_map(move |i| {
+                common::FCC_BASIS.map(|b| [i as f64 + b[0], j as f64 + b[1], k as f64 + b[2]])
+            })
+        })
+    })
+}
+
 /// The packing of `tests/liggghts/bench_dense.in`.
 fn run_fcc(n: usize, steps: usize, threads: usize, laws: LawTable) {
     let a = 2.743574e-4;
@@ -180,22 +184,14 @@ fn run_fcc(n: usize, steps: usize, threads: usize, laws: LawTable) {
     sim.set_threads(threads).unwrap();
     let mut uniform = common::uniform(123457);
     let mut rnd = || uniform() - 0.5;
-    let mut id = 1;
-    for k in 0..n {
-        for j in 0..n {
-            for i in 0..n {
-                for b in common::FCC_BASIS {
-                    let x = Vector3::new(
-                        (i as f64 + b[0]) * a + 4e-6 * rnd(),
-                        (j as f64 + b[1]) * a + 4e-6 * rnd(),
-                        (k as f64 + b[2]) * a + 4e-6 * rnd(),
-                    );
-                    let spec = ParticleSpec::new(id, 1, 1e-4, sphere_mass(1e-4, 1541.1), x);
-                    sim.add_particle(&spec).unwrap();
-                    id += 1;
-                }
-            }
-        }
+    for (id, s) in (1..).zip(fcc_sites(n, n)) {
+        let x = Vector3::new(
+            s[0] * a + 4e-6 * rnd(),
+            s[1] * a + 4e-6 * rnd(),
+            s[2] * a + 4e-6 * rnd(),
+        );
+        let spec = ParticleSpec::new(id, 1, 1e-4, sphere_mass(1e-4, 1541.1), x);
+        sim.add_particle(&spec).unwrap();
     }
     sim.add_nve_sphere(GROUP_ALL);
     sim.setup().unwrap();

@@ -71,6 +71,14 @@ fn columns(path: &Path, names: &[&str]) -> Vec<Vec<f64>> {
     cols
 }
 
+/// The largest finite value of `v` (0 if none).
+fn finite_max(v: &[f64]) -> f64 {
+    v.iter()
+        .copied()
+        .filter(|x| x.is_finite())
+        .fold(0.0, f64::max)
+}
+
 #[test]
 fn high_strain_compaction_keeps_its_promise() {
     let dir = scratch("adaptive", "high");
@@ -103,11 +111,7 @@ fn high_strain_compaction_keeps_its_promise() {
         &dir.join("run.csv"),
         &["step", "strain", "dt_s", "dt_over_2_omega"],
     );
-    let worst = c[3]
-        .iter()
-        .copied()
-        .filter(|x| x.is_finite())
-        .fold(0.0, f64::max);
+    let worst = finite_max(&c[3]);
     assert!(
         worst <= 0.15,
         "C reached {worst} in the CSV (promised 0.15)"
@@ -167,17 +171,9 @@ fn adaptive_step_runs_where_the_fixed_one_goes_unstable() {
         &dir_r.join("run.csv"),
         &["strain", "sigma_top_Pa", "dt_over_2_omega", "time_s"],
     );
-    let c = a[2]
-        .iter()
-        .copied()
-        .filter(|x| x.is_finite())
-        .fold(0.0, f64::max);
+    let c = finite_max(&a[2]);
     assert!(c <= 0.15, "C {c}");
-    let c_ref = r[2]
-        .iter()
-        .copied()
-        .filter(|x| x.is_finite())
-        .fold(0.0, f64::max);
+    let c_ref = finite_max(&r[2]);
     assert!(c_ref <= 0.06, "reference C {c_ref}");
     // both end at the loading time 1.6e-4 s (the adaptive run within one step past it)
     let (ta, tr) = (*a[3].last().unwrap(), *r[3].last().unwrap());

@@ -5,6 +5,7 @@
 //! recovery and the work of the loop computed here by hand, and write SVG plots; bad input stops
 //! with one line naming the file and the column.
 
+#[macro_use]
 mod common;
 
 use std::path::PathBuf;
@@ -147,27 +148,11 @@ fn missing_column_and_bad_option_are_one_line_errors() {
     let d = dir("errors");
     let csv = d.join("no-density.csv");
     write_table(&csv, false);
-    let out = Command::new(env!("CARGO_BIN_EXE_mcdem"))
-        .arg("analyze")
-        .arg(&csv)
-        .output()
-        .unwrap();
-    let err = common::failure(&out);
-    assert!(
-        err.contains("no-density.csv") && err.contains("no column 'D_nom'"),
-        "{err}"
-    );
-    assert_eq!(err.lines().count(), 1, "{err}");
+    let out = mcdem_output!("analyze", &csv);
+    common::assert_one_line_failure(&out, &["no-density.csv", "no column 'D_nom'"]);
     let good = d.join("good.csv");
     write_table(&good, true);
-    let out = Command::new(env!("CARGO_BIN_EXE_mcdem"))
-        .arg("analyze")
-        .arg(&good)
-        .arg("--area=-1")
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success() && err.contains("--area"), "{err}");
-    assert_eq!(err.lines().count(), 1, "{err}");
+    let out = mcdem_output!("analyze", &good, "--area=-1");
+    common::assert_one_line_failure(&out, &["--area"]);
     let _ = std::fs::remove_dir_all(&d);
 }

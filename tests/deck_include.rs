@@ -9,6 +9,7 @@
 //!
 //! (or run the command named in each file's header from the repository root).
 
+#[macro_use]
 mod common;
 
 use std::process::Command;
@@ -72,16 +73,7 @@ fn deck_include_reports_a_bad_material_file() {
         "youngsModulus = -1\npoissonsRatio = 0.3\ndensity = 1500\ncoefficientRestitution = 0.5\ncoefficientFriction = 0.4\n[wall]\nyoungsModulus = 2e11\npoissonsRatio = 0.3\n",
     )
     .unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_mcdem"))
-        .arg("deck-include")
-        .arg(&bad)
-        .output()
-        .unwrap();
-    let err = common::failure(&out);
-    assert!(
-        err.contains("bad.toml") && err.contains("youngsModulus"),
-        "{err}"
-    );
-    assert_eq!(err.lines().count(), 1, "{err}");
+    let out = mcdem_output!("deck-include", &bad);
+    common::assert_one_line_failure(&out, &["bad.toml", "youngsModulus"]);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -99,18 +99,6 @@ fn header(path: &Path) -> Case {
     c
 }
 
-/// A LIGGGHTS message line without the source location LIGGGHTS appends, ` (src/file.h:123)`.
-fn without_source(line: &str) -> String {
-    match line
-        .trim_end()
-        .strip_suffix(')')
-        .and_then(|l| l.rsplit_once(" ("))
-    {
-        Some((text, place)) if place.contains(".h:") || place.contains(".cpp:") => text.into(),
-        _ => line.into(),
-    }
-}
-
 /// A cell of the table: the text with `|` escaped and the line cut at 160 characters.
 fn cell(s: &str) -> String {
     let s: String = s.chars().take(160).collect();
@@ -206,7 +194,7 @@ fn run(case: &Case, dir: &Path, liggghts: Option<&Path>) -> Vec<(String, String,
                 let error = text
                     .lines()
                     .find(|l| l.contains("ERROR"))
-                    .map(without_source);
+                    .map(common::without_source);
                 for want in &case.liggghts {
                     if !text.contains(want.as_str()) {
                         problems.push(format!("LIGGGHTS output has no '{want}'"));

@@ -132,17 +132,9 @@ fn run(engine: &str, liggghts: Option<&Path>, deck: &str, vars: &[(&str, String)
             .next_back()
             .map(String::from)
     } else {
-        text.lines().find(|l| l.contains("ERROR")).map(|l| {
-            // without the source location LIGGGHTS appends, ` (src/file.h:123)`
-            match l
-                .trim_end()
-                .strip_suffix(')')
-                .and_then(|l| l.rsplit_once(" ("))
-            {
-                Some((t, place)) if place.contains(".h:") || place.contains(".cpp:") => t.into(),
-                _ => l.into(),
-            }
-        })
+        text.lines()
+            .find(|l| l.contains("ERROR"))
+            .map(common::without_source)
     };
     assert!(
         error.is_none() || !out.status.success(),

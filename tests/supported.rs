@@ -32,53 +32,59 @@ fn the_parser_takes_every_listed_name_and_refuses_others() {
             assert!(!m.contains(&format!("unknown {what}")), "{line}: {m}");
         }
     };
-    for c in COMMANDS {
-        not_unknown(c, "command");
+    // (the names, a line that takes one in place of `{}`, a line with an unknown one, the kind)
+    let lists: [(&[&str], &str, &str, &str); 6] = [
+        (COMMANDS, "{}", "minimize 1 1 1 1", "command"),
+        (FIX_STYLES, "fix f all {}", "fix f all nvt", "fix style"),
+        (
+            COMPUTE_STYLES,
+            "compute c all {}",
+            "compute c all pe/atom",
+            "compute style",
+        ),
+        (
+            REGION_STYLES,
+            "region r {}",
+            "region r sphere 0 0 0 1",
+            "region style",
+        ),
+        (
+            DUMP_STYLES,
+            "dump d all {} 1 d*.vtk",
+            "dump d all xyz 1 d.xyz",
+            "dump style",
+        ),
+        (
+            VARIABLE_STYLES,
+            "variable v {} 1",
+            "variable v universe 1",
+            "variable style",
+        ),
+    ];
+    for (names, line, unknown, what) in lists {
+        for n in names {
+            not_unknown(&line.replace("{}", n), what);
+        }
+        let m = parse(unknown).unwrap_err();
+        assert!(m.contains(&format!("unknown {what}")), "{unknown}: {m}");
     }
-    assert!(parse("minimize 1 1 1 1")
-        .unwrap_err()
-        .contains("unknown command"));
-    for s in FIX_STYLES {
-        not_unknown(&format!("fix f all {s}"), "fix style");
-    }
-    assert!(parse("fix f all nvt")
-        .unwrap_err()
-        .contains("unknown fix style"));
-    for s in COMPUTE_STYLES {
-        not_unknown(&format!("compute c all {s}"), "compute style");
-    }
-    assert!(parse("compute c all pe/atom")
-        .unwrap_err()
-        .contains("unknown compute style"));
-    for s in REGION_STYLES {
-        not_unknown(&format!("region r {s}"), "region style");
-    }
-    assert!(parse("region r sphere 0 0 0 1")
-        .unwrap_err()
-        .contains("unknown region style"));
-    for s in DUMP_STYLES {
-        not_unknown(&format!("dump d all {s} 1 d*.vtk"), "dump style");
-    }
-    assert!(parse("dump d all xyz 1 d.xyz")
-        .unwrap_err()
-        .contains("unknown dump style"));
-    for s in VARIABLE_STYLES {
-        not_unknown(&format!("variable v {s} 1"), "variable style");
-    }
-    assert!(parse("variable v universe 1")
-        .unwrap_err()
-        .contains("unknown variable style"));
-    for m in NORMAL_MODELS {
-        parse(&format!("pair_style gran model {m}")).unwrap();
-    }
-    for t in TANGENTIAL_MODELS {
-        parse(&format!("pair_style gran model hertz tangential {t}")).unwrap();
-    }
-    for c in COHESION_MODELS {
-        parse(&format!("pair_style gran model hertz cohesion {c}")).unwrap();
-    }
-    for r in ROLLING_MODELS {
-        parse(&format!("pair_style gran model hertz rolling_friction {r}")).unwrap();
+    let models: [(&[&str], &str); 4] = [
+        (NORMAL_MODELS, "pair_style gran model {}"),
+        (
+            TANGENTIAL_MODELS,
+            "pair_style gran model hertz tangential {}",
+        ),
+        (COHESION_MODELS, "pair_style gran model hertz cohesion {}"),
+        (
+            ROLLING_MODELS,
+            "pair_style gran model hertz rolling_friction {}",
+        ),
+    ];
+    for (names, line) in models {
+        for n in names {
+            let line = line.replace("{}", n);
+            parse(&line).unwrap_or_else(|m| panic!("{line}: {m}"));
+        }
     }
     assert!(parse("pair_style gran model luding")
         .unwrap_err()

@@ -4,4 +4,5 @@
 pub mod compaction;
 pub mod compare;
 pub mod curve;
+pub mod screen;
 pub mod validate;

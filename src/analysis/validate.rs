@@ -29,6 +29,7 @@ use serde::Deserialize;
 
 use super::compare::compare_curves;
 use super::curve::{Curve, Table};
+use super::screen::Screen;
 
 /// How two outputs are compared.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
@@ -283,16 +284,10 @@ fn run_engine(
         .output()
         .map_err(|e| format!("{label}: cannot start: {e}"))?;
     let wall_seconds = start.elapsed().as_secs_f64();
-    let screen = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let _ = std::fs::write(dir.join("screen.txt"), &screen);
-    if !out.status.success() || screen.lines().any(|l| l.starts_with("ERROR")) {
+    let screen = Screen::of(&out, &dir.join("screen.txt"));
+    if screen.failed {
         let first = screen
-            .lines()
-            .find(|l| l.contains("ERROR") || l.contains("error"))
+            .first_error(|l| l.contains("ERROR") || l.contains("error"))
             .unwrap_or("");
         return Err(format!("{label} failed on {}: {first}", deck.display()));
     }
@@ -301,7 +296,7 @@ fn run_engine(
         label,
         table,
         wall_seconds,
-        ns_per_particle_step: parse_ns(&screen),
+        ns_per_particle_step: parse_ns(&screen.text),
         command,
     })
 }
@@ -462,34 +457,37 @@ pub fn markdown_report(reports: &[CaseReport]) -> String {
     s.push_str("| case | check | value | limit | result |\n|---|---|---|---|---|\n");
     for r in reports {
         for c in &r.checks {
-            s.push_str(&format!(
-                "| {} | {} | {:.3e} | {:.3e} | {} |\n",
-                r.name,
-                c.what,
-                c.value,
-                c.limit,
-                if c.pass { "pass" } else { "**FAIL**" }
-            ));
+            s.push_str(&markdown_row(&[
+                r.name.clone(),
+                c.what.clone(),
+                format!("{:.3e}", c.value),
+                format!("{:.3e}", c.limit),
+                if c.pass { "pass" } else { "**FAIL**" }.into(),
+            ]));
         }
     }
     s.push_str("\n## Runs and speed (same machine, same session)\n\n| case | run | wall time (s) | ns per particle-step | command |\n|---|---|---|---|---|\n");
     for r in reports {
         for run in &r.runs {
-            s.push_str(&format!(
-                "| {} | {} | {:.3} | {} | `{}` |\n",
-                r.name,
-                run.label,
-                run.wall_seconds,
+            s.push_str(&markdown_row(&[
+                r.name.clone(),
+                run.label.clone(),
+                format!("{:.3}", run.wall_seconds),
                 run.ns_per_particle_step
                     .map_or("–".into(), |v| format!("{v:.1}")),
-                run.command
-            ));
+                format!("`{}`", run.command),
+            ]));
         }
     }
     s.push_str(
         "\n`$ROOT` is the folder `mcdem validate` ran in; each command runs in its run folder.\n",
     );
     s
+}
+
+/// One row of a Markdown table: `| a | b |` and a newline.
+fn markdown_row(cells: &[String]) -> String {
+    format!("| {} |\n", cells.join(" | "))
 }
 
 /// The same results as CSV rows: case, check, value, limit, pass.

@@ -234,23 +234,16 @@ pub fn calibrate(case: &Case, opts: &Options) -> Result<(), String> {
     if let Some(s) = &sensitivity {
         report::write_sensitivity(case, s, &opts.out.join("sensitivity.csv"))?;
     }
-    report::write_result(
+    let found = report::Calibration {
         case,
-        &fit,
-        &runner,
-        sensitivity.as_deref(),
-        confirm.as_ref(),
-        total_wall,
-        &opts.out.join("result.toml"),
-    )?;
-    report::print_summary(
-        case,
-        &fit,
-        &runner,
-        sensitivity.as_deref(),
-        confirm.as_ref(),
-        total_wall,
-    );
+        fit: &fit,
+        runner: &runner,
+        sensitivity: sensitivity.as_deref(),
+        confirm: confirm.as_ref(),
+        total_wall_s: total_wall,
+    };
+    report::write_result(&found, &opts.out.join("result.toml"))?;
+    report::print_summary(&found);
     let failed_target = matches!(fit.stop, Stop::NoRoot(_)) || !best.score.objective.is_finite();
     if failed_target {
         return Err(format!(

@@ -6,6 +6,7 @@ use std::process::{Command, Stdio};
 use std::time::Instant;
 
 use crate::analysis::curve::Table;
+use crate::analysis::screen::Screen;
 use crate::plot::{save_styled, Figure, Series, Style};
 use crate::run::output::num;
 
@@ -207,16 +208,10 @@ pub fn confirm_liggghts(case: &Case, out: &Path, fit: &Fit) -> Result<Confirmati
         .output()
         .map_err(|e| format!("cannot start {}: {e}", launcher.display()))?;
     let wall_s = start.elapsed().as_secs_f64();
-    let screen = format!(
-        "{}{}",
-        String::from_utf8_lossy(&output.stdout),
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let _ = std::fs::write(dir.join("best.screen.txt"), &screen);
-    if !output.status.success() || screen.lines().any(|l| l.starts_with("ERROR")) {
+    let screen = Screen::of(&output, &dir.join("best.screen.txt"));
+    if screen.failed {
         let first = screen
-            .lines()
-            .find(|l| l.contains("ERROR"))
+            .first_error(|l| l.contains("ERROR"))
             .unwrap_or("(see the log)");
         return Err(format!(
             "LIGGGHTS failed ({}): {first}; log {}",
@@ -390,17 +385,33 @@ pub fn deck_line(case: &Case, values: &[f64]) -> String {
         .join(" ")
 }
 
+/// What a calibration found, for `result.toml` and the console summary.
+#[derive(Clone, Copy)]
+pub struct Calibration<'a> {
+    /// The case.
+    pub case: &'a Case,
+    /// The fit.
+    pub fit: &'a Fit,
+    /// The runner with every evaluation's record.
+    pub runner: &'a Runner<'a>,
+    /// The sensitivity rows, if computed.
+    pub sensitivity: Option<&'a [SensitivityRow]>,
+    /// The LIGGGHTS confirmation, if run.
+    pub confirm: Option<&'a Confirmation>,
+    /// Wall time of the whole calibration, s.
+    pub total_wall_s: f64,
+}
+
 /// Write `result.toml`.
-#[allow(clippy::too_many_arguments)]
-pub fn write_result(
-    case: &Case,
-    fit: &Fit,
-    runner: &Runner,
-    sensitivity: Option<&[SensitivityRow]>,
-    confirm: Option<&Confirmation>,
-    total_wall_s: f64,
-    path: &Path,
-) -> Result<(), String> {
+pub fn write_result(c: &Calibration, path: &Path) -> Result<(), String> {
+    let Calibration {
+        case,
+        fit,
+        runner,
+        sensitivity,
+        confirm,
+        total_wall_s,
+    } = *c;
     let best = &runner.records[fit.best];
     let mut t = toml::Table::new();
     t.insert("case".into(), case.file.display().to_string().into());
@@ -503,14 +514,15 @@ fn describe(case: &Case, score: &Score) -> String {
 }
 
 /// The console summary.
-pub fn print_summary(
-    case: &Case,
-    fit: &Fit,
-    runner: &Runner,
-    sensitivity: Option<&[SensitivityRow]>,
-    confirm: Option<&Confirmation>,
-    total_wall_s: f64,
-) {
+pub fn print_summary(c: &Calibration) {
+    let Calibration {
+        case,
+        fit,
+        runner,
+        sensitivity,
+        confirm,
+        total_wall_s,
+    } = *c;
     let best = &runner.records[fit.best];
     println!(
         "result: {} (evaluation {:03}), J = {:.4e}; {}",

@@ -503,6 +503,29 @@ impl<'a> Runner<'a> {
     }
 }
 
+/// `exe words` with no input and its screen (stdout and stderr) into a new file `log`, ready
+/// to run. Err: the log could not be created.
+pub(crate) fn logged_command(exe: &Path, words: &[String], log: &Path) -> Result<Command, String> {
+    let out =
+        std::fs::File::create(log).map_err(|e| format!("cannot create {}: {e}", log.display()))?;
+    let err = out
+        .try_clone()
+        .map_err(|e| format!("cannot open the log: {e}"))?;
+    let mut c = Command::new(exe);
+    c.args(words).stdin(Stdio::null()).stdout(out).stderr(err);
+    Ok(c)
+}
+
+/// The last line of the file at `path` that is not blank ("" if none or unreadable).
+pub(crate) fn last_line(path: &Path) -> String {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    text.lines()
+        .rev()
+        .find(|l| !l.trim().is_empty())
+        .unwrap_or("")
+        .to_string()
+}
+
 /// Run one evaluation's subprocess; returns (exit status, wall seconds, message on failure).
 fn run_one(
     exe: &Path,
@@ -517,27 +540,12 @@ fn run_one(
     if let Err(e) = std::fs::write(base.with_extension("cmd"), format!("{key}\n{full}\n")) {
         return (-1, 0.0, format!("cannot write {}.cmd: {e}", base.display()));
     }
-    let log = match std::fs::File::create(base.with_extension("log")) {
-        Ok(f) => f,
-        Err(e) => {
-            return (
-                -1,
-                0.0,
-                format!("cannot create {}.log: {e}", base.display()),
-            )
-        }
-    };
-    let err_log = match log.try_clone() {
-        Ok(f) => f,
-        Err(e) => return (-1, 0.0, format!("cannot open the log: {e}")),
+    let mut child = match logged_command(exe, words, &base.with_extension("log")) {
+        Ok(c) => c,
+        Err(e) => return (-1, 0.0, e),
     };
     let start = Instant::now();
-    let status = Command::new(exe)
-        .args(words)
-        .stdin(Stdio::null())
-        .stdout(log)
-        .stderr(err_log)
-        .status();
+    let status = child.status();
     let wall = start.elapsed().as_secs_f64();
     match status {
         Ok(s) => match s.code() {
@@ -549,14 +557,7 @@ fn run_one(
                 let message = if code == 0 {
                     String::new()
                 } else {
-                    let text =
-                        std::fs::read_to_string(base.with_extension("log")).unwrap_or_default();
-                    let last = text
-                        .lines()
-                        .rev()
-                        .find(|l| !l.trim().is_empty())
-                        .unwrap_or("")
-                        .to_string();
+                    let last = last_line(&base.with_extension("log"));
                     format!("the run failed (exit {code}): {last}")
                 };
                 (code, wall, message)

@@ -175,10 +175,9 @@ fn curve_residuals(p: &[f64], a0: f64, s0: f64) -> Vec<f64> {
         .collect()
 }
 
-#[test]
-fn gauss_newton_fits_curves_in_few_evaluations() {
-    let mut batches = Vec::new();
-    let mut ev = |pts: &[Vec<f64>]| -> Vec<Residuals> {
+/// Evaluates the curve residuals (answer a = 1, s = 1), noting each batch's size in `batches`.
+fn curve_batches(batches: &mut Vec<usize>) -> impl FnMut(&[Vec<f64>]) -> Vec<Residuals> + '_ {
+    |pts: &[Vec<f64>]| {
         batches.push(pts.len());
         pts.iter()
             .map(|p| Residuals {
@@ -186,9 +185,20 @@ fn gauss_newton_fits_curves_in_few_evaluations() {
                 done: false,
             })
             .collect()
-    };
+    }
+}
+
+#[test]
+fn gauss_newton_fits_curves_in_few_evaluations() {
+    let mut batches = Vec::new();
     // One parameter (s fixed at the answer): residuals linear in a.
-    let out = gauss_newton(&mut ev, &[0.5], &|_, t| 1e-3 * t.max(0.01), 40, 1);
+    let out = gauss_newton(
+        &mut curve_batches(&mut batches),
+        &[0.5],
+        &|_, t| 1e-3 * t.max(0.01),
+        40,
+        1,
+    );
     assert_eq!(out.stop, Stop::Tolerance);
     assert!((3.0 * out.best[0] - 1.0).abs() < 1e-6, "{:?}", out);
     // 2 (start and difference), 1 step, 2 (central differences at the answer).
@@ -196,16 +206,13 @@ fn gauss_newton_fits_curves_in_few_evaluations() {
     assert_eq!(batches[0], 2, "the base point and its difference together");
     // Two parameters, a and s, bilinear residuals, from a poor start.
     let mut batches = Vec::new();
-    let mut ev = |pts: &[Vec<f64>]| -> Vec<Residuals> {
-        batches.push(pts.len());
-        pts.iter()
-            .map(|p| Residuals {
-                r: curve_residuals(p, 1.0, 1.0),
-                done: false,
-            })
-            .collect()
-    };
-    let out = gauss_newton(&mut ev, &[0.8, 0.8], &|_, t| 1e-3 * t.max(0.01), 40, 2);
+    let out = gauss_newton(
+        &mut curve_batches(&mut batches),
+        &[0.8, 0.8],
+        &|_, t| 1e-3 * t.max(0.01),
+        40,
+        2,
+    );
     assert_eq!(out.stop, Stop::Tolerance);
     assert!(
         (3.0 * out.best[0] - 1.0).abs() < 3e-3 && (2.0 * out.best[1] - 1.0).abs() < 3e-3,

@@ -213,6 +213,15 @@ pub(crate) fn nve_final(p: &mut Particles, group: u32, dt: f64) {
     }
 }
 
+/// Keep the positions of the particles inserted since the fix was defined (or last called) as
+/// their original positions, x₀ of `fix move`.
+fn record_original(original: &mut Vec<Vector3<f64>>, p: &Particles) {
+    let k = original.len();
+    if k < p.len() {
+        original.extend_from_slice(&p.position[k..]);
+    }
+}
+
 /// `fix move linear` initial_integrate at step `step`.
 pub(crate) fn move_linear_initial(
     p: &mut Particles,
@@ -221,10 +230,7 @@ pub(crate) fn move_linear_initial(
     dt: f64,
     domain: &Domain,
 ) {
-    while m.original.len() < p.len() {
-        let k = m.original.len();
-        m.original.push(p.position[k]);
-    }
+    record_original(&mut m.original, p);
     let elapsed = (step - m.origin_step) as f64 * dt;
     let dtf = 0.5 * dt;
     for i in 0..p.len() {
@@ -259,10 +265,7 @@ pub(crate) fn move_rotate_initial(
     dt: f64,
     domain: &Domain,
 ) {
-    while m.original.len() < p.len() {
-        let k = m.original.len();
-        m.original.push(p.position[k]);
-    }
+    record_original(&mut m.original, p);
     let angle = m.omega * ((step - m.origin_step) as f64 * dt);
     let (sine, cosine) = (angle.sin(), angle.cos());
     let r = m.axis;

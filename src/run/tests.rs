@@ -21,24 +21,30 @@ fn opts() -> RunOptions {
     }
 }
 
-/// One sphere (R = 100 um) above a plane at z = 0, falling under gravity; hertz law.
-fn falling(dir: &Path, extra: &str) -> String {
-    format!(
-        "units si
+/// The 2 mm box of the small decks, one atom type.
+pub(crate) const BOX: &str = "units si
 atom_style granular
 boundary f f f
 newton off
 region box block -1e-3 1e-3 -1e-3 1e-3 -1e-3 1e-3 units box
 create_box 1 box
-neighbor 2e-5 bin
-neigh_modify delay 0
-fix m1 all property/global youngsModulus peratomtype 2.58e8
+";
+
+/// The small decks' material and pair lines: hertz, E = 2.58e8 Pa, ν = 0.3, e = μ = 0.5.
+pub(crate) const HERTZ: &str = "fix m1 all property/global youngsModulus peratomtype 2.58e8
 fix m2 all property/global poissonsRatio peratomtype 0.3
 fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
 fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
 pair_style gran model hertz tangential history
 pair_coeff * *
-timestep 1e-8
+";
+
+/// One sphere (R = 100 um) above a plane at z = 0, falling under gravity; hertz law.
+fn falling(dir: &Path, extra: &str) -> String {
+    format!(
+        "{BOX}neighbor 2e-5 bin
+neigh_modify delay 0
+{HERTZ}timestep 1e-8
 create_atoms 1 single 0 0 1.0001e-4 units box
 set atom * diameter 2e-4 density 1500
 fix w all wall/gran model hertz tangential history primitive type 1 zplane 0

@@ -613,30 +613,17 @@ fn plot_means(case: &Case, reference: &Stats, done: &[Done], path: &Path) -> Res
             points: band(0.0),
         });
         colors.push(c);
-        if s.name != case.reference {
-            dashed.push(series.len());
-            series.push(Series {
-                label: format!("{} ± {Z_GOAL} combined se", s.name),
-                points: band(1.0),
-            });
-            colors.push(c);
-            dashed.push(series.len());
-            series.push(Series {
-                label: String::new(),
-                points: band(-1.0),
-            });
-            colors.push(c);
+        let label = if s.name != case.reference {
+            format!("{} ± {Z_GOAL} combined se", s.name)
         } else {
+            format!("± {Z_GOAL} se of the reference")
+        };
+        // the band's two edges, dashed in the setting's colour (one label for both)
+        for (label, sign) in [(label, 1.0), (String::new(), -1.0)] {
             dashed.push(series.len());
             series.push(Series {
-                label: format!("± {Z_GOAL} se of the reference"),
-                points: band(1.0),
-            });
-            colors.push(c);
-            dashed.push(series.len());
-            series.push(Series {
-                label: String::new(),
-                points: band(-1.0),
+                label,
+                points: band(sign),
             });
             colors.push(c);
         }

@@ -3,14 +3,13 @@
 //! (docs/speed-error.md).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
 use crate::analysis::compare::{compare_branch, compare_curves};
 use crate::analysis::curve::{Curve, Table};
-use crate::calibrate::runner::{shell_word, shown_path};
+use crate::calibrate::runner::{last_line, logged_command, shell_word, shown_path};
 use crate::plot::{save_styled, Figure, Series, Style};
 
 use super::case::{Case, Setting};
@@ -276,7 +275,6 @@ pub(super) fn run_setting(case: &Case, exe: &Path, s: &Setting, runs: &Path) -> 
         .chain(words.iter().map(|w| shell_word(w)))
         .collect::<Vec<_>>()
         .join(" ");
-    let base = runs.join(&s.name);
     let done = run_file(runs, &s.name, "done");
     let csv = run_file(runs, &s.name, "csv");
     let log_path = run_file(runs, &s.name, "log");
@@ -310,27 +308,12 @@ pub(super) fn run_setting(case: &Case, exe: &Path, s: &Setting, runs: &Path) -> 
             let mut best = f64::INFINITY;
             let mut best_cpu = f64::NAN;
             for _ in 0..case.repeat {
-                let log = match std::fs::File::create(&log_path) {
-                    Ok(f) => f,
-                    Err(e) => {
-                        return fail(
-                            format!("cannot create {}.log: {e}", base.display()),
-                            f64::NAN,
-                        )
-                    }
-                };
-                let err_log = match log.try_clone() {
-                    Ok(f) => f,
-                    Err(e) => return fail(format!("cannot open the log: {e}"), f64::NAN),
+                let mut child = match logged_command(exe, &words, &log_path) {
+                    Ok(c) => c,
+                    Err(e) => return fail(e, f64::NAN),
                 };
                 let start = Instant::now();
-                let status = Command::new(exe)
-                    .args(&words)
-                    .stdin(Stdio::null())
-                    .stdout(log)
-                    .stderr(err_log)
-                    .spawn()
-                    .and_then(wait_with_cpu);
+                let status = child.spawn().and_then(wait_with_cpu);
                 let wall = start.elapsed().as_secs_f64();
                 match status {
                     Ok((st, cpu)) if st.success() => {
@@ -340,12 +323,7 @@ pub(super) fn run_setting(case: &Case, exe: &Path, s: &Setting, runs: &Path) -> 
                         }
                     }
                     Ok((st, _)) => {
-                        let text = std::fs::read_to_string(&log_path).unwrap_or_default();
-                        let last = text
-                            .lines()
-                            .rev()
-                            .find(|l| !l.trim().is_empty())
-                            .unwrap_or("");
+                        let last = last_line(&log_path);
                         return fail(format!("the run failed ({st}): {last}"), wall);
                     }
                     Err(e) => {

@@ -126,6 +126,18 @@ pub fn liggghts_available() -> bool {
     found
 }
 
+/// `mcdem ARG...`, finished: its `Output` (a macro, as Cargo names the binary only to
+/// integration tests, and examples include this file too).
+#[allow(unused_macros)]
+macro_rules! mcdem_output {
+    ($($arg:expr),+ $(,)?) => {
+        std::process::Command::new(env!("CARGO_BIN_EXE_mcdem"))
+            $(.arg($arg))+
+            .output()
+            .unwrap()
+    };
+}
+
 /// The material and pair lines of a one-type LIGGGHTS deck with the Hertz model (`fix m1`…`m4`,
 /// `pair_style`, `pair_coeff`), from Young's modulus, Poisson's ratio, the restitution and the
 /// friction as they are written in the deck: a string literal, for `concat!` in a deck constant.
@@ -278,4 +290,25 @@ pub fn doc_section_is_stale(
         return false;
     }
     fresh != text
+}
+
+/// A LIGGGHTS message line without the source location LIGGGHTS appends, ` (src/file.h:123)`.
+pub fn without_source(line: &str) -> String {
+    match line
+        .trim_end()
+        .strip_suffix(')')
+        .and_then(|l| l.rsplit_once(" ("))
+    {
+        Some((text, place)) if place.contains(".h:") || place.contains(".cpp:") => text.into(),
+        _ => line.into(),
+    }
+}
+
+/// Assert that the finished command `out` failed with a one-line error that names all of
+/// `words`.
+#[track_caller]
+pub fn assert_one_line_failure(out: &std::process::Output, words: &[&str]) {
+    let err = failure(out);
+    assert!(words.iter().all(|w| err.contains(w)), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
 }

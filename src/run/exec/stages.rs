@@ -43,23 +43,14 @@ impl Executor<'_> {
 
 #[cfg(test)]
 mod tests {
+    use crate::run::tests::{BOX, HERTZ};
     use crate::run::{run_deck_text, Progress, RunOptions};
 
-    const DECK: &str = "units si
-atom_style granular
-boundary f f f
-newton off
-region box block -1e-3 1e-3 -1e-3 1e-3 -1e-3 1e-3 units box
-create_box 1 box
-create_atoms 1 single 0 0 0
+    fn deck() -> String {
+        format!(
+            "{BOX}create_atoms 1 single 0 0 0
 set atom 1 diameter 2e-4 density 1541.1
-fix m1 all property/global youngsModulus peratomtype 2.58e8
-fix m2 all property/global poissonsRatio peratomtype 0.3
-fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
-fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
-pair_style gran model hertz tangential history
-pair_coeff * *
-timestep 1e-6
+{HERTZ}timestep 1e-6
 fix integr all nve/sphere
 run 5
 label press
@@ -70,7 +61,9 @@ next k
 jump SELF again
 label hold
 run 7
-";
+"
+        )
+    }
 
     fn run(deck: &str) -> (crate::run::RunSummary, String) {
         let opts = RunOptions {
@@ -85,7 +78,7 @@ run 7
 
     #[test]
     fn runs_are_grouped_by_the_last_label() {
-        let (s, screen) = run(DECK);
+        let (s, screen) = run(&deck());
         let got: Vec<(&str, usize, u64)> = s
             .stages
             .iter()
@@ -103,7 +96,8 @@ run 7
 
     #[test]
     fn decks_without_labels_list_no_stages() {
-        let deck = DECK.split("label press").next().unwrap();
+        let deck = deck();
+        let deck = deck.split("label press").next().unwrap();
         let (s, screen) = run(deck);
         assert!(s.stages.is_empty());
         assert!(!screen.contains("mcdem run: stage"), "{screen}");
