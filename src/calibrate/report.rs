@@ -403,15 +403,8 @@ pub struct Calibration<'a> {
 }
 
 /// Write `result.toml`.
-pub fn write_result(c: &Calibration, path: &Path) -> Result<(), String> {
-    let Calibration {
-        case,
-        fit,
-        runner,
-        sensitivity,
-        confirm,
-        total_wall_s,
-    } = *c;
+pub fn write_result(found: &Calibration, path: &Path) -> Result<(), String> {
+    let (case, fit, runner) = (found.case, found.fit, found.runner);
     let best = &runner.records[fit.best];
     let mut t = toml::Table::new();
     t.insert("case".into(), case.file.display().to_string().into());
@@ -432,7 +425,7 @@ pub fn write_result(c: &Calibration, path: &Path) -> Result<(), String> {
         (runner.records.iter().filter(|r| r.cached).count() as i64).into(),
     );
     t.insert("search_wall_s".into(), float(fit.search_wall_s));
-    t.insert("wall_s".into(), float(total_wall_s));
+    t.insert("wall_s".into(), float(found.total_wall_s));
     t.insert(
         "behind_plates_max".into(),
         float(best.score.behind_plates_max),
@@ -450,7 +443,7 @@ pub fn write_result(c: &Calibration, path: &Path) -> Result<(), String> {
     }
     t.insert("vars".into(), fixed.into());
     t.insert("metrics".into(), metrics_table(case, &best.score).into());
-    if let Some(rows) = sensitivity {
+    if let Some(rows) = found.sensitivity {
         let mut s = toml::Table::new();
         for r in rows {
             let mut e = toml::Table::new();
@@ -467,7 +460,7 @@ pub fn write_result(c: &Calibration, path: &Path) -> Result<(), String> {
         }
         t.insert("sensitivity".into(), s.into());
     }
-    if let Some(c) = confirm {
+    if let Some(c) = found.confirm {
         let mut e = toml::Table::new();
         e.insert("command".into(), c.command.clone().into());
         e.insert("wall_s".into(), float(c.wall_s));
@@ -514,15 +507,8 @@ fn describe(case: &Case, score: &Score) -> String {
 }
 
 /// The console summary.
-pub fn print_summary(c: &Calibration) {
-    let Calibration {
-        case,
-        fit,
-        runner,
-        sensitivity,
-        confirm,
-        total_wall_s,
-    } = *c;
+pub fn print_summary(found: &Calibration) {
+    let (case, fit, runner) = (found.case, found.fit, found.runner);
     let best = &runner.records[fit.best];
     println!(
         "result: {} (evaluation {:03}), J = {:.4e}; {}",
@@ -540,11 +526,11 @@ pub fn print_summary(c: &Calibration) {
         runner.records.len(),
         runner.runs,
         runner.records.iter().filter(|r| r.cached).count(),
-        total_wall_s,
+        found.total_wall_s,
         num(best.score.behind_plates_max),
         num(best.score.gain_max)
     );
-    if let Some(rows) = sensitivity {
+    if let Some(rows) = found.sensitivity {
         println!("  sensitivity (change of the simulated target over the parameter's range):");
         for r in rows {
             let warn = if r.relative_change < WEAK {
@@ -567,7 +553,7 @@ pub fn print_summary(c: &Calibration) {
             }
         }
     }
-    if let Some(c) = confirm {
+    if let Some(c) = found.confirm {
         println!(
             "  LIGGGHTS + plugin at the best point: J = {:.4e}; {} ({:.1} s)",
             c.score.objective,
