@@ -129,25 +129,13 @@ fn main() {
         acceleration: Vector3::new(0.0, 0.0, -9.81),
         group: GROUP_ALL,
     }));
-    sim.setup().unwrap();
-    let n = sim.particles.len();
-    println!(
-        "{n} particles, {:.2} contacts per particle (pairs counted for both), {}, threads {threads}",
-        2.0 * sim.contact_count() as f64 / n as f64,
-        sim.kernel_config()
-    );
+    let n = set_up(&mut sim, " (pairs counted for both)", threads);
     let warm = steps / 10;
     for _ in 0..warm {
         sim.step().unwrap();
     }
     let builds = sim.neighbor_builds();
-    let start = Instant::now();
-    let cpu = cpu_seconds();
-    for _ in 0..steps {
-        sim.step().unwrap();
-    }
-    let elapsed = start.elapsed().as_secs_f64();
-    let cpu = cpu_seconds() - cpu;
+    let (elapsed, cpu) = timed_steps(&mut sim, steps);
     println!(
         "{steps} steps in {elapsed:.3} s wall, {cpu:.3} s CPU: {:.1} ns per particle-step wall, \
          {:.1} CPU; {} neighbour builds; \
@@ -161,6 +149,29 @@ fn main() {
         sim.mesh_force(punch).z
     );
     println!("{}", sim.timestep_report());
+}
+
+/// Set `sim` up and print its particle count, contacts per particle (`note` after them), kernel
+/// and threads; the particle count.
+fn set_up(sim: &mut Simulation, note: &str, threads: usize) -> usize {
+    sim.setup().unwrap();
+    let n = sim.particles.len();
+    println!(
+        "{n} particles, {:.2} contacts per particle{note}, {}, threads {threads}",
+        2.0 * sim.contact_count() as f64 / n as f64,
+        sim.kernel_config()
+    );
+    n
+}
+
+/// Run `steps` steps of `sim`: the wall and CPU seconds they took.
+fn timed_steps(sim: &mut Simulation, steps: usize) -> (f64, f64) {
+    let start = Instant::now();
+    let cpu = cpu_seconds();
+    for _ in 0..steps {
+        sim.step().unwrap();
+    }
+    (start.elapsed().as_secs_f64(), cpu_seconds() - cpu)
 }
 
 /// The sites of `nx` × `nx` × `nz` face-centred cubic cells in units of the lattice constant,
@@ -194,23 +205,11 @@ fn run_fcc(n: usize, steps: usize, threads: usize, laws: LawTable) {
         sim.add_particle(&spec).unwrap();
     }
     sim.add_nve_sphere(GROUP_ALL);
-    sim.setup().unwrap();
-    let count = sim.particles.len();
-    println!(
-        "{count} particles, {:.2} contacts per particle, {}, threads {threads}",
-        2.0 * sim.contact_count() as f64 / count as f64,
-        sim.kernel_config()
-    );
+    let count = set_up(&mut sim, "", threads);
     for _ in 0..steps / 10 {
         sim.step().unwrap();
     }
-    let start = Instant::now();
-    let cpu = cpu_seconds();
-    for _ in 0..steps {
-        sim.step().unwrap();
-    }
-    let elapsed = start.elapsed().as_secs_f64();
-    let cpu = cpu_seconds() - cpu;
+    let (elapsed, cpu) = timed_steps(&mut sim, steps);
     println!(
         "{steps} steps in {elapsed:.3} s wall, {cpu:.3} s CPU: {:.1} ns per particle-step wall, \
          {:.1} CPU",

@@ -61,16 +61,7 @@ fn quasi_static_loading_consistent_agrees_with_lagged() {
         "{out}"
     );
     // the summary's sweep statistics
-    let summary = out
-        .lines()
-        .find(|l| l.starts_with("mcdem run:"))
-        .expect("summary line");
-    let mean: f64 = summary
-        .split("per force evaluation: mean ")
-        .nth(1)
-        .and_then(|s| s.split(',').next())
-        .and_then(|s| s.parse().ok())
-        .unwrap_or_else(|| panic!("no sweep statistics in: {summary}"));
+    let (summary, mean) = common::number_after(&out, "mcdem run:", "per force evaluation: mean ");
     println!("{summary}");
     assert!((1.0..=20.0).contains(&mean));
 

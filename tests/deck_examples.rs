@@ -5,15 +5,10 @@
 
 mod common;
 
-use mcdem::run::{run_deck_text, Progress, RunOptions};
+use mcdem::run::{run_deck_text, RunOptions};
 
 fn opts() -> RunOptions {
-    RunOptions {
-        progress: Progress::Off,
-        threads: 1,
-        quiet: false,
-        ..RunOptions::default()
-    }
+    common::run_options(false)
 }
 
 /// A box, the tutorials' materials and `model hertz` (no gravity, no integration unless added).

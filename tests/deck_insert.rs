@@ -9,15 +9,10 @@ mod common;
 
 use std::path::Path;
 
-use mcdem::run::{run_deck_text, Progress, RunOptions};
+use mcdem::run::{run_deck_text, RunOptions};
 
 fn opts() -> RunOptions {
-    RunOptions {
-        progress: Progress::Off,
-        threads: 1,
-        quiet: true,
-        ..RunOptions::default()
-    }
+    common::run_options(true)
 }
 
 /// Material and model lines of LIGGGHTS' tutorials (packing, cohesion).

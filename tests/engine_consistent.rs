@@ -55,34 +55,9 @@ fn laws_with(
     t
 }
 
-/// 2×2×2 fcc cells (periodic) with nearest-neighbour overlap `delta`, particles fixed.
+/// [`fcc_cells`] with the evaluation `ev`.
 fn fcc(delta: f64, beta: f64, ev: Evaluation) -> Simulation {
-    let a = (2.0 * R - delta) * std::f64::consts::SQRT_2;
-    let l = 2.0 * a;
-    let mut sim = simulation(
-        domain([0.0; 3], [l; 3], [true; 3]),
-        laws_with(
-            &paper_coefficients(0.352, beta),
-            &paper_coefficients(0.352, 0.0),
-            &Options::default(),
-            ev,
-        ),
-        1e-8,
-        1e-5,
-    );
-    add_fcc(&mut sim, 2, a);
-    sim
-}
-
-/// F_H = 4/3·E*·√R*·δ^3/2 and g = 8βν·A·l/V for equal spheres (docs/model.md Eqs. 6, 19, 37).
-fn fcc_expected(delta: f64, beta: f64) -> (f64, f64) {
-    let e_star = E / (2.0 * (1.0 - NU * NU));
-    let r_star = R / 2.0;
-    let f_hertz = 4.0 / 3.0 * e_star * r_star.sqrt() * delta.powf(1.5);
-    let area = PI * r_star * delta;
-    let arm = R - delta / 2.0;
-    let volume = 4.0 / 3.0 * PI * R.powi(3);
-    (f_hertz, 8.0 * beta * NU * area * arm / volume)
+    fcc_cells(delta, beta, |p, w| laws_with(p, w, &Options::default(), ev)).0
 }
 
 /// Sweeps the uniform mode needs from u = 0 to tolerance `tol` with error factor `q` per

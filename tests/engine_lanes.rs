@@ -80,24 +80,12 @@ fn packing(lanes: LaneChoice, threads: usize, options: &Options, hertz: bool) ->
     };
     sim.add_plane(floor(0.0)).unwrap();
     let mut rnd = uniform(11);
-    let (n, spacing) = (6, 2.05e-4);
-    let mut id = 1;
-    for k in 0..8 {
-        for j in 0..n {
-            for i in 0..n {
-                let r = R * (0.8 + 0.2 * rnd());
-                let t = 1 + (rnd() < 0.5) as u32;
-                let x = Vector3::new(
-                    (i as f64 + 0.5) * spacing,
-                    (j as f64 + 0.5) * spacing,
-                    R + k as f64 * 1.9e-4,
-                );
-                let mut s = ParticleSpec::new(id, t, r, sphere_mass(r, RHO), x);
-                s.velocity = Vector3::new(0.1 * (rnd() - 0.5), 0.1 * (rnd() - 0.5), -0.3);
-                sim.add_particle(&s).unwrap();
-                id += 1;
-            }
-        }
+    for (id, x) in column_sites(6, 8, 2.05e-4) {
+        let r = R * (0.8 + 0.2 * rnd());
+        let t = 1 + (rnd() < 0.5) as u32;
+        let mut s = ParticleSpec::new(id, t, r, sphere_mass(r, RHO), Vector3::from(x));
+        s.velocity = Vector3::new(0.1 * (rnd() - 0.5), 0.1 * (rnd() - 0.5), -0.3);
+        sim.add_particle(&s).unwrap();
     }
     sim.add_nve_sphere(GROUP_ALL);
     gravity_down(&mut sim, 9.81);

@@ -263,22 +263,10 @@ fn settling_packing(threads: usize, steps: usize) -> Simulation {
     sim.set_threads(threads).unwrap();
     sim.add_plane(plane(2, 0.0)).unwrap();
     let mut rnd = uniform(7);
-    let (n, spacing) = (6, 2.05e-4);
-    let mut id = 1;
-    for k in 0..10 {
-        for j in 0..n {
-            for i in 0..n {
-                let r = R * (0.8 + 0.2 * rnd());
-                let x = [
-                    (i as f64 + 0.5) * spacing,
-                    (j as f64 + 0.5) * spacing,
-                    R + k as f64 * 1.9e-4,
-                ];
-                let v = [0.1 * (rnd() - 0.5), 0.1 * (rnd() - 0.5), -0.2];
-                sim.add_particle(&sphere(id, r, x, v)).unwrap();
-                id += 1;
-            }
-        }
+    for (id, x) in column_sites(6, 10, 2.05e-4) {
+        let r = R * (0.8 + 0.2 * rnd());
+        let v = [0.1 * (rnd() - 0.5), 0.1 * (rnd() - 0.5), -0.2];
+        sim.add_particle(&sphere(id, r, x, v)).unwrap();
     }
     sim.add_nve_sphere(GROUP_ALL);
     gravity_down(&mut sim, 9.81);

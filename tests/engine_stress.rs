@@ -7,35 +7,9 @@ use engine_support::*;
 use mcdem::engine::{EngineError, Simulation};
 use mcdem::law::Options;
 
-/// 2×2×2 fcc cells with nearest-neighbour overlap `delta`, no integrator (particles fixed).
+/// [`fcc_cells`] with the default options.
 fn fcc(delta: f64, beta: f64) -> (Simulation, f64) {
-    let d = 2.0 * R - delta;
-    let a = d * std::f64::consts::SQRT_2;
-    let cells = 2;
-    let l = cells as f64 * a;
-    let mut sim = simulation(
-        domain([0.0; 3], [l; 3], [true; 3]),
-        laws(
-            &paper_coefficients(0.352, beta),
-            &paper_coefficients(0.352, 0.0),
-            &Options::default(),
-        ),
-        1e-8,
-        1e-5,
-    );
-    add_fcc(&mut sim, cells, a);
-    (sim, l)
-}
-
-/// Expected F_H and g for equal spheres at overlap δ (docs/model.md Eqs. 6, 19, 37).
-fn expected(delta: f64, beta: f64) -> (f64, f64) {
-    let e_star = E / (2.0 * (1.0 - NU * NU));
-    let r_star = R / 2.0;
-    let f_hertz = 4.0 / 3.0 * e_star * r_star.sqrt() * delta.powf(1.5);
-    let area = std::f64::consts::PI * r_star * delta;
-    let arm = R - delta / 2.0;
-    let volume = 4.0 / 3.0 * std::f64::consts::PI * R * R * R;
-    (f_hertz, 8.0 * beta * NU * area * arm / volume)
+    fcc_cells(delta, beta, |p, w| laws(p, w, &Options::default()))
 }
 
 #[test]
@@ -46,7 +20,7 @@ fn fcc_lattice_follows_the_explicit_lag_iterates() {
     ] {
         let beta = 1.3;
         let (mut sim, _) = fcc(delta, beta);
-        let (f_hertz, g) = expected(delta, beta);
+        let (f_hertz, g) = fcc_expected(delta, beta);
         assert!(close(f_hertz, f_model, 1e-6, f_model));
         assert!(close(g, g_model, 1e-5, 1.0));
         let arm = R - delta / 2.0;

@@ -20,22 +20,9 @@ fn cap(r: f64, h: f64) -> f64 {
     PI * h * h * (3.0 * r - h) / 3.0
 }
 
-/// 2×2×2 fcc cells (32 particles) with nearest-neighbour overlap `delta`, fixed particles.
+/// [`fcc_cells`] (32 particles) with `options`.
 fn fcc(delta: f64, beta: f64, options: Options) -> Simulation {
-    let a = (2.0 * R - delta) * std::f64::consts::SQRT_2;
-    let l = 2.0 * a;
-    let mut sim = simulation(
-        domain([0.0; 3], [l; 3], [true; 3]),
-        laws(
-            &paper_coefficients(0.352, beta),
-            &paper_coefficients(0.352, 0.0),
-            &options,
-        ),
-        1e-8,
-        1e-5,
-    );
-    add_fcc(&mut sim, 2, a);
-    sim
+    fcc_cells(delta, beta, |p, w| laws(p, w, &options)).0
 }
 
 fn with_volume(v: VolumeMode) -> Options {

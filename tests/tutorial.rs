@@ -128,16 +128,7 @@ fn every_command_of_the_tutorial_runs() {
         .expect("particle count");
     assert!((50..400).contains(&particles), "{particles} particles");
     // The calibration met its point: "result: -var beta B (...); die: S MPa, error E %".
-    let result = stdout
-        .lines()
-        .find(|l| l.starts_with("result: -var beta"))
-        .expect("mcdem calibrate's result line");
-    let error: f64 = result
-        .split("error ")
-        .nth(1)
-        .and_then(|v| v.split_whitespace().next())
-        .and_then(|v| v.parse().ok())
-        .unwrap_or_else(|| panic!("{result}"));
+    let (result, error) = common::number_after(&stdout, "result: -var beta", "error ");
     assert!(error.abs() <= 1.0, "{result}");
     let table = read(&work, "analysis/powder.analysis.md");
     let value = |quantity: &str| -> f64 {

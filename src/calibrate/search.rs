@@ -78,7 +78,18 @@ struct Tracker<'a, 'b> {
     root: bool,
 }
 
-impl Tracker<'_, '_> {
+impl<'a, 'b> Tracker<'a, 'b> {
+    /// No evaluation yet; at most `max` of them; `root`: rank by |f| (else by f).
+    fn new(eval: &'a mut Batch<'b>, max: usize, root: bool) -> Self {
+        Tracker {
+            eval,
+            count: 0,
+            max,
+            best: None,
+            root,
+        }
+    }
+
     fn rank(&self, v: &Value) -> f64 {
         let r = if self.root { v.f.abs() } else { v.f };
         if r.is_nan() {
@@ -144,13 +155,7 @@ pub fn brent_root(
     tol: &dyn Fn(f64) -> f64,
     max_evaluations: usize,
 ) -> Outcome {
-    let mut tr = Tracker {
-        eval,
-        count: 0,
-        max: max_evaluations,
-        best: None,
-        root: true,
-    };
+    let mut tr = Tracker::new(eval, max_evaluations, true);
     // Bracket.
     let (mut a, mut fa, mut b, mut fb);
     match start {
@@ -301,13 +306,7 @@ pub fn brent_min(
     tol: &dyn Fn(f64) -> f64,
     max_evaluations: usize,
 ) -> Outcome {
-    let mut tr = Tracker {
-        eval,
-        count: 0,
-        max: max_evaluations,
-        best: None,
-        root: false,
-    };
+    let mut tr = Tracker::new(eval, max_evaluations, false);
     let (mut a, mut b) = (0.0f64, 1.0f64);
     let x0 = start.unwrap_or(GOLDEN).clamp(0.0, 1.0);
     let (mut x, mut w, mut v) = (x0, x0, x0);
@@ -412,13 +411,7 @@ pub fn nelder_mead(
     max_evaluations: usize,
 ) -> Outcome {
     let n = start.len();
-    let mut tr = Tracker {
-        eval,
-        count: 0,
-        max: max_evaluations,
-        best: None,
-        root: false,
-    };
+    let mut tr = Tracker::new(eval, max_evaluations, false);
     let x0: Vec<f64> = start.iter().map(|t| t.clamp(0.0, 1.0)).collect();
     let mut simplex: Vec<Vec<f64>> = vec![x0.clone()];
     for i in 0..n {

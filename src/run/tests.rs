@@ -39,8 +39,15 @@ pair_style gran model hertz tangential history
 pair_coeff * *
 ";
 
-/// One sphere (R = 100 um) above a plane at z = 0, falling under gravity; hertz law.
+/// Run `deck` (named `name` in messages) with [`opts`], its screen dropped; panics on an error.
+fn run_ok(name: &str, deck: &str) {
+    run_deck_text(name, deck, &[], &opts(), &mut Vec::new()).unwrap();
+}
+
+/// One sphere (R = 100 um) above a plane at z = 0, falling under gravity; hertz law; `extra`
+/// follows, `{dir}` in it replaced by `dir`.
 fn falling(dir: &Path, extra: &str) -> String {
+    let extra = extra.replace("{dir}", &dir.display().to_string());
     format!(
         "{BOX}neighbor 2e-5 bin
 neigh_modify delay 0
@@ -216,12 +223,9 @@ fn custom_vtk_dumps_one_file_per_snapshot() {
     let dir = temp_dir("vtk");
     let deck = falling(
         &dir,
-        &format!(
-            "dump d all custom/vtk 20 {}/p_*.vtk id type radius vx fz\nrun 40\n",
-            dir.display()
-        ),
+        "dump d all custom/vtk 20 {dir}/p_*.vtk id type radius vx fz\nrun 40\n",
     );
-    run_deck_text("fall.in", &deck, &[], &opts(), &mut Vec::new()).unwrap();
+    run_ok("fall.in", &deck);
     for step in [0, 20, 40] {
         let t = std::fs::read_to_string(dir.join(format!("p_{step}.vtk"))).unwrap();
         assert!(t.starts_with("# vtk DataFile Version 3.0\n"));
@@ -265,7 +269,7 @@ fn mesh_walls_report_their_force_and_move() {
         ),
     );
     let deck = format!("{base}run 200\n");
-    run_deck_text("mesh.in", &deck, &[], &opts(), &mut Vec::new()).unwrap();
+    run_ok("mesh.in", &deck);
     let t = std::fs::read_to_string(dir.join("plate_force.txt")).unwrap();
     let rows: Vec<Vec<f64>> = t
         .lines()
@@ -319,12 +323,9 @@ fn run_every_executes_commands_between_segments() {
     let dir = temp_dir("every");
     let deck = falling(
         &dir,
-        &format!(
-            "run 30 every 10 \"print 'at $(step)' append {}/every.txt\"\n",
-            dir.display()
-        ),
+        "run 30 every 10 \"print 'at $(step)' append {dir}/every.txt\"\n",
     );
-    run_deck_text("e.in", &deck, &[], &opts(), &mut Vec::new()).unwrap();
+    run_ok("e.in", &deck);
     assert_eq!(
         std::fs::read_to_string(dir.join("every.txt")).unwrap(),
         "at 10\nat 20\n"
@@ -417,7 +418,7 @@ fn spatial_order_changes_the_order_not_the_results() {
     let state = |name: &str, atom_modify: &str| {
         let dir = temp_dir(name);
         let deck = cluster_deck(&dir, atom_modify);
-        run_deck_text("cluster.in", &deck, &[], &opts(), &mut Vec::new()).unwrap();
+        run_ok("cluster.in", &deck);
         let t = std::fs::read_to_string(dir.join("end.vtk")).unwrap();
         std::fs::remove_dir_all(&dir).unwrap();
         let ids: Vec<usize> = vtk_field(&t, "id", n, 1)

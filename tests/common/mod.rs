@@ -312,3 +312,30 @@ pub fn assert_one_line_failure(out: &std::process::Output, words: &[&str]) {
     assert!(words.iter().all(|w| err.contains(w)), "{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
 }
+
+/// The first line of `text` that starts with `prefix`, and the number after `marker` in it (up
+/// to a comma or white space); panics naming what is missing.
+#[track_caller]
+pub fn number_after<'a>(text: &'a str, prefix: &str, marker: &str) -> (&'a str, f64) {
+    let line = text
+        .lines()
+        .find(|l| l.starts_with(prefix))
+        .unwrap_or_else(|| panic!("no line starting with '{prefix}' in:\n{text}"));
+    let value = line
+        .split(marker)
+        .nth(1)
+        .and_then(|s| s.split(|c: char| c == ',' || c.is_whitespace()).next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no number after '{marker}' in: {line}"));
+    (line, value)
+}
+
+/// `mcdem run` options of the deck tests: no progress bar, one thread, `quiet` as given.
+pub fn run_options(quiet: bool) -> mcdem::run::RunOptions {
+    mcdem::run::RunOptions {
+        progress: mcdem::run::Progress::Off,
+        threads: 1,
+        quiet,
+        ..mcdem::run::RunOptions::default()
+    }
+}

@@ -90,6 +90,62 @@ pub fn add_fcc(sim: &mut Simulation, cells: usize, a: f64) {
     }
 }
 
+/// 2×2×2 periodic fcc cells of spheres R with nearest-neighbour overlap `delta`, no integrator
+/// (particles fixed), Δt = 1e-8 s, skin 1e-5 m; the laws from `laws` given the pair
+/// coefficients (paper, e = 0.352, β = `beta`) and the wall's (β = 0). Returns the box edge too.
+pub fn fcc_cells(
+    delta: f64,
+    beta: f64,
+    laws: impl FnOnce(&PairCoefficients, &PairCoefficients) -> LawTable,
+) -> (Simulation, f64) {
+    let a = (2.0 * R - delta) * std::f64::consts::SQRT_2;
+    let l = 2.0 * a;
+    let mut sim = simulation(
+        domain([0.0; 3], [l; 3], [true; 3]),
+        laws(
+            &common::paper_coefficients(0.352, beta),
+            &common::paper_coefficients(0.352, 0.0),
+        ),
+        1e-8,
+        1e-5,
+    );
+    add_fcc(&mut sim, 2, a);
+    (sim, l)
+}
+
+/// F_H = 4/3·E*·√R*·δ^3/2 and g = 8βν·A·l/V for equal spheres at overlap δ (docs/model.md
+/// Eqs. 6, 19, 37), as [`fcc_cells`] holds them.
+pub fn fcc_expected(delta: f64, beta: f64) -> (f64, f64) {
+    let e_star = E / (2.0 * (1.0 - NU * NU));
+    let r_star = R / 2.0;
+    let f_hertz = 4.0 / 3.0 * e_star * r_star.sqrt() * delta.powf(1.5);
+    let area = std::f64::consts::PI * r_star * delta;
+    let arm = R - delta / 2.0;
+    let volume = 4.0 / 3.0 * std::f64::consts::PI * R.powi(3);
+    (f_hertz, 8.0 * beta * NU * area * arm / volume)
+}
+
+/// The `n` × `n` × `layers` sites of a loose column, `spacing` apart across and 1.9e-4 m apart
+/// up from z = R, with ids from 1, x fastest.
+pub fn column_sites(
+    n: usize,
+    layers: usize,
+    spacing: f64,
+) -> impl Iterator<Item = (u64, [f64; 3])> {
+    let sites = (0..layers).flat_map(move |k| {
+        (0..n).flat_map(move |j| {
+            (0..n).map(move |i| {
+                [
+                    (i as f64 + 0.5) * spacing,
+                    (j as f64 + 0.5) * spacing,
+                    R + k as f64 * 1.9e-4,
+                ]
+            })
+        })
+    });
+    (1..).zip(sites)
+}
+
 /// The floor: a type-2 plane wall at z = 0 acting on every particle.
 pub fn add_floor(sim: &mut Simulation) {
     sim.add_plane(PlaneWall {

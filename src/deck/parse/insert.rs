@@ -193,9 +193,6 @@ pub(super) fn insert_pack(a: &mut Args) -> Result<FixStyle, String> {
     ];
     while let Some(w) = a.peek() {
         a.i += 1;
-        if general_keyword(a, w, &mut p.verbose, &mut p.maxattempt, &mut p.omega)? {
-            continue;
-        }
         match w {
             "insert_every" => {
                 every = true;
@@ -252,7 +249,11 @@ pub(super) fn insert_pack(a: &mut Args) -> Result<FixStyle, String> {
             "orientation" | "set_property" | "duration" | "extrude_length" => {
                 return Err(format!("insert/pack keyword '{w}' is not supported"))
             }
-            _ => return Err(unknown("insert/pack keyword", w, KEYWORDS)),
+            _ => {
+                if !general_keyword(a, w, &mut p.verbose, &mut p.maxattempt, &mut p.omega)? {
+                    return Err(unknown("insert/pack keyword", w, KEYWORDS));
+                }
+            }
         }
     }
     if p.region.is_empty() {
@@ -326,9 +327,6 @@ pub(super) fn insert_stream(a: &mut Args) -> Result<FixStyle, String> {
     ];
     while let Some(w) = a.peek() {
         a.i += 1;
-        if general_keyword(a, w, &mut p.verbose, &mut p.maxattempt, &mut p.omega)? {
-            continue;
-        }
         match w {
             "nparticles" | "mass" => {
                 totals += 1;
@@ -372,7 +370,11 @@ pub(super) fn insert_stream(a: &mut Args) -> Result<FixStyle, String> {
             "orientation" | "set_property" | "duration" => {
                 return Err(format!("insert/stream keyword '{w}' is not supported"))
             }
-            _ => return Err(unknown("insert/stream keyword", w, KEYWORDS)),
+            _ => {
+                if !general_keyword(a, w, &mut p.verbose, &mut p.maxattempt, &mut p.omega)? {
+                    return Err(unknown("insert/stream keyword", w, KEYWORDS));
+                }
+            }
         }
     }
     if p.face.is_empty() {
