@@ -1,7 +1,8 @@
 //! The deck commands LIGGGHTS' example decks use beyond the compaction subset
 //! (docs/deck-examples.md): `fix heat/gran`, `compute property/atom` with an atom-style
-//! variable in `fix adapt`, `cohesion sjkr`, `region mesh/tet`, `fix insert/stream` and
-//! `surface_vel`, each on a tiny deck against the formula or count it must give.
+//! variable in `fix adapt`, `cohesion sjkr`, `region mesh/tet`, `fix insert/stream`,
+//! `surface_vel`, `write_restart`/`read_restart`, `reset_timestep`, `fix momentum` and
+//! `move/mesh rotate`, each on a tiny deck against the formula or count it must give.
 
 mod common;
 
@@ -259,4 +260,249 @@ print \"V ${{v}}\"
         v > 0.01 && v <= 0.5,
         "the belt drags the sphere along +x: vx = {v}"
     );
+}
+
+/// A falling pair fed by an insert/stream, for the restart tests: `fix` lines after the box.
+const STREAM_FIXES: &str = "pair_style gran model hertz tangential history
+pair_coeff * *
+timestep 0.00001
+fix gravi all gravity 9.81 vector 0.0 0.0 -1.0
+fix face all mesh/surface file DIR/face.stl type 1
+fix pts1 all particletemplate/sphere 15485863 atom_type 1 density constant 2500 radius constant 0.001
+fix pdd1 all particledistribution/discrete 15485867 1 pts1 1.0
+fix ins nve_group insert/stream seed 32452843 distributiontemplate pdd1 nparticles 40 particlerate 2000 &
+    overlapcheck yes vel constant 0. 0. -1. insertion_face face extrude_length 0.005
+fix integr all nve/sphere
+";
+
+fn face_stl(dir: &std::path::Path) {
+    let stl = "solid f\nfacet normal 0 0 1\nouter loop\nvertex -0.01 -0.01 0.05\nvertex 0.01 -0.01 0.05\nvertex 0.01 0.01 0.05\nendloop\nendfacet\nfacet normal 0 0 1\nouter loop\nvertex -0.01 -0.01 0.05\nvertex 0.01 0.01 0.05\nvertex -0.01 0.01 0.05\nendloop\nendfacet\nendsolid f\n";
+    std::fs::write(dir.join("face.stl"), stl).unwrap();
+}
+
+/// Rows `id x y z vx vy vz` of a data file's Atoms and Velocities, by ID.
+fn data_rows(path: &std::path::Path) -> Vec<(u64, Vec<f64>)> {
+    let data = mcdem::deck::data::read_data_file(path).unwrap();
+    let mut rows: Vec<(u64, Vec<f64>)> = data
+        .atoms
+        .iter()
+        .map(|a| {
+            let mut v = a.position.to_vec();
+            v.extend(a.velocity);
+            (a.id, v)
+        })
+        .collect();
+    rows.sort_by_key(|r| r.0);
+    rows
+}
+
+#[test]
+fn a_restart_carries_the_state_and_the_insertion_on() {
+    let dir = common::scratch("deck-examples", "restart");
+    face_stl(&dir);
+    let head = HEAD
+        .split_once("neighbor")
+        .map(|(a, b)| format!("{a}group nve_group region reg\nneighbor{b}"))
+        .unwrap();
+    let head = head.replace("boundary f f f", "boundary f f m");
+    // one deck straight through, one in two parts through a restart file
+    let whole = format!(
+        "{head}{STREAM_FIXES}create_atoms 1 single 0.005 0.005 0.01\nset atom 1 diameter 0.002 density 2500 vx 0.3\nrun 700\nrun 700\nwrite_data DIR/whole.data\n"
+    );
+    let first = format!(
+        "{head}{STREAM_FIXES}create_atoms 1 single 0.005 0.005 0.01\nset atom 1 diameter 0.002 density 2500 vx 0.3\nrun 700\nwrite_restart DIR/r_*.restart\n"
+    );
+    let second_head = head.replace("create_box 1 reg\n", "read_restart DIR/r_700.restart\n");
+    let second = format!("{second_head}{STREAM_FIXES}run 700\nwrite_data DIR/split.data\n");
+    let (_, s1) = run_at(dir.clone(), "whole", &whole);
+    run_at(dir.clone(), "first", &first);
+    let (_, s2) = run_at(dir.clone(), "second", &second);
+    assert!(s2.contains("restart file"), "{s2}");
+    assert!(s2.contains("state of the restart file restored"), "{s2}");
+    // the same packets, the same random placements, the same trajectories (no contacts)
+    let total = |s: &str| {
+        s.lines()
+            .rfind(|l| l.contains("a total of"))
+            .map(String::from)
+    };
+    assert_eq!(total(&s1), total(&s2), "{s1}\n{s2}");
+    // 10 per packet (2000/s · 500 steps · 1e-5 s) at steps 1, 501 and 1001: the last one after
+    // the restart
+    assert!(total(&s2).unwrap().contains("a total of 30 "), "{s2}");
+    let (a, b) = (
+        data_rows(&dir.join("whole.data")),
+        data_rows(&dir.join("split.data")),
+    );
+    assert!(a.len() > 10, "{} atoms", a.len());
+    assert_eq!(a.len(), b.len());
+    for ((ia, ra), (ib, rb)) in a.iter().zip(&b) {
+        assert_eq!(ia, ib);
+        for (x, y) in ra.iter().zip(rb) {
+            assert!(
+                (x - y).abs() <= 1e-12 * (1.0 + x.abs()),
+                "atom {ia}: {ra:?} vs {rb:?}"
+            );
+        }
+    }
+    let text = std::fs::read_to_string(dir.join("r_700.restart")).unwrap();
+    assert!(text.starts_with(mcdem::deck::restart::MAGIC));
+    assert!(text.contains("group nve_group 2"), "the groups are kept");
+}
+
+#[test]
+fn read_restart_refuses_liggghts_files_and_a_second_box() {
+    let dir = common::scratch("deck-examples", "restart-refused");
+    std::fs::write(
+        dir.join("liggghts.restart"),
+        b"\x00\x00\x00\x00\x0b\x00\x00\x00binary",
+    )
+    .unwrap();
+    let deck = format!(
+        "atom_style granular\nread_restart {}/liggghts.restart\n",
+        dir.display()
+    );
+    let mut screen = Vec::new();
+    let e = run_deck_text("lig", &deck, &[], &opts(), &mut screen).unwrap_err();
+    let m = e.to_string();
+    assert!(
+        m.contains("lig:2") && m.contains("binary") && m.contains("write_data"),
+        "{m}"
+    );
+    let deck = format!("{HEAD}read_restart {}/liggghts.restart\n", dir.display());
+    let e = run_deck_text("box", &deck, &[], &opts(), &mut screen).unwrap_err();
+    assert!(e.to_string().contains("box already exists"), "{e}");
+}
+
+#[test]
+fn reset_timestep_moves_the_step_the_time_and_the_insertion_schedule() {
+    let dir = common::scratch("deck-examples", "reset");
+    face_stl(&dir);
+    let head = HEAD.replace("neighbor", "group nve_group region reg\nneighbor");
+    let deck = format!(
+        "{head}{STREAM_FIXES}reset_timestep 5000\nvariable t equal time\nvariable s equal step\nrun 300\nprint \"S ${{s}}\"\nprint \"T ${{t}}\"\n"
+    );
+    let (_, screen) = run_at(dir, "reset", &deck);
+    assert_eq!(printed(&screen, "S"), 5300.0);
+    // LIGGGHTS 3.8: the time moves with the step (atime + (N - step)·dt)
+    assert!(
+        (printed(&screen, "T") - 5300.0 * 1e-5).abs() < 1e-12,
+        "{screen}"
+    );
+    // the first insertion comes the step after the fix was defined, now step 5001
+    assert!(screen.contains("at step 5001"), "{screen}");
+    let dir = common::scratch("deck-examples", "reset2");
+    face_stl(&dir);
+    let deck = format!(
+        "{HEAD}fix f all mesh/surface file {0}/face.stl type 1\nfix w all wall/gran model hertz tangential history mesh n_meshes 1 meshes f\nfix mv all move/mesh mesh f linear 0 0 1\nreset_timestep 10\n",
+        dir.display()
+    );
+    let mut screen = Vec::new();
+    let e = run_deck_text("mv", &deck, &[], &opts(), &mut screen).unwrap_err();
+    assert!(e.to_string().contains("time-dependent fix"), "{e}");
+}
+
+#[test]
+fn fix_momentum_zeroes_the_flagged_momentum_every_n_steps() {
+    let deck = format!(
+        "{HEAD}pair_style gran model hertz tangential history
+pair_coeff * *
+create_atoms 1 single -0.01 0 0.03
+create_atoms 1 single 0.01 0.005 0.02
+set atom 1 diameter 0.002 density 2500 vx 0.2 vy 0.1 vz -0.3
+set atom 2 diameter 0.004 density 2500 vx -0.1 vy 0.3 vz 0.2
+fix integr all nve/sphere
+fix mom all momentum 10 linear 1 1 0
+variable px equal mass[1]*vx[1]+mass[2]*vx[2]
+variable py equal mass[1]*vy[1]+mass[2]*vy[2]
+variable vz1 equal vz[1]
+run 9
+print \"PX9 ${{px}}\"
+run 1
+print \"PX ${{px}}\"
+print \"PY ${{py}}\"
+print \"VZ ${{vz1}}\"
+"
+    );
+    let (_, screen) = run("momentum", &deck);
+    let m1 = 2500.0 * 4.0 / 3.0 * std::f64::consts::PI * 1e-9;
+    let m2 = 8.0 * m1;
+    // nothing at step 9; at step 10 the x and y momentum are gone, vz untouched
+    assert!((printed(&screen, "PX9") - (m1 * 0.2 - m2 * 0.1)).abs() < 1e-15);
+    assert!(printed(&screen, "PX").abs() < 1e-18, "{screen}");
+    assert!(printed(&screen, "PY").abs() < 1e-18, "{screen}");
+    assert_eq!(printed(&screen, "VZ"), -0.3);
+    let mut screen = Vec::new();
+    let e = run_deck_text(
+        "m",
+        "fix m all momentum 1 rescale\n",
+        &[],
+        &opts(),
+        &mut screen,
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("needs 'linear"), "{e}");
+}
+
+/// A square of side 0.02 m at z = 0.01 (two triangles), rotated by move/mesh.
+fn square_stl(dir: &std::path::Path) {
+    let stl = "solid f\nfacet normal 0 0 1\nouter loop\nvertex -0.02 -0.02 0.01\nvertex 0.02 -0.02 0.01\nvertex 0.02 0.02 0.01\nendloop\nendfacet\nfacet normal 0 0 1\nouter loop\nvertex -0.02 -0.02 0.01\nvertex 0.02 0.02 0.01\nvertex -0.02 0.02 0.01\nendloop\nendfacet\nendsolid f\n";
+    std::fs::write(dir.join("disk.stl"), stl).unwrap();
+}
+
+#[test]
+fn move_mesh_rotate_turns_the_nodes_and_drags_with_omega_cross_r() {
+    let dir = common::scratch("deck-examples", "rotate");
+    square_stl(&dir);
+    // a turntable: period 0.4 s about z through the origin; a sphere resting at x = 0.01
+    let deck = format!(
+        "{HEAD}pair_style gran model hertz tangential history
+pair_coeff * *
+fix gravi all gravity 9.81 vector 0.0 0.0 -1.0
+fix disk all mesh/surface file DIR/disk.stl type 1
+fix w all wall/gran model hertz tangential history mesh n_meshes 1 meshes disk
+create_atoms 1 single 0.01 0 0.0109
+set atom 1 diameter 0.002 density 2500
+fix integr all nve/sphere
+fix spin all move/mesh mesh disk rotate origin 0 0 0 axis 0 0 1 period 0.4
+variable vx equal vx[1]
+variable vy equal vy[1]
+dump m all mesh/stl 1000 DIR/disk_*.stl
+run 1000
+print \"VX ${{vx}}\"
+print \"VY ${{vy}}\"
+"
+    );
+    let (dir, screen) = run_at(dir, "rotate", &deck);
+    // the surface under the sphere moves at ω × r = (0, 2π/0.4 · 0.01, 0) = +y: friction drags
+    // the sphere along +y
+    let (vx, vy) = (printed(&screen, "VX"), printed(&screen, "VY"));
+    assert!(vy > 0.01 && vy < 0.16, "vy = {vy}");
+    assert!(vx.abs() < 0.5 * vy, "vx = {vx}, vy = {vy}");
+    // after 1000 steps of 1e-5 s the square has turned by 2π · 0.01 / 0.4 (right-hand rule)
+    let text = std::fs::read_to_string(dir.join("disk_1000.stl")).unwrap();
+    let angle = 2.0 * std::f64::consts::PI * 0.01 / 0.4;
+    let (c, s) = (angle.cos(), angle.sin());
+    let expect = [-0.02 * c + 0.02 * s, -0.02 * s - 0.02 * c];
+    let first: Vec<f64> = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("vertex"))
+        .unwrap()
+        .split_whitespace()
+        .skip(1)
+        .map(|w| w.parse().unwrap())
+        .collect();
+    assert!(
+        (first[0] - expect[0]).abs() < 1e-6 && (first[1] - expect[1]).abs() < 1e-6,
+        "{first:?} vs {expect:?}"
+    );
+    let mut screen = Vec::new();
+    let e = run_deck_text(
+        "r",
+        "fix s all move/mesh mesh d rotate origin 0 0 0 axis 0 0 0 period 1\n",
+        &[],
+        &opts(),
+        &mut screen,
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("axis must not be 0 0 0"), "{e}");
 }

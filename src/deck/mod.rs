@@ -18,6 +18,7 @@ pub mod expr;
 pub mod format;
 pub mod interp;
 pub mod parse;
+pub mod restart;
 pub mod script;
 pub mod tetmesh;
 pub mod vars;

@@ -156,6 +156,16 @@ pub enum Fix {
         /// Its velocity, m/s.
         velocity: Vector3<f64>,
     },
+    /// `fix move/mesh rotate`: the mesh turns about the axis through `origin` at the angular
+    /// velocity `omega` (rad/s, right-hand rule), its nodes rotated by |ω|·dt every step.
+    MoveMeshRotate {
+        /// The moved mesh.
+        mesh: MeshHandle,
+        /// A point of the axis, m.
+        origin: Vector3<f64>,
+        /// ω = 2π/period along the unit axis, rad/s.
+        omega: Vector3<f64>,
+    },
     /// `fix wall/reflect` (post-integrate stage).
     WallReflect(WallReflect),
 }

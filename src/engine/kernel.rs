@@ -860,6 +860,7 @@ pub(crate) fn mesh_contacts<const MC: bool, const H: bool, const T: bool>(
 ) -> Result<(), EngineError> {
     let wtype = mesh.wall_type;
     let velocity = mesh.velocity;
+    let (angular, pivot) = (mesh.angular, mesh.pivot);
     let per = fr.periodicity;
     let mut scratch: ContactHistory;
     let mut total = Vector3::zeros();
@@ -893,6 +894,12 @@ pub(crate) fn mesh_contacts<const MC: bool, const H: bool, const T: bool>(
                 .laws
                 .wall(ti, wtype)
                 .ok_or_else(|| missing_wall_law(ti, wtype))?;
+            // a rotating mesh: the wall velocity at the contact point x_i − n (R_i − δ)
+            let velocity = if angular == Vector3::zeros() {
+                velocity
+            } else {
+                velocity + angular.cross(&(xi - normal * (ri - delta) - pivot))
+            };
             let f =
                 wall_contact::<MC, T>(fr, i, law, normal, delta, &velocity, hist, sums, || {
                     Partner::Mesh {

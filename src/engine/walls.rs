@@ -206,8 +206,17 @@ pub(crate) struct MeshState {
     pub(crate) velocity: Vector3<f64>,
     /// `surface_vel`: the velocity of the surface along itself, m/s (the mesh does not move).
     pub(crate) surface_velocity: Vector3<f64>,
+    /// Angular velocity of the mesh in the current step (`move/mesh rotate`), rad/s, about
+    /// the axis through `pivot`: a contact at x sees the wall velocity
+    /// `velocity + angular × (x − pivot)`.
+    pub(crate) angular: Vector3<f64>,
+    /// See `angular`, m.
+    pub(crate) pivot: Vector3<f64>,
     /// Displacement since the last candidate build, m.
     pub(crate) moved: Vector3<f64>,
+    /// The largest node displacement by rotations since the last candidate build, m (added to
+    /// |moved| for the rebuild trigger).
+    pub(crate) rotated: f64,
     /// Force on the mesh from the last evaluation, N.
     pub(crate) force: Vector3<f64>,
     /// The same force per triangle (each contact's force on the triangle of its closest
@@ -262,7 +271,10 @@ impl MeshState {
             one_sided: false,
             velocity: Vector3::zeros(),
             surface_velocity: Vector3::zeros(),
+            angular: Vector3::zeros(),
+            pivot: Vector3::zeros(),
             moved: Vector3::zeros(),
+            rotated: 0.0,
             force: Vector3::zeros(),
             face_force,
             contacts: 0,
@@ -293,6 +305,24 @@ impl MeshState {
             }
         }
         self.moved += dx;
+    }
+
+    /// Rotate every node by `angle` (rad) about the unit `axis` through `origin`, and the
+    /// region normals with them (LIGGGHTS `MultiNodeMesh::rotate` with an increment).
+    pub(crate) fn rotate(&mut self, origin: &Vector3<f64>, axis: &Vector3<f64>, angle: f64) {
+        let r = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(*axis), angle);
+        let mut largest = 0.0f64;
+        for tri in &mut self.corners {
+            for c in tri.iter_mut() {
+                let new = origin + r * (*c - origin);
+                largest = largest.max((new - *c).norm());
+                *c = new;
+            }
+        }
+        for n in &mut self.region_normal {
+            *n = r * *n;
+        }
+        self.rotated += largest;
     }
 
     /// Rebuild the (particle, region) entries for the current positions; histories of entries
@@ -396,6 +426,7 @@ impl MeshState {
             self.row_start.push(self.entries.len() as u32);
         }
         self.moved = Vector3::zeros();
+        self.rotated = 0.0;
     }
 }
 

@@ -270,7 +270,7 @@ impl EvalContext for State {
                 .sim
                 .as_ref()
                 .map_or(self.dt_setting(), |s| s.timestep()),
-            "time" => self.sim.as_ref().map_or(0.0, |s| s.time()),
+            "time" => self.sim.as_ref().map_or(self.clock0.1, |s| s.time()),
             "cpu" => elapsed_wall(),
             "tpcpu" | "spcpu" | "cpuremain" => {
                 let Some(r) = self.run else { return Ok(0.0) };

@@ -12,6 +12,7 @@
 //! * `run_cmd`: `run N` and the steps; `stability`: the time-step watch during a run;
 //!   `adapt`: the adaptive time step (`fix dt/adapt/mcdem`) and `fix halt`;
 //!   `timestep_check`: `fix check/timestep/gran`;
+//! * `restart`: `write_restart`, `read_restart`, `reset_timestep`; `momentum`: `fix momentum`;
 //! * `output_cmds`: `dump`, `print`, thermo, `fix ave/time` averaging, `--compaction-csv`.
 //!
 //! Adding a command: its variant in `deck/command.rs`, its parser in `deck/parse/`, its arm in
@@ -37,8 +38,10 @@ mod engine;
 mod fixes;
 mod heat;
 mod insert;
+mod momentum;
 mod output_cmds;
 mod reflect;
+mod restart;
 mod run_cmd;
 mod setup;
 mod stability;
@@ -120,6 +123,8 @@ impl<'w> Executor<'w> {
                 stability: Default::default(),
                 dt_origin: None,
                 stages: Vec::new(),
+                clock0: (0, 0.0),
+                restart_streams: Vec::new(),
             },
             screen,
             log: None,
@@ -330,6 +335,9 @@ impl<'w> Executor<'w> {
             Command::CreateBox { atom_types, region } => self.create_box(s, *atom_types, region)?,
             Command::ReadData { data, .. } => self.read_data(s, data)?,
             Command::WriteData { file } => self.write_data(s, file)?,
+            Command::WriteRestart { file } => self.write_restart(s, file)?,
+            Command::ReadRestart { file } => self.read_restart(s, file)?,
+            Command::ResetTimestep(n) => self.reset_timestep(s, *n)?,
             Command::CreateAtoms {
                 atom_type,
                 position,

@@ -87,6 +87,10 @@ pub enum FixStyle {
     /// `halt N v_name OP value [error hard|continue] [message yes|no]` (LAMMPS): stop the run
     /// when the condition holds.
     Halt(Halt),
+    /// `momentum N [linear xflag yflag zflag] [angular] [rescale]` (LAMMPS): every N steps the
+    /// group's linear momentum (in the flagged directions) and/or its angular momentum about
+    /// its centre of mass is removed from the particles' velocities.
+    Momentum(Momentum),
     /// `check/timestep/gran N fraction_rayleigh fraction_hertz [warn yes|no]`: every N steps,
     /// the time step as fractions of the Rayleigh time and of the Hertz collision time
     /// (outputs `f_ID[1]`, `f_ID[2]`, and `f_ID[3]` the fastest displacement per step over the
@@ -155,6 +159,7 @@ impl FixStyle {
             FixStyle::WallReflect { .. } => "wall/reflect",
             FixStyle::DtAdapt(_) => "dt/adapt/mcdem",
             FixStyle::Halt(_) => "halt",
+            FixStyle::Momentum(_) => "momentum",
             FixStyle::ParticleTemplate(_) => "particletemplate/sphere",
             FixStyle::ParticleDistribution(d) if d.mass_based => "particledistribution/discrete",
             FixStyle::ParticleDistribution(_) => "particledistribution/discrete/numberbased",
@@ -308,6 +313,16 @@ pub enum MeshMotion {
     Linear([f64; 3]),
     /// `linear/variable v_vx v_vy v_vz`: equal-style variable names, evaluated every step.
     LinearVariable([String; 3]),
+    /// `rotate origin Px Py Pz axis ax ay az period T`: turning about the axis through P
+    /// along a (right-hand rule) once every T seconds.
+    Rotate {
+        /// P, m.
+        origin: [f64; 3],
+        /// a (non-zero; its length does not matter).
+        axis: [f64; 3],
+        /// T, s (> 0).
+        period: f64,
+    },
 }
 
 /// A global value named in `fix ave/time` or `thermo_style`.
@@ -453,6 +468,20 @@ impl HaltOperator {
             HaltOperator::Xor => "|^",
         }
     }
+}
+
+/// `fix ID group momentum N [linear xflag yflag zflag] [angular] [rescale]` (LAMMPS semantics).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Momentum {
+    /// N: act every N steps (≥ 1), at the end of the steps that are multiples of N.
+    pub every: u64,
+    /// `linear`: the directions whose centre-of-mass velocity is removed (`None`: no `linear`).
+    pub linear: Option<[bool; 3]>,
+    /// `angular`: remove the rigid-body rotation ω × (x − x_cm), ω = I⁻¹ L.
+    pub angular: bool,
+    /// `rescale`: scale the velocities afterwards so that the group's translational kinetic
+    /// energy is what it was before.
+    pub rescale: bool,
 }
 
 /// `fix ID group halt N v_name OP value [error hard|continue] [message yes|no]` (LAMMPS

@@ -91,6 +91,22 @@ pub enum Command {
         /// The file name as written in the deck.
         file: String,
     },
+    /// `write_restart FILE`: mcdem's own restart file (a text file, not LIGGGHTS' binary
+    /// format; docs/deck-restart.md): the data file of `write_data` plus the step, the time
+    /// step, the boundary, the groups and the state of the `insert/stream` fixes.
+    WriteRestart {
+        /// The file name as written in the deck (`*` becomes the current step).
+        file: String,
+    },
+    /// `read_restart FILE`: a file of mcdem's `write_restart`, in place of `create_box`
+    /// (LIGGGHTS' binary restart files are refused).
+    ReadRestart {
+        /// The file name as written in the deck.
+        file: String,
+    },
+    /// `reset_timestep N`: the step counter becomes N (the `insert/stream` schedules follow,
+    /// as in LIGGGHTS).
+    ResetTimestep(u64),
     /// `create_atoms TYPE single x y z [units box|lattice]` (default box, as in LIGGGHTS 3.8).
     CreateAtoms {
         /// Atom type of the new atom, in 1..=the box's atom types.

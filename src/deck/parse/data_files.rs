@@ -29,10 +29,27 @@ pub(super) fn write_data(a: &mut Args) -> Result<Command, String> {
     Ok(Command::WriteData { file })
 }
 
-/// `write_restart` and `read_restart` are refused: LIGGGHTS' restart files are a binary dump
-/// of its own objects, and mcdem has no restart format of its own.
-pub(super) fn restart_refused() -> String {
-    "restart files are not supported; carry a state between runs or engines with write_data and read_data (positions, velocities, spins; no contact history: docs/die.md)".into()
+/// The file of `write_restart FILE` / `read_restart FILE` (mcdem's own format,
+/// docs/deck-restart.md). LAMMPS' `%` (one file per process) and the keywords `fileper`,
+/// `nfile` (multi-process files) are refused: mcdem is one process.
+pub(super) fn restart_file(a: &mut Args, what: &str) -> Result<String, String> {
+    let file = a.word("the restart file name")?.to_string();
+    if file.contains('%') {
+        return Err(format!(
+            "{what} {file}: '%' (one file per process) is not supported; mcdem writes one file"
+        ));
+    }
+    if what == "read_restart" && file.contains('*') {
+        return Err(format!(
+            "read_restart {file}: '*' (the file of the largest step) is not supported; name the file"
+        ));
+    }
+    if let Some(w) = a.peek() {
+        return Err(format!(
+            "{what} keyword '{w}' is not supported (no keywords; LAMMPS' fileper and nfile are for multi-process runs)"
+        ));
+    }
+    Ok(file)
 }
 
 #[cfg(test)]
@@ -60,12 +77,28 @@ mod tests {
         let e = parse("write_data a.data tag_offset 10").unwrap_err();
         assert!(e.message.contains("'tag_offset' is not supported"), "{e:?}");
         assert!(parse("write_data").unwrap_err().message.contains("missing"));
-        let e = parse("write_restart post/die.restart").unwrap_err();
-        assert_eq!(e.command, "write_restart");
-        assert!(
-            e.message.contains("use write_data") || e.message.contains("with write_data"),
-            "{e:?}"
-        );
-        assert!(parse("read_restart a.restart").is_err());
+        assert!(matches!(
+            parse("write_restart post/die_*.restart"),
+            Ok(Command::WriteRestart { file }) if file == "post/die_*.restart"
+        ));
+        assert!(matches!(
+            parse("read_restart a.restart"),
+            Ok(Command::ReadRestart { file }) if file == "a.restart"
+        ));
+        assert!(parse("read_restart a.*")
+            .unwrap_err()
+            .message
+            .contains("'*'"));
+        assert!(parse("write_restart a.%")
+            .unwrap_err()
+            .message
+            .contains("'%'"));
+        let e = parse("write_restart a.restart fileper 2").unwrap_err();
+        assert!(e.message.contains("'fileper' is not supported"), "{e:?}");
+        assert!(matches!(
+            parse("reset_timestep 50000"),
+            Ok(Command::ResetTimestep(50000))
+        ));
+        assert!(parse("reset_timestep -1").is_err());
     }
 }

@@ -206,6 +206,7 @@ pub(super) fn fix(a: &mut Args) -> Result<Command, String> {
         "wall/reflect" => wall_reflect(a)?,
         "dt/adapt/mcdem" => super::run_fixes::dt_adapt(a)?,
         "halt" => super::run_fixes::halt(a)?,
+        "momentum" => super::run_fixes::momentum(a)?,
         "check/timestep/gran" => {
             let every = a.count("N (check every N steps)")? as u64;
             let rayleigh_limit = a.non_negative("the Rayleigh fraction")?;
@@ -588,11 +589,27 @@ pub(super) fn move_mesh(a: &mut Args) -> Result<FixStyle, String> {
             }
             MeshMotion::LinearVariable(names)
         }
+        "rotate" => {
+            a.keyword("move/mesh rotate keyword", &["origin"])?;
+            let origin = a.vec3("the rotation origin (m)")?;
+            a.keyword("move/mesh rotate keyword", &["axis"])?;
+            let axis = a.vec3("the rotation axis")?;
+            if axis == [0.0; 3] {
+                return Err("move/mesh rotate: the axis must not be 0 0 0".into());
+            }
+            a.keyword("move/mesh rotate keyword", &["period"])?;
+            let period = a.positive("the rotation period (s)")?;
+            MeshMotion::Rotate {
+                origin,
+                axis,
+                period,
+            }
+        }
         w => {
             return Err(unknown(
                 "move/mesh style",
                 w,
-                &["linear", "linear/variable"],
+                &["linear", "linear/variable", "rotate"],
             ));
         }
     };

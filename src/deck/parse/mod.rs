@@ -92,7 +92,9 @@ pub const COMMANDS: &[&str] = &[
     "print",
     "processors",
     "read_data",
+    "read_restart",
     "region",
+    "reset_timestep",
     "run",
     "set",
     "soft_particles",
@@ -105,6 +107,7 @@ pub const COMMANDS: &[&str] = &[
     "units",
     "variable",
     "write_data",
+    "write_restart",
 ];
 
 /// Compute styles of the supported subset.
@@ -137,6 +140,7 @@ pub const FIX_STYLES: &[&str] = &[
     "insert/stream",
     "mesh/surface",
     "mesh/surface/stress",
+    "momentum",
     "move",
     "move/mesh",
     "nve/sphere",
@@ -170,7 +174,13 @@ pub fn parse_command(words: &[String]) -> Result<Command, CommandError> {
         "create_box" => create_box(&mut a),
         "read_data" => read_data(&mut a),
         "write_data" => write_data(&mut a),
-        "write_restart" | "read_restart" => Err(restart_refused()),
+        "write_restart" => {
+            restart_file(&mut a, "write_restart").map(|file| Command::WriteRestart { file })
+        }
+        "read_restart" => {
+            restart_file(&mut a, "read_restart").map(|file| Command::ReadRestart { file })
+        }
+        "reset_timestep" => a.u64("the new step N (>= 0)").map(Command::ResetTimestep),
         "create_atoms" => create_atoms(&mut a),
         "lattice" => lattice(&mut a),
         "set" => set(&mut a),

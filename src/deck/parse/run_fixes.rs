@@ -142,3 +142,37 @@ pub(super) fn halt(a: &mut Args) -> Result<FixStyle, String> {
     }
     Ok(FixStyle::Halt(h))
 }
+
+/// `fix ID group momentum N [linear xflag yflag zflag] [angular] [rescale]` (LAMMPS): at least
+/// one of `linear` and `angular`; each flag 0 or 1.
+pub(super) fn momentum(a: &mut Args) -> Result<FixStyle, String> {
+    let every = a.count("N (act every N steps)")? as u64;
+    let mut m = Momentum {
+        every,
+        linear: None,
+        angular: false,
+        rescale: false,
+    };
+    while !a.done() {
+        match a.keyword("momentum keyword", &["linear", "angular", "rescale"])? {
+            "linear" => {
+                let mut flags = [false; 3];
+                for (k, f) in flags.iter_mut().enumerate() {
+                    let what = format!("momentum linear {}flag (0 or 1)", ["x", "y", "z"][k]);
+                    *f = match a.word(&what)? {
+                        "0" => false,
+                        "1" => true,
+                        w => return Err(format!("{what}: got '{w}'")),
+                    };
+                }
+                m.linear = Some(flags);
+            }
+            "angular" => m.angular = true,
+            _ => m.rescale = true,
+        }
+    }
+    if m.linear.is_none() && !m.angular {
+        return Err("momentum needs 'linear xflag yflag zflag' or 'angular' (LAMMPS: Illegal fix momentum command)".into());
+    }
+    Ok(FixStyle::Momentum(m))
+}

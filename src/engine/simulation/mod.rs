@@ -424,6 +424,38 @@ impl Simulation {
         Ok(self.push_fix(Fix::MoveMesh { mesh, velocity }))
     }
 
+    /// `fix move/mesh … rotate origin P axis A period T`: turn the mesh about the axis through
+    /// P along A at 2π/T rad/s (right-hand rule). Refused for a zero axis or T ≤ 0, and in a
+    /// periodic box (the wall velocity ω × (x − P) is taken at the unshifted contact point).
+    pub fn add_move_mesh_rotate(
+        &mut self,
+        mesh: MeshHandle,
+        origin: Vector3<f64>,
+        axis: Vector3<f64>,
+        period: f64,
+    ) -> Result<FixHandle, EngineError> {
+        if mesh.0 >= self.meshes.len() {
+            return Err(EngineError::Config(format!("no mesh {}", mesh.0)));
+        }
+        let len = axis.norm();
+        if !(len > 0.0 && len.is_finite() && period > 0.0 && period.is_finite()) {
+            return Err(EngineError::Config(format!(
+                "move/mesh rotate: the axis must be non-zero and the period > 0 (axis {axis:?}, period {period})"
+            )));
+        }
+        if self.domain.periodic.iter().any(|&p| p) {
+            return Err(EngineError::Config(
+                "move/mesh rotate in a periodic box is not supported".into(),
+            ));
+        }
+        let omega = axis / len * (2.0 * std::f64::consts::PI / period);
+        Ok(self.push_fix(Fix::MoveMeshRotate {
+            mesh,
+            origin,
+            omega,
+        }))
+    }
+
     /// `fix wall/reflect` on `group` with `faces` (at most one per face name). Refused on a
     /// periodic axis (LAMMPS: "Cannot use fix wall/reflect in periodic dimension").
     pub fn add_wall_reflect(
@@ -632,6 +664,15 @@ impl Simulation {
         self.rebase_time();
         self.step = step;
         self.time_step = step;
+        self.prepared = false;
+    }
+
+    /// Set the step counter and the simulated time at it (`read_restart`, and LIGGGHTS'
+    /// `reset_timestep`, which moves the time with the step).
+    pub fn set_clock(&mut self, step: u64, time: f64) {
+        self.step = step;
+        self.time_step = step;
+        self.time = time;
         self.prepared = false;
     }
 

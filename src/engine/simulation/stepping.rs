@@ -25,10 +25,20 @@ impl Simulation {
         self.stress.resize(n);
         for m in &mut self.meshes {
             m.velocity = m.surface_velocity;
+            m.angular = nalgebra::Vector3::zeros();
         }
         for fix in self.fixes.iter().flatten() {
-            if let Fix::MoveMesh { mesh, velocity } = fix {
-                self.meshes[mesh.0].velocity += velocity;
+            match fix {
+                Fix::MoveMesh { mesh, velocity } => self.meshes[mesh.0].velocity += velocity,
+                Fix::MoveMeshRotate {
+                    mesh,
+                    origin,
+                    omega,
+                } => {
+                    self.meshes[mesh.0].pivot = *origin;
+                    self.meshes[mesh.0].angular += omega;
+                }
+                _ => {}
             }
         }
         self.rebuild(true);
@@ -64,6 +74,7 @@ impl Simulation {
         let dt = self.dt;
         for m in &mut self.meshes {
             m.velocity = m.surface_velocity;
+            m.angular = nalgebra::Vector3::zeros();
         }
         for fix in self.fixes.iter_mut().flatten() {
             match fix {
@@ -78,6 +89,16 @@ impl Simulation {
                     let state = &mut self.meshes[mesh.0];
                     state.translate(&(*velocity * dt));
                     state.velocity += *velocity;
+                }
+                Fix::MoveMeshRotate {
+                    mesh,
+                    origin,
+                    omega,
+                } => {
+                    let state = &mut self.meshes[mesh.0];
+                    state.rotate(origin, omega, omega.norm() * dt);
+                    state.pivot = *origin;
+                    state.angular += *omega;
                 }
                 Fix::WallReflect(_) => {}
             }
@@ -111,7 +132,10 @@ impl Simulation {
             match fix {
                 Fix::NveSphere { group } => nve_final(&mut self.particles, *group, dt),
                 Fix::MoveLinear(m) => move_linear_final(&mut self.particles, m, dt),
-                Fix::MoveRotate(_) | Fix::MoveMesh { .. } | Fix::WallReflect(_) => {}
+                Fix::MoveRotate(_)
+                | Fix::MoveMesh { .. }
+                | Fix::MoveMeshRotate { .. }
+                | Fix::WallReflect(_) => {}
             }
         }
         Ok(())
@@ -148,7 +172,10 @@ impl Simulation {
             }
             rebuild |= (x - self.neighbor.built_at[i]).norm_squared() > trigger;
         }
-        rebuild |= self.meshes.iter().any(|m| m.moved.norm_squared() > trigger);
+        rebuild |= self
+            .meshes
+            .iter()
+            .any(|m| (m.moved.norm() + m.rotated).powi(2) > trigger);
         Ok(rebuild)
     }
 

@@ -40,7 +40,7 @@ impl Executor<'_> {
         Ok(())
     }
 
-    fn data_file(&self) -> Result<DataFile, String> {
+    pub(super) fn data_file(&self) -> Result<DataFile, String> {
         let b = self.st.box_spec.ok_or(
             "write_data before the simulation box is defined (create_box or read_data first)",
         )?;

@@ -138,6 +138,7 @@ impl State {
         let domain = Domain::new(b.lo, b.hi, periodic).map_err(|e| e.to_string())?;
         let mut sim = Simulation::new(domain, table, self.dt, NeighborSettings { skin: self.skin })
             .map_err(|e| e.to_string())?;
+        sim.set_clock(self.clock0.0, self.clock0.1);
         sim.set_threads(self.opts.threads)
             .map_err(|e| e.to_string())?;
         sim.set_lanes(self.opts.lanes);

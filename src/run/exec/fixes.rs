@@ -221,8 +221,16 @@ impl Executor<'_> {
                 if m.wall.is_none() {
                     return Err(err(s, format!("mesh '{mesh}' is not used by a fix wall/gran yet: the engine moves wall meshes only (define the fix wall/gran first)")));
                 }
-                let velocity = match motion {
-                    MeshMotion::Linear(v) => Vector3::from(*v),
+                let (velocity, rotate) = match motion {
+                    MeshMotion::Linear(v) => (Vector3::from(*v), None),
+                    MeshMotion::Rotate {
+                        origin,
+                        axis,
+                        period,
+                    } => (
+                        Vector3::zeros(),
+                        Some((Vector3::from(*origin), Vector3::from(*axis), *period)),
+                    ),
                     MeshMotion::LinearVariable(_) => {
                         return Err(err(s, "move/mesh linear/variable is not supported yet: the engine has no call to change a mesh velocity during a run (use linear, one fix per velocity segment)"))
                     }
@@ -230,6 +238,7 @@ impl Executor<'_> {
                 FixKind::MoveMesh {
                     mesh: mesh.clone(),
                     velocity,
+                    rotate,
                     handle: None,
                 }
             }
@@ -297,6 +306,7 @@ impl Executor<'_> {
             .map_err(|m| err(s, m))?,
             FixStyle::DtAdapt(d) => self.adapt_kind(d).map_err(|m| err(s, m))?,
             FixStyle::Halt(h) => FixKind::Halt(h.clone()),
+            FixStyle::Momentum(m) => FixKind::Momentum { spec: *m, mask },
             FixStyle::Adapt { every, variable } => {
                 if self.interp.variables().style(variable)
                     != Some(crate::deck::vars::VariableStyle::Atom)
@@ -378,6 +388,14 @@ impl Executor<'_> {
             }
         }
         self.st.fixes.push(entry);
+        if matches!(f.style, FixStyle::InsertStream(_)) {
+            let k = self.st.fixes.len() - 1;
+            if let Err(m) = self.restore_stream(k) {
+                let e = self.st.fixes.pop().expect("just pushed");
+                let _ = self.st.close_fix_files(e.kind);
+                return Err(err(s, m));
+            }
+        }
         if self.st.sim.is_some() {
             let k = self.st.fixes.len() - 1;
             if let Err(m) = self.st.activate(k) {
@@ -561,12 +579,20 @@ impl State {
                 )
             }
             FixKind::MoveMesh {
-                velocity, handle, ..
+                velocity,
+                rotate,
+                handle,
+                ..
             } => {
                 let h = mesh_handle.expect("looked up above");
                 *handle = Some(
-                    sim.add_move_mesh_linear(h, *velocity)
-                        .map_err(|e| e.to_string())?,
+                    match rotate {
+                        Some((origin, axis, period)) => {
+                            sim.add_move_mesh_rotate(h, *origin, *axis, *period)
+                        }
+                        None => sim.add_move_mesh_linear(h, *velocity),
+                    }
+                    .map_err(|e| e.to_string())?,
                 );
             }
             FixKind::MeshWall { .. } => unreachable!("handled above"),
@@ -599,7 +625,7 @@ impl State {
             | FixKind::DtAdapt(_)
             | FixKind::Halt(_) => {}
             FixKind::Fill(_) | FixKind::Heat(_) | FixKind::AdaptAtom { .. } => {}
-            FixKind::CheckTimestep { .. } => {}
+            FixKind::CheckTimestep { .. } | FixKind::Momentum { .. } => {}
         }
         Ok(())
     }

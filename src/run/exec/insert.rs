@@ -57,6 +57,15 @@ pub(crate) struct PackState {
     pub(crate) mass: f64,
 }
 
+impl PackState {
+    /// `reset_timestep`: the insertion schedule moves by `delta` steps (LIGGGHTS'
+    /// FixInsert::reset_timestep).
+    pub(super) fn shift_steps(&mut self, delta: i64) {
+        let every = self.spec.insert_every.unwrap_or(1);
+        self.first = super::stream::phase(self.first as i64 + delta, every);
+    }
+}
+
 pub(super) fn seeded(seed: u64) -> ChaCha8Rng {
     ChaCha8Rng::seed_from_u64(seed)
 }

@@ -238,6 +238,7 @@ impl Executor<'_> {
     /// Per-step outputs in LIGGGHTS' order: fixes (ave/time, print) in creation order, then
     /// dumps. `setup`: the set-up of a run (fix print does not print then).
     pub(super) fn end_of_step(&mut self, s: &Statement, setup: bool) -> Result<(), DeckError> {
+        self.momentum_step(setup);
         let step = self.st.step();
         let run_err =
             |origin: &Origin, what: &str, m: String| err(s, format!("{what} ({origin}): {m}"));

@@ -119,9 +119,11 @@ pub(crate) enum FixKind {
         attached: bool,
     },
     Mesh(MeshEntry),
+    /// `move/mesh`: linear at `velocity`, or turning (`rotate`: origin, axis, period).
     MoveMesh {
         mesh: String,
         velocity: Vector3<f64>,
+        rotate: Option<(Vector3<f64>, Vector3<f64>, f64)>,
         handle: Option<FixHandle>,
     },
     AveTime(AveTimeState),
@@ -164,6 +166,11 @@ pub(crate) enum FixKind {
     },
     /// `heat/gran` (exec/heat.rs).
     Heat(Box<super::heat::HeatState>),
+    /// `momentum` (exec/momentum.rs).
+    Momentum {
+        spec: Momentum,
+        mask: u32,
+    },
 }
 
 /// A `fix` of the deck.
@@ -262,6 +269,11 @@ pub(crate) struct State {
     pub(super) stability: stability::StabilityWatch,
     /// The runs so far, grouped by the deck's labels (exec/stages.rs).
     pub(super) stages: Vec<crate::run::StageTime>,
+    /// The step counter and simulated time (s) before the engine exists (`read_restart`,
+    /// `reset_timestep`); the engine starts from them.
+    pub(crate) clock0: (u64, f64),
+    /// The `insert/stream` states of a restart file, taken by the fix of the same ID.
+    pub(super) restart_streams: Vec<crate::deck::restart::StreamSave>,
 }
 
 impl State {
@@ -320,9 +332,12 @@ impl State {
         self.dt
     }
 
-    /// The current step (0 before the engine exists).
+    /// The current step (before the engine exists: 0, or the step `read_restart` or
+    /// `reset_timestep` set).
     pub(crate) fn step(&self) -> u64 {
-        self.sim.as_ref().map_or(0, |s| s.current_step())
+        self.sim
+            .as_ref()
+            .map_or(self.clock0.0, |s| s.current_step())
     }
 
     pub(super) fn next_id(&self) -> u64 {

@@ -40,11 +40,12 @@ const TINY: f64 = 1e-12;
 pub(super) struct Waiting {
     spec: ParticleSpec,
     density: f64,
-    /// Where it was inserted, m, and at which step.
+    /// Where it was inserted, m, and at which step (negative after a `reset_timestep` to a
+    /// smaller step).
     origin: Vector3<f64>,
-    inserted: u64,
+    inserted: i64,
     /// The step at which it reaches the face.
-    release: u64,
+    release: i64,
 }
 
 /// `insert/stream` between insertions.
@@ -268,7 +269,7 @@ impl State {
             }
             st.waiting.extend(placed);
         }
-        self.stream_release(k, |w| w.release <= next, next)?;
+        self.stream_release(k, |w| w.release <= next as i64, next)?;
         Ok(lines)
     }
 
@@ -296,11 +297,11 @@ impl State {
         st.waiting = stay;
         let first_id = self.parts().id.iter().cloned().max().unwrap_or(0) + 1;
         for (id, w) in (first_id..).zip(go) {
-            let moved = next.min(w.release).saturating_sub(w.inserted);
+            let moved = (next as i64).min(w.release) - w.inserted;
             let mut spec = w.spec;
             spec.id = id;
-            spec.position = w.origin + v_normal * (moved as f64 * dt);
-            if next < w.release {
+            spec.position = w.origin + v_normal * (moved.max(0) as f64 * dt);
+            if (next as i64) < w.release {
                 spec.velocity = v_normal;
             }
             self.add_particle(&spec, w.density)?;
@@ -343,7 +344,7 @@ impl State {
                 }
             }
             for w in &st.waiting {
-                let x = w.origin + st.v_normal * ((step - w.inserted) as f64 * dt);
+                let x = w.origin + st.v_normal * ((step as i64 - w.inserted) as f64 * dt);
                 grid.insert(x, w.spec.radius);
             }
         }
@@ -413,13 +414,112 @@ impl State {
                     },
                     density: d.density,
                     origin: x,
-                    inserted: step,
-                    release: step + n_steps,
+                    inserted: step as i64,
+                    release: (step + n_steps) as i64,
                 });
                 continue 'particles;
             }
             break;
         }
         Ok(out)
+    }
+}
+
+impl StreamState {
+    /// What a restart file keeps of this fix (deck/restart.rs).
+    pub(super) fn save(&self, id: &str) -> crate::deck::restart::StreamSave {
+        use crate::deck::restart::{StreamSave, WaitingSave};
+        let seed: String = self
+            .rng
+            .get_seed()
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+        StreamSave {
+            id: id.to_string(),
+            first: self.first as i64,
+            inserted: self.inserted,
+            mass: self.mass,
+            rng_seed: seed,
+            rng_word: self.rng.get_word_pos(),
+            waiting: self
+                .waiting
+                .iter()
+                .map(|w| WaitingSave {
+                    inserted: w.inserted,
+                    release: w.release,
+                    atom_type: w.spec.atom_type,
+                    group: w.spec.group,
+                    radius: w.spec.radius,
+                    mass: w.spec.mass,
+                    density: w.density,
+                    origin: w.origin.into(),
+                    velocity: w.spec.velocity.into(),
+                    omega: w.spec.omega.into(),
+                })
+                .collect(),
+        }
+    }
+
+    /// Continue from a restart file's state: the counts, the schedule, the random generator
+    /// and the waiting particles (LIGGGHTS' FixInsert restart: ninserted, massinserted, the
+    /// insertion steps, the generator; its waiting particles are atoms of the restart file).
+    pub(super) fn restore(&mut self, r: &crate::deck::restart::StreamSave) -> Result<(), String> {
+        let bytes: Vec<u8> = (0..r.rng_seed.len() / 2)
+            .filter_map(|i| u8::from_str_radix(r.rng_seed.get(2 * i..2 * i + 2)?, 16).ok())
+            .collect();
+        let seed: [u8; 32] = bytes.try_into().map_err(|_| {
+            format!(
+                "restart file: the random seed of fix '{}' is not 32 hex bytes",
+                r.id
+            )
+        })?;
+        use rand::SeedableRng as _;
+        self.rng = ChaCha8Rng::from_seed(seed);
+        self.rng.set_word_pos(r.rng_word);
+        self.first = phase(r.first, self.every);
+        self.inserted = r.inserted;
+        self.mass = r.mass;
+        self.waiting = r
+            .waiting
+            .iter()
+            .map(|w| Waiting {
+                spec: ParticleSpec {
+                    id: 0,
+                    atom_type: w.atom_type,
+                    group: w.group,
+                    radius: w.radius,
+                    mass: w.mass,
+                    position: Vector3::from(w.origin),
+                    velocity: Vector3::from(w.velocity),
+                    omega: Vector3::from(w.omega),
+                },
+                density: w.density,
+                origin: Vector3::from(w.origin),
+                inserted: w.inserted,
+                release: w.release,
+            })
+            .collect();
+        Ok(())
+    }
+
+    /// `reset_timestep`: the schedule and the waiting particles' steps move by `delta` (as
+    /// LIGGGHTS' FixInsertStream::reset_timestep shifts its insertion and release steps).
+    pub(super) fn shift_steps(&mut self, delta: i64) {
+        self.first = phase(self.first as i64 + delta, self.every);
+        for w in &mut self.waiting {
+            w.inserted += delta;
+            w.release += delta;
+        }
+    }
+}
+
+/// An insertion schedule's first step after a shift: itself when not negative, else the first
+/// step ≥ 0 of the same phase modulo `every` (the insertions due from then on are the same).
+pub(super) fn phase(first: i64, every: u64) -> u64 {
+    if first >= 0 {
+        first as u64
+    } else {
+        first.rem_euclid(every.max(1) as i64) as u64
     }
 }
