@@ -20,7 +20,8 @@ if [ ${#list[@]} = 0 ]; then
   list=(cohesion/in.noCohesion:2000 cohesion/in.cohesion:2000 contactModels/in.newModels:2000
         hysteresis/in.noHysteresis:2000 heatTransfer_1:2000 heatTransfer_2:2000
         packing:2000 meshGran:2000 conveyor:2000 chute_wear:2000 mesh_tet:2000
-        insert_stream/in.insert_stream:2000 hydrogel_default:200)
+        insert_stream/in.insert_stream:2000 fluidizedBedTempParScale/in.liggghts_init:2000
+        movingMeshGran:2000 hydrogel_default:200)
 fi
 examples="${LIGGGHTS_EXAMPLES:-/usr/share/doc/liggghts/examples/LIGGGHTS/Tutorials_public}"
 for item in "${list[@]}"; do

@@ -10,6 +10,13 @@ Prints one line per quantity: name, LIGGGHTS value, mcdem value, relative differ
 
 compares one column (1-based after TimeStep) of two `fix ave/time` files at their common steps:
 R² = 1 − Σ(m − l)²/Σ(l − l̄)², LIGGGHTS the reference, and the peak values.
+    examples_compare.py --stl LIGGGHTS_STL MCDEM_STL
+
+the largest node distance between two mesh dumps (`dump mesh/stl`, ASCII or binary).
+    examples_compare.py --released VTK...
+
+per custom/vtk snapshot: the particle count and how many have vy < -0.25 (insert_stream's
+released particles: LIGGGHTS dumps waiting ones too, at vy = 0).
 
 Quantities: the last thermo row (each column by position), the particles and mass inserted so
 far (the last "a total of" line), and from the last custom/vtk snapshot of each engine with the
@@ -111,9 +118,43 @@ def r2(lfile, mfile, column):
           f"peak |value| liggghts {max(map(abs, l)):.6g} mcdem {max(map(abs, m)):.6g}")
 
 
+def stl_vertices(path):
+    data = open(path, "rb").read()
+    if data[:5] == b"solid" and b"vertex" in data[:2000]:
+        return [tuple(map(float, l.split()[1:4])) for l in data.decode().splitlines()
+                if l.strip().startswith("vertex")]
+    import struct
+    n = struct.unpack("<I", data[80:84])[0]
+    out = []
+    for k in range(n):
+        v = struct.unpack("<12f", data[84 + 50 * k:84 + 50 * k + 48])
+        out += [tuple(v[3 + 3 * j:6 + 3 * j]) for j in range(3)]
+    return out
+
+
+def vtk_vectors(path, name):
+    tok = open(path, errors="replace").read().split()
+    for k in range(len(tok) - 3):
+        if tok[k] == name and tok[k + 1] == "3" and tok[k + 3] == "double":
+            n = int(tok[k + 2])
+            return [float(x) for x in tok[k + 4:k + 4 + 3 * n]]
+    return []
+
+
 def main():
     if sys.argv[1] == "--r2":
         r2(sys.argv[2], sys.argv[3], int(sys.argv[4]))
+        return
+    if sys.argv[1] == "--stl":
+        a, b = stl_vertices(sys.argv[2]), stl_vertices(sys.argv[3])
+        d = max(max(abs(x - y) for x, y in zip(p, q)) for p, q in zip(a, b))
+        print(f"{len(a)} and {len(b)} vertices: largest node distance {d:.3g} m")
+        return
+    if sys.argv[1] == "--released":
+        for f in sys.argv[2:]:
+            v = vtk_vectors(f, "v")
+            vy = v[1::3]
+            print(f"{f}: {len(vy)} particles, {sum(1 for x in vy if x < -0.25)} with vy < -0.25")
         return
     mdir, ldir, deck = sys.argv[1:4]
     values = []

@@ -631,9 +631,25 @@ fn meshes() {
             motion: MeshMotion::LinearVariable(["zero".into(), "zero".into(), "vz".into()])
         }
     );
+    assert_eq!(
+        fix("fix mv all move/mesh mesh top rotate origin 0 0 0.1 axis 0 1 0 period 2."),
+        FixStyle::MoveMesh {
+            mesh: "top".into(),
+            motion: MeshMotion::Rotate {
+                origin: [0.0, 0.0, 0.1],
+                axis: [0.0, 1.0, 0.0],
+                period: 2.0
+            }
+        }
+    );
     assert!(
-        e("fix mv all move/mesh mesh top rotate origin 0 0 0 axis 0 0 1 period 1")
-            .contains("unknown move/mesh style 'rotate'")
+        e("fix mv all move/mesh mesh top rotate origin 0 0 0 axis 0 0 1 period 0")
+            .contains("period (s) must be > 0")
+    );
+    assert!(e("fix mv all move/mesh mesh top rotate axis 0 0 1 period 1").contains("origin"));
+    assert!(
+        e("fix mv all move/mesh mesh top wiggle amplitude 0 0 1 period 1")
+            .contains("unknown move/mesh style 'wiggle'")
     );
     assert!(e("fix mv all move/mesh top linear 0 0 1").contains("expected 'mesh MESH-ID'"));
 }
