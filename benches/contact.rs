@@ -66,6 +66,7 @@ fn one_contact() -> (ContactInput<'static>, ContactHistory) {
     let history = ContactHistory {
         max_overlap: 5e-6,
         tangential_displacement: [0.0; 3],
+        ..Default::default()
     };
     (input, history)
 }
@@ -114,6 +115,7 @@ fn contact_set(law: &PairLaw) -> Vec<(ContactInput<'static>, ContactConstants, C
             let history = ContactHistory {
                 max_overlap,
                 tangential_displacement: (tangent * xi).into(),
+                ..Default::default()
             };
             (input, constants, history)
         })

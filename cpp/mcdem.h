@@ -24,10 +24,10 @@ extern "C" {
 #endif
 
 /** Version of this ABI; bump when a struct layout or a function signature changes. */
-#define MCDEM_ABI_VERSION 6
+#define MCDEM_ABI_VERSION 7
 
 /** Number of doubles of per-contact history (mcdem_history viewed as a flat array). */
-#define MCDEM_HISTORY_LEN 4
+#define MCDEM_HISTORY_LEN 7
 /** Number of doubles in mcdem_normal_history. */
 #define MCDEM_NORMAL_HISTORY_LEN 6
 
@@ -138,7 +138,9 @@ typedef enum mcdem_rolling {
     /** No rolling friction (default). */
     MCDEM_ROLLING_OFF = 0,
     /** LIGGGHTS `rolling_friction cdt`. */
-    MCDEM_ROLLING_CDT = 1
+    MCDEM_ROLLING_CDT = 1,
+    /** LIGGGHTS `rolling_friction epsd2`: spring k_r = k_t R*^2 capped at the CDT torque. */
+    MCDEM_ROLLING_EPSD2 = 2
 } mcdem_rolling;
 
 /** Branch of the hysteretic normal law on which an evaluation landed. */
@@ -222,10 +224,11 @@ typedef struct mcdem_pair_coefficients {
 typedef struct mcdem_law mcdem_law;
 
 /** Per-contact history. Zero-initialise at contact creation. As a flat array of
- *  MCDEM_HISTORY_LEN doubles: [delta_max, xi_x, xi_y, xi_z]. */
+ *  MCDEM_HISTORY_LEN doubles: [delta_max, xi_x, xi_y, xi_z, Mr_x, Mr_y, Mr_z]. */
 typedef struct mcdem_history {
     double delta_max;                  /**< maximum overlap of the current contact, m */
     double tangential_displacement[3]; /**< accumulated tangential displacement xi, m */
+    double rolling_torque[3];          /**< EPSD2 spring rolling torque (on j; i gets -Mr), N m */
 } mcdem_history;
 
 /** One contact, seen from particle i. */

@@ -47,6 +47,7 @@ fn main() {
     let mut h = ContactHistory {
         max_overlap: 5e-6,
         tangential_displacement: [0.0; 3],
+        ..Default::default()
     };
     let mut sum = 0.0;
     let t = Instant::now();

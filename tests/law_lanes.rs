@@ -208,6 +208,7 @@ fn case(
         history: ContactHistory {
             max_overlap: max_fraction * overlap.max(0.0),
             tangential_displacement: xi,
+            ..Default::default()
         },
         input,
     }

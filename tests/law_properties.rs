@@ -260,7 +260,48 @@ fn evaluation_without_history_update_has_no_side_effects() {
     assert_eq!(a.branch, Branch::Adhesive);
     // As a flat LIGGGHTS history array.
     assert_eq!(h.as_slice()[0], h.max_overlap);
-    assert_eq!(&h.as_slice()[1..], &h.tangential_displacement);
+    assert_eq!(&h.as_slice()[1..4], &h.tangential_displacement);
+    assert_eq!(&h.as_slice()[4..], &h.rolling_torque);
+}
+
+#[test]
+fn epsd2_keeps_its_torque_in_the_history_and_drops_it_at_separation() {
+    let mut c = paper_coefficients(0.352, 0.0);
+    c.coefficient_rolling_friction = 0.3;
+    let options = Options {
+        rolling: Rolling::Epsd2,
+        ..Options::default()
+    };
+    let law = law(c, options);
+    assert!(law.needs_history() && law.makes_torque());
+    let mut h = ContactHistory::default();
+    let mut inp = contact_input(2e-6, R, R);
+    inp.dt = 1e-8;
+    inp.omega_i = Vector3::new(0.0, 20.0, 0.0);
+    let first = law.evaluate(&inp, &mut h).unwrap();
+    let m1 = Vector3::from(h.rolling_torque);
+    // k_r = k_t R*^2 loaded by the relative rotation of one step (the normal is x: ω_y rolls)
+    let kr = first.kt * (R / 2.0) * (R / 2.0);
+    assert!(
+        (m1.y - kr * 20.0 * 1e-8).abs() <= 1e-12 * m1.y.abs(),
+        "{m1}"
+    );
+    // i gets −M, j +M, on top of the tangential torques (zero here: no sliding velocity yet)
+    let second = law.evaluate(&inp, &mut h).unwrap();
+    let m2 = Vector3::from(h.rolling_torque);
+    assert!((m2.y - 2.0 * m1.y).abs() <= 1e-12 * m2.y.abs());
+    let tangential_i = second.torque_i + m2;
+    let tangential_j = second.torque_j - m2;
+    assert!((tangential_i - tangential_j).norm() <= 1e-9 * m2.norm().max(tangential_i.norm()));
+    // without a history update nothing is stored
+    inp.update_history = false;
+    law.evaluate(&inp, &mut h).unwrap();
+    assert_eq!(Vector3::from(h.rolling_torque), m2);
+    // separation drops it
+    inp.update_history = true;
+    inp.overlap = -1e-7;
+    law.evaluate(&inp, &mut h).unwrap();
+    assert_eq!(h.rolling_torque, [0.0; 3]);
 }
 
 #[test]
@@ -394,6 +435,7 @@ proptest! {
         let start = ContactHistory {
             max_overlap: max_fraction * overlap,
             tangential_displacement: xi,
+            ..Default::default()
         };
         let (mut h_fixed, mut h_general) = (start, start);
         let fixed = law.evaluate_with_constants(&c, &input, &mut h_fixed);

@@ -77,7 +77,7 @@ fn the_parser_takes_every_listed_name_and_refuses_others() {
         (COHESION_MODELS, "pair_style gran model hertz cohesion {}"),
         (
             ROLLING_MODELS,
-            "pair_style gran model hertz rolling_friction {}",
+            "pair_style gran model hertz tangential history rolling_friction {}",
         ),
     ];
     for (names, line) in models {

@@ -6,7 +6,7 @@
  * What this shim owns, and what it leaves to LIGGGHTS:
  *   - It evaluates the normal part of every contact with mcdem_normal_evaluate() and writes
  *     Fn, kn, kt, gamman, gammat back into SurfacesIntersectData. LIGGGHTS' own tangential
- *     (`history` / `no_history`) and rolling (`cdt`) models then read them, exactly as they do
+ *     (`history` / `no_history`) and rolling (`cdt`, `epsd2`) models then read them, exactly as they do
  *     after `model hertz` (kn * deltan is the normal force CDT rolling uses).
  *   - Per-contact history: mcdem_normal_history (cpp/mcdem.h) as MCDEM_NORMAL_HISTORY_LEN
  *     consecutive values: delta_max (docs/model.md Eq. 9), advanced only when computeflag &&
@@ -50,7 +50,7 @@
  *     above, by the same rules.
  *
  * Material parameters: fix property/global youngsModulus, poissonsRatio (peratomtype);
- * coefficientRestitution, coefficientFriction, coefficientRollingFriction (rolling cdt only),
+ * coefficientRestitution, coefficientFriction, coefficientRollingFriction (rolling cdt or epsd2 only),
  * UnloadingStiffness (k2/k1), coefficientAdhesionStiffness (kc/k1), coefficientPlasticityDepth
  * (phi_f), multicontactPrefactor (beta), pullOffForce (F0, optional, default 0),
  * LoadingStiffness (k1, N/m, overlap_exponent 1 only) — all peratomtypepair.
@@ -69,7 +69,7 @@
  *                                                     only mcdem run implements it so far)
  *   cdt_force elastic_actual|liggghts_virgin          (default elastic_actual)
  *   tangential_damping on|off (default on), limitForce on|off (default off),
- *   clamp_pressure on|off (default off), torsionTorque on|off (default off, shared with cdt)
+ *   clamp_pressure on|off (default off), torsionTorque on|off (default off, shared with cdt and epsd2)
  */
 #ifndef MCDEM_NORMAL_MODEL_MCDEM_H
 #define MCDEM_NORMAL_MODEL_MCDEM_H
@@ -118,6 +118,7 @@ static const int MCDEM = MCDEM_NORMAL_MODEL_ID;
 #define MCDEM_FOR_EACH_COMBINATION(X)          \
     X(TANGENTIAL_HISTORY, ROLLING_OFF)         \
     X(TANGENTIAL_HISTORY, ROLLING_CDT)         \
+    X(TANGENTIAL_HISTORY, ROLLING_EPSD2)       \
     X(TANGENTIAL_NO_HISTORY, ROLLING_OFF)      \
     X(TANGENTIAL_NO_HISTORY, ROLLING_CDT)
 
@@ -417,7 +418,7 @@ public:
         settings.registerOnOff("tangential_damping", tangential_damping_, true);
         settings.registerOnOff("limitForce", limit_force_, false);
         settings.registerOnOff("clamp_pressure", clamp_pressure_, false);
-        // the same keyword as LIGGGHTS' rolling_friction cdt: both see one value
+        // the same keyword as LIGGGHTS' rolling_friction cdt and epsd2: both see one value
         settings.registerOnOff("torsionTorque", torsion_torque_, false);
         // the wall's geometry, not the law: mirrored contacts behind a flat mesh (see below)
         settings.registerOnOff("one_sided", one_sided_, false);
@@ -902,13 +903,13 @@ private:
         ntypes_ = max_type;
         const int n = ntypes_;
         const bool linear = exponent_ == MCDEM_EXPONENT_LINEAR;
-        const bool cdt = rolling_ == MCDEM_ROLLING_CDT;
+        const bool rolling = rolling_ != MCDEM_ROLLING_OFF;  // cdt or epsd2
 
         std::vector<double> restitution, friction, rolling_friction, unloading, adhesion, plasticity,
             pull_off, prefactor, loading;
         read_pair_property("coefficientRestitution", "coefficient of restitution e", true, 0.0, restitution);
         read_pair_property("coefficientFriction", "sliding friction coefficient mu", true, 0.0, friction);
-        if (cdt)
+        if (rolling)
             read_pair_property("coefficientRollingFriction", "rolling friction coefficient mu_r", true, 0.0,
                                rolling_friction);
         else
@@ -999,7 +1000,7 @@ private:
                       choice_name(MC_EVAL_CHOICES, mc_eval_),
                       choice_name(CDT_FORCE_CHOICES, cdt_force_),
                       tangential_ == MCDEM_TANGENTIAL_HISTORY ? "history" : "no_history",
-                      rolling_ == MCDEM_ROLLING_CDT ? "cdt" : "off", tangential_damping_ ? "on" : "off",
+                      rolling_ == MCDEM_ROLLING_CDT ? "cdt" : rolling_ == MCDEM_ROLLING_EPSD2 ? "epsd2" : "off", tangential_damping_ ? "on" : "off",
                       limit_force_ ? "on" : "off", clamp_pressure_ ? "on" : "off", torsion_torque_ ? "on" : "off",
                       MCDEM_STRESS_FIX_NAME, one_sided_ ? ", one_sided on" : "");
         if (screen) std::fputs(line, screen);
@@ -1129,7 +1130,9 @@ inline bool detect_submodels(LIGGGHTS::ContactModels::ContactModelBase *cmb, int
             cmb)) {                                                                                    \
         tangential = (TANGENTIAL == TANGENTIAL_HISTORY) ? MCDEM_TANGENTIAL_HISTORY                    \
                                                         : MCDEM_TANGENTIAL_NO_HISTORY;                 \
-        rolling = (ROLLING == ROLLING_CDT) ? MCDEM_ROLLING_CDT : MCDEM_ROLLING_OFF;                    \
+        rolling = (ROLLING == ROLLING_CDT)     ? MCDEM_ROLLING_CDT                                     \
+                  : (ROLLING == ROLLING_EPSD2) ? MCDEM_ROLLING_EPSD2                                   \
+                                               : MCDEM_ROLLING_OFF;                                    \
         return true;                                                                                   \
     }
     MCDEM_FOR_EACH_COMBINATION(MCDEM_DETECT)

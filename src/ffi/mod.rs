@@ -141,7 +141,11 @@ pub fn options_from_c(o: &b::mcdem_options) -> Result<Options, (Status, String)>
             o.tangential,
             &[Tangential::History, Tangential::NoHistory, Tangential::Off],
         )?,
-        rolling: enum_value("rolling", o.rolling, &[Rolling::Off, Rolling::Cdt])?,
+        rolling: enum_value(
+            "rolling",
+            o.rolling,
+            &[Rolling::Off, Rolling::Cdt, Rolling::Epsd2],
+        )?,
         tangential_damping: flag("tangential_damping", o.tangential_damping)?,
         limit_force: flag("limit_force", o.limit_force)?,
         torsion_torque: flag("torsion_torque", o.torsion_torque)?,

@@ -14,7 +14,7 @@ use super::pair::{ContactConstants, PairKind, PairLaw, RadiusConstants};
 use super::params::{
     AreaMode, CdtForce, Exponent, Options, PressureMode, Rolling, Tangential, WallMode,
 };
-use super::rolling::cdt_torque;
+use super::rolling::{cdt_torque, epsd2_torque};
 use super::stress::{branch_length, trace_contribution};
 use super::tangential::{history_force, tangential_torques, tangential_velocity, viscous_force};
 
@@ -27,15 +27,19 @@ pub struct ContactHistory {
     pub max_overlap: f64,
     /// Accumulated tangential displacement ξ, m.
     pub tangential_displacement: [f64; 3],
+    /// The spring rolling torque M_r of `rolling_friction epsd2` after the last step, N·m (the
+    /// torque on j; i gets −M_r). Zero for the other rolling models.
+    pub rolling_torque: [f64; 3],
 }
 
 /// Number of `f64` in a [`ContactHistory`].
-pub const HISTORY_LEN: usize = 4;
+pub const HISTORY_LEN: usize = 7;
 
 impl ContactHistory {
     /// View as LIGGGHTS' flat history slots.
     pub fn as_slice(&self) -> &[f64; HISTORY_LEN] {
-        // SAFETY: repr(C) struct of four f64 with no padding has the layout of [f64; 4].
+        // SAFETY: repr(C) struct of HISTORY_LEN f64 with no padding has the layout of
+        // [f64; HISTORY_LEN].
         unsafe { &*(self as *const ContactHistory as *const [f64; HISTORY_LEN]) }
     }
     /// Mutable view as LIGGGHTS' flat history slots.
@@ -369,20 +373,38 @@ impl PairLaw {
         // Rolling (Eqs. 34–35), with LIGGGHTS' normal force kn·δ.
         let cdt_force = normal.cdt_force;
         let (mut torque_i, mut torque_j) = (torque_t_i, torque_t_j);
-        if opts.rolling == Rolling::Cdt {
+        if opts.rolling != Rolling::Off {
             let w = if wall {
                 input.omega_i
             } else {
                 input.omega_i - input.omega_j
             };
-            let m = cdt_torque(
-                n,
-                &w,
-                coef.coefficient_rolling_friction,
-                cdt_force,
-                c.effective_radius,
-                opts.torsion_torque,
-            );
+            let m = if opts.rolling == Rolling::Cdt {
+                cdt_torque(
+                    n,
+                    &w,
+                    coef.coefficient_rolling_friction,
+                    cdt_force,
+                    c.effective_radius,
+                    opts.torsion_torque,
+                )
+            } else {
+                let m = epsd2_torque(
+                    n,
+                    &w,
+                    &Vector3::from(history.rolling_torque),
+                    kt,
+                    coef.coefficient_rolling_friction,
+                    normal_force,
+                    c.effective_radius,
+                    input.dt,
+                    opts.torsion_torque,
+                );
+                if input.update_history {
+                    history.rolling_torque = m.into();
+                }
+                m
+            };
             torque_i -= m;
             if !wall {
                 torque_j += m;

@@ -381,6 +381,7 @@ impl LaneOutput {
         ContactHistory {
             max_overlap: self.max_overlap.0[l],
             tangential_displacement: [d.x, d.y, d.z],
+            rolling_torque: [0.0; 3],
         }
     }
 }

@@ -155,11 +155,12 @@ impl PairLaw {
     pub fn needs_history(&self) -> bool {
         self.coefficients.unloading_stiffness > 1.0
             || self.options.tangential == Tangential::History
+            || self.options.rolling == Rolling::Epsd2
     }
 
     /// Whether the law produces torques (any tangential force or rolling resistance).
     pub fn makes_torque(&self) -> bool {
-        self.options.tangential != Tangential::Off || self.options.rolling == Rolling::Cdt
+        self.options.tangential != Tangential::Off || self.options.rolling != Rolling::Off
     }
 
     /// The law in one line, as `mcdem run` prints each distinct law: E*, the pair coefficients,

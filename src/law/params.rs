@@ -121,6 +121,9 @@ pub enum Rolling {
     Off,
     /// Constant directional torque (LIGGGHTS `rolling_friction cdt`).
     Cdt,
+    /// Elastic–plastic spring rolling torque with k_r = k_t·R*² and the CDT torque as its limit
+    /// (LIGGGHTS `rolling_friction epsd2`; needs `tangential history`).
+    Epsd2,
 }
 
 /// The law's options; `Options::default()` is the decisions table of docs/model.md.
@@ -144,13 +147,14 @@ pub struct Options {
     pub cdt_force: CdtForce,
     /// Tangential model (pair style keyword `tangential history|no_history|off`; default history).
     pub tangential: Tangential,
-    /// Rolling model (pair style keyword `rolling_friction off|cdt`; default off).
+    /// Rolling model (pair style keyword `rolling_friction off|cdt|epsd2`; default off).
     pub rolling: Rolling,
     /// Tangential viscous damping (LIGGGHTS `tangential_damping`, default on).
     pub tangential_damping: bool,
     /// Clamp the total normal force at ≥ 0 (LIGGGHTS `limitForce`; default off).
     pub limit_force: bool,
-    /// Keep the torsional component of the CDT torque (default off).
+    /// Keep the torsional component of the rolling torque, CDT or EPSD2 (LIGGGHTS
+    /// `torsionTorque`; default off).
     pub torsion_torque: bool,
     /// Clamp the pair pressure P at ≥ 0 (default off: the formula is linear).
     pub clamp_pressure: bool,
@@ -256,6 +260,7 @@ impl Options {
             match self.rolling {
                 Rolling::Off => "off",
                 Rolling::Cdt => "cdt",
+                Rolling::Epsd2 => "epsd2",
             },
             on_off(self.tangential_damping),
             on_off(self.limit_force),

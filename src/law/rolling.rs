@@ -1,4 +1,5 @@
-//! Constant-directional-torque rolling friction (paper Eq. 5, docs/model.md §8, Eqs. 34–35).
+//! Rolling resistance: the constant directional torque (CDT; paper Eq. 5, docs/model.md §8,
+//! Eqs. 34–35) and the elastic–plastic spring torque EPSD2 (docs/model.md §8, Eqs. 35a–35b).
 
 use nalgebra::Vector3;
 
@@ -25,5 +26,107 @@ pub fn cdt_torque(
         m
     } else {
         Vector3::zeros()
+    }
+}
+
+/// The EPSD2 rolling torque M (N·m; τ_i −= M, τ_j += M, as [`cdt_torque`]), which is also the
+/// contact's new rolling history. A rotational spring of stiffness k_r = k_t·R*² is loaded by the
+/// relative rotation of the step, ω_rel·Δt, on top of the stored torque `stored` (N·m), and the
+/// sum is capped at the CDT torque μ_r·R*·|F_n| (`normal_force` is the total normal force, N):
+/// M = cap(M_old + k_r·Δt·ω_rel). Without `torsion_torque` the component of ω_rel along the normal
+/// is removed first. The stored torque is not rotated with the contact (as in LIGGGHTS).
+///
+/// Unlike CDT, the torque changes by at most k_r·|ω_rel|·Δt in a step, so it does not flip its
+/// sign when a step overshoots ω_rel = 0; with k_r = k_t·R*² the rotational spring is no stiffer
+/// than the tangential one, so the tangential time step bounds it too.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn epsd2_torque(
+    normal: &Vector3<f64>,
+    relative_omega: &Vector3<f64>,
+    stored: &Vector3<f64>,
+    tangential_stiffness: f64,
+    coefficient: f64,
+    normal_force: f64,
+    effective_radius: f64,
+    dt: f64,
+    torsion_torque: bool,
+) -> Vector3<f64> {
+    let w = if torsion_torque {
+        *relative_omega
+    } else {
+        relative_omega - normal * relative_omega.dot(normal)
+    };
+    let kr = tangential_stiffness * effective_radius * effective_radius;
+    let m = stored + w * (dt * kr);
+    let limit = normal_force.abs() * effective_radius * coefficient;
+    let magnitude = m.norm();
+    if magnitude > limit {
+        m * (limit / magnitude)
+    } else {
+        m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const KT: f64 = 2.0e5; // N/m
+    const R: f64 = 5.0e-5; // m
+    const MU_R: f64 = 0.3;
+    const FN: f64 = 4.0e-3; // N
+    const DT: f64 = 1.0e-8; // s
+
+    fn step(stored: Vector3<f64>, w: Vector3<f64>, torsion: bool) -> Vector3<f64> {
+        epsd2_torque(&Vector3::x(), &w, &stored, KT, MU_R, FN, R, DT, torsion)
+    }
+
+    #[test]
+    fn epsd2_spring_grows_by_kr_omega_dt_per_step() {
+        let w = Vector3::new(0.0, 20.0, 0.0);
+        let mut m = Vector3::zeros();
+        for _ in 0..100 {
+            m = step(m, w, false);
+        }
+        let expected = KT * R * R * 20.0 * DT * 100.0;
+        assert!(
+            (m.y - expected).abs() <= 1e-12 * expected,
+            "{m} vs {expected}"
+        );
+        assert_eq!((m.x, m.z), (0.0, 0.0));
+    }
+
+    #[test]
+    fn epsd2_is_capped_at_the_cdt_torque_and_reverses_through_zero() {
+        let cap = MU_R * R * FN;
+        let w = Vector3::new(0.0, 3.0e3, 1.0e3);
+        let mut m = Vector3::zeros();
+        for _ in 0..10_000 {
+            m = step(m, w, false);
+        }
+        assert!(
+            (m.norm() - cap).abs() <= 1e-12 * cap,
+            "{} vs {cap}",
+            m.norm()
+        );
+        // capped along the loaded direction
+        assert!((m.normalize() - w.normalize()).norm() < 1e-12);
+        // reversed: one step lowers it by k_r |w| dt, it does not flip to −cap as CDT would
+        let back = step(m, -w, false);
+        let drop = KT * R * R * w.norm() * DT;
+        assert!((m.norm() - back.norm() - drop).abs() <= 1e-9 * drop);
+        assert!(back.dot(&m) > 0.0);
+        // the CDT torque for the same reversed rotation points the other way at full size
+        let cdt = cdt_torque(&Vector3::x(), &-w, MU_R, FN, R, false);
+        assert!((cdt.norm() - cap).abs() <= 1e-12 * cap && cdt.dot(&m) < 0.0);
+    }
+
+    #[test]
+    fn epsd2_torsion_counts_only_with_torsion_torque() {
+        let spin = Vector3::new(50.0, 0.0, 0.0); // about the normal
+        assert_eq!(step(Vector3::zeros(), spin, false), Vector3::zeros());
+        let m = step(Vector3::zeros(), spin, true);
+        assert!((m.x - KT * R * R * 50.0 * DT).abs() <= 1e-12 * m.x.abs());
     }
 }

@@ -162,6 +162,7 @@ pub fn options(model: &GranularModel) -> Result<Options, String> {
         },
         rolling: match model.rolling {
             RollingModel::Cdt => Rolling::Cdt,
+            RollingModel::Epsd2 => Rolling::Epsd2,
             RollingModel::Off => Rolling::Off,
         },
         ..Options::default()
@@ -376,13 +377,17 @@ pub fn coefficients(
     } else {
         0.0
     };
-    let mur = if model.rolling == RollingModel::Cdt {
+    let mur = if model.rolling != RollingModel::Off {
         props.required(
             "coefficientRollingFriction",
             a,
             b,
             ntypes,
-            "needed by rolling_friction cdt",
+            if model.rolling == RollingModel::Cdt {
+                "needed by rolling_friction cdt"
+            } else {
+                "needed by rolling_friction epsd2"
+            },
         )?
     } else {
         0.0

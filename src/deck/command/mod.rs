@@ -658,6 +658,9 @@ pub enum RollingModel {
     Off,
     /// `cdt`: constant directional torque.
     Cdt,
+    /// `epsd2`: elastic–plastic spring torque, k_r = k_t·R*², capped at the CDT torque (needs
+    /// `tangential history`).
+    Epsd2,
 }
 
 /// The model chain of `pair_style gran` and `fix wall/gran`:
@@ -669,7 +672,7 @@ pub struct GranularModel {
     pub normal: NormalModel,
     /// `tangential off|no_history|history`.
     pub tangential: TangentialModel,
-    /// `rolling_friction off|cdt`.
+    /// `rolling_friction off|cdt|epsd2`.
     pub rolling: RollingModel,
     /// `cohesion sjkr` (true) or `off`: LIGGGHTS' simplified JKR cohesion (pair styles only).
     pub cohesion_sjkr: bool,

@@ -125,7 +125,7 @@ pub const TANGENTIAL_MODELS: &[&str] = &["history", "no_history", "off"];
 /// Cohesion models (`cohesion ...`; `sjkr` for pair styles only).
 pub const COHESION_MODELS: &[&str] = &["off", "sjkr"];
 /// Rolling-friction models (`rolling_friction ...`).
-pub const ROLLING_MODELS: &[&str] = &["cdt", "off"];
+pub const ROLLING_MODELS: &[&str] = &["cdt", "epsd2", "off"];
 
 /// Fix styles of the supported subset.
 pub const FIX_STYLES: &[&str] = &[

@@ -65,6 +65,7 @@ pub(super) fn model_chain(a: &mut Args) -> Result<GranularModel, String> {
             "rolling_friction" => {
                 m.rolling = match a.keyword("rolling_friction model", ROLLING_MODELS)? {
                     "cdt" => RollingModel::Cdt,
+                    "epsd2" => RollingModel::Epsd2,
                     _ => RollingModel::Off,
                 }
             }
@@ -72,6 +73,10 @@ pub(super) fn model_chain(a: &mut Args) -> Result<GranularModel, String> {
                 a.keyword("surface model", &["default"])?;
             }
         }
+    }
+    if m.rolling == RollingModel::Epsd2 && m.tangential != TangentialModel::History {
+        // LIGGGHTS keeps the EPSD2 torque in the tangential model's history and asserts it.
+        return Err("rolling_friction epsd2 needs 'tangential history' (LIGGGHTS: epsd2 keeps its torque in the contact history of the tangential model)".into());
     }
     Ok(m)
 }

@@ -487,6 +487,13 @@ fn pair_style_chain() {
     assert_eq!(d.settings, vec![("reset".into(), "self_consistent".into())]);
     let f = m("pair_style mcdem tangential no_history");
     assert_eq!(f.tangential, TangentialModel::NoHistory);
+    let g = m("pair_style mcdem rolling_friction epsd2 torsionTorque on");
+    assert_eq!(g.rolling, RollingModel::Epsd2);
+    // LIGGGHTS' epsd2 keeps its torque in the tangential history.
+    assert!(
+        e("pair_style gran model hertz tangential no_history rolling_friction epsd2")
+            .contains("rolling_friction epsd2 needs 'tangential history'")
+    );
     assert!(e("pair_style mcdem model mcdem").contains("'model mcdem' is implied"));
     // LIGGGHTS' errors for the wrong order.
     assert!(
