@@ -103,31 +103,57 @@ impl Bins {
         (c[2] * self.count[1] + c[1]) * self.count[0] + c[0]
     }
 
-    /// The distinct bins within one bin of `c` in each dimension (periodic wrap where periodic).
-    pub(crate) fn stencil(&self, c: [usize; 3], out: &mut Vec<usize>) {
+    /// The distinct bins that may hold a point within `reach` (m) of `x`: the bins whose box is
+    /// within `reach` of `x` (periodic images where periodic; a point outside the grid counts at
+    /// the nearest point of the grid, as [`Bins::coords`] puts it in the nearest bin).
+    pub(crate) fn stencil(&self, x: &Vector3<f64>, reach: f64, out: &mut Vec<usize>) {
         out.clear();
-        let mut per_dim = [[0usize; 3]; 3];
-        let mut len = [0usize; 3];
+        // (a margin for the round-off of the bins' bounds: a bin too many costs nothing)
+        let reach = reach * (1.0 + 1e-9);
+        let c = self.coords(x);
+        // per dimension: the distinct bins and the least gap from x to any of their images
+        let mut per_dim: [Vec<(usize, f64)>; 3] = Default::default();
         for k in 0..3 {
             let n = self.count[k] as isize;
-            for off in -1isize..=1 {
-                let mut v = c[k] as isize + off;
-                if self.periodic[k] {
-                    v = v.rem_euclid(n);
-                } else if v < 0 || v >= n {
+            let size = 1.0 / self.inv_size[k];
+            let hi = self.lo[k] + n as f64 * size;
+            let xk = x[k].clamp(self.lo[k], hi);
+            let m = (reach * self.inv_size[k]).floor().min(n as f64) as isize + 1;
+            let list = &mut per_dim[k];
+            for off in -m..=m {
+                let v = c[k] as isize + off;
+                let (a, b) = (
+                    self.lo[k] + v as f64 * size,
+                    self.lo[k] + (v + 1) as f64 * size,
+                );
+                let gap = (a - xk).max(xk - b).max(0.0);
+                if gap > reach {
                     continue;
                 }
-                let v = v as usize;
-                if !per_dim[k][..len[k]].contains(&v) {
-                    per_dim[k][len[k]] = v;
-                    len[k] += 1;
+                let w = if self.periodic[k] {
+                    v.rem_euclid(n)
+                } else if v < 0 || v >= n {
+                    continue;
+                } else {
+                    v
+                } as usize;
+                match list.iter_mut().find(|(u, _)| *u == w) {
+                    Some(e) => e.1 = e.1.min(gap),
+                    None => list.push((w, gap)),
                 }
             }
         }
-        for &z in &per_dim[2][..len[2]] {
-            for &y in &per_dim[1][..len[1]] {
-                for &x in &per_dim[0][..len[0]] {
-                    out.push(self.flat([x, y, z]));
+        let reach_sq = reach * reach;
+        for &(z, gz) in &per_dim[2] {
+            for &(y, gy) in &per_dim[1] {
+                let gyz = gz * gz + gy * gy;
+                if gyz > reach_sq {
+                    continue;
+                }
+                for &(x, gx) in &per_dim[0] {
+                    if gyz + gx * gx <= reach_sq {
+                        out.push(self.flat([x, y, z]));
+                    }
                 }
             }
         }
@@ -138,6 +164,19 @@ impl Bins {
     pub(crate) fn items(&self, cell: usize) -> &[u32] {
         &self.items[self.start[cell] as usize..self.start[cell + 1] as usize]
     }
+}
+
+/// The bin edge of the list's grid for the largest pair cutoff `cutoff` (2·R_max + skin) and
+/// `n` particles: a third of the cutoff, or the edge of a cube of two particles' share of the
+/// box if that is larger (monodisperse packings: bins of the cutoff, as LAMMPS), but not more
+/// than the cutoff. With spheres of many sizes the cutoff is set by the largest, and bins of
+/// its size hold tens of small spheres; the finer grid, with each sphere visiting only the bins
+/// within its own reach ([`Bins::stencil`]), tests a few times fewer candidates. The rows
+/// are the same whatever the grid (each is sorted by partner).
+fn bin_size(domain: &Domain, cutoff: f64, n: usize) -> f64 {
+    let l = domain.length();
+    let share = (2.0 * l.x * l.y * l.z / n.max(1) as f64).cbrt();
+    (cutoff / 3.0).max(share).min(cutoff)
 }
 
 /// The 27 image shifts by code (x + 3y + 9z with 0, 1, 2 for −L, 0, +L): subtracting
@@ -223,7 +262,7 @@ impl NeighborList {
         let n = position.len();
         let rmax = radius.iter().copied().fold(0.0, f64::max);
         let skin = self.skin;
-        self.bins = Bins::build(domain, 2.0 * rmax + skin, position);
+        self.bins = Bins::build(domain, bin_size(domain, 2.0 * rmax + skin, n), position);
         let per = domain.periodicity();
         std::mem::swap(&mut self.pairs, &mut self.spare);
         let old = &self.spare;
@@ -241,7 +280,8 @@ impl NeighborList {
             let xi = position[i];
             let ri = radius[i];
             row.clear();
-            self.bins.stencil(self.bins.coords(&xi), stencil);
+            // (every partner j is within R_i + R_j + skin <= R_i + R_max + skin)
+            self.bins.stencil(&xi, ri + rmax + skin, stencil);
             for &cell in stencil.iter() {
                 for &j in self.bins.items(cell) {
                     if (j as usize) <= i {
@@ -344,6 +384,59 @@ mod tests {
         );
         assert!(bins.count.iter().all(|&n| 2e3 / n as f64 >= 2.2e-4));
         assert_eq!(bins.cell_of(&x[0]), bins.cell_of(&x[1]));
+    }
+
+    /// With radii from 2 to 50 mm the bins are a third of the largest cutoff, a sphere's reach
+    /// spans more bins than the periodic box has (so that bins are met through two images), and
+    /// the list is still exactly the pairs of a brute-force minimum-image search.
+    #[test]
+    fn fine_bins_for_spheres_of_many_sizes() {
+        let l = [0.2, 0.36, 0.27];
+        let domain = Domain::new(
+            Vector3::zeros(),
+            Vector3::new(l[0], l[1], l[2]),
+            [true, true, false],
+        )
+        .unwrap();
+        let mut state = 987u64;
+        let mut rnd = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let n = 2000;
+        let pos: Vec<Vector3<f64>> = (0..n)
+            .map(|_| Vector3::new(l[0] * rnd(), l[1] * rnd(), l[2] * rnd()))
+            .collect();
+        // mostly small spheres, a few large ones
+        let rad: Vec<f64> = (0..n).map(|_| 0.002 + 0.048 * rnd().powi(4)).collect();
+        let skin = 0.01;
+        let rmax = rad.iter().copied().fold(0.0, f64::max);
+        assert!(bin_size(&domain, 2.0 * rmax + skin, n) < 0.5 * (2.0 * rmax + skin));
+        let mut nl = NeighborList::new(skin);
+        nl.build(&domain, &pos, &rad, true, |_, _| {
+            ContactConstants::UNDEFINED
+        });
+        let per = domain.periodicity();
+        let mut expect = Vec::new();
+        for i in 0..n {
+            for j in i + 1..n {
+                let mut d = pos[i] - pos[j];
+                per.minimum_image(&mut d);
+                let c = rad[i] + rad[j] + skin;
+                if d.norm_squared() < c * c {
+                    expect.push((i as u32, j as u32));
+                }
+            }
+        }
+        let mut got = Vec::new();
+        for i in 0..n {
+            for k in nl.pairs.row_start[i]..nl.pairs.row_start[i + 1] {
+                got.push((i as u32, nl.pairs.partner[k as usize]));
+            }
+        }
+        assert_eq!(got, expect);
     }
 
     /// The list holds exactly the pairs a brute-force minimum-image search finds.
