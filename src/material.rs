@@ -27,6 +27,7 @@ use std::path::Path;
 
 use serde::Deserialize;
 
+use crate::law::table::{Need, Param, MATERIAL_PARAMS, PAIR_PARAMS};
 use crate::law::{Exponent, Material, PairCoefficients, ParamError};
 
 /// Particle size distribution of the volume distribution Q3 (paper Table 1), m.
@@ -41,67 +42,65 @@ pub struct SizeDistribution {
     pub x90: f64,
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct WallFile {
-    #[serde(rename = "youngsModulus")]
-    youngs_modulus: f64,
-    #[serde(rename = "poissonsRatio")]
-    poissons_ratio: f64,
-    #[serde(rename = "coefficientRestitution")]
-    coefficient_restitution: Option<f64>,
-    #[serde(rename = "coefficientFriction")]
-    coefficient_friction: Option<f64>,
-    #[serde(rename = "coefficientRollingFriction")]
-    coefficient_rolling_friction: Option<f64>,
-    #[serde(rename = "UnloadingStiffness")]
-    unloading_stiffness: Option<f64>,
-    #[serde(rename = "coefficientAdhesionStiffness")]
-    adhesion_stiffness: Option<f64>,
-    #[serde(rename = "coefficientPlasticityDepth")]
-    plasticity_depth: Option<f64>,
-    #[serde(rename = "pullOffForce")]
-    pull_off_force: Option<f64>,
-    #[serde(rename = "multicontactPrefactor")]
-    multicontact_prefactor: Option<f64>,
+/// A number at `key` of `t` (TOML integers too), None if absent.
+fn number(t: &toml::Table, key: &str, at: &str) -> Result<Option<f64>, MaterialError> {
+    match t.get(key) {
+        None => Ok(None),
+        Some(toml::Value::Float(v)) => Ok(Some(*v)),
+        Some(toml::Value::Integer(v)) => Ok(Some(*v as f64)),
+        Some(v) => Err(MaterialError(format!("{at}{key} = {v}: expected a number"))),
+    }
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct MaterialFile {
-    name: Option<String>,
-    #[serde(rename = "youngsModulus")]
-    youngs_modulus: f64,
-    #[serde(rename = "poissonsRatio")]
-    poissons_ratio: f64,
-    density: f64,
-    #[serde(rename = "coefficientRestitution")]
-    coefficient_restitution: f64,
-    #[serde(rename = "coefficientFriction")]
-    coefficient_friction: f64,
-    #[serde(rename = "coefficientRollingFriction", default)]
-    coefficient_rolling_friction: f64,
-    #[serde(rename = "UnloadingStiffness", default = "one")]
-    unloading_stiffness: f64,
-    #[serde(rename = "coefficientAdhesionStiffness", default)]
-    adhesion_stiffness: f64,
-    #[serde(rename = "coefficientPlasticityDepth", default = "half")]
-    plasticity_depth: f64,
-    #[serde(rename = "pullOffForce", default)]
-    pull_off_force: f64,
-    #[serde(rename = "multicontactPrefactor", default)]
-    multicontact_prefactor: f64,
-    #[serde(rename = "LoadingStiffness", default)]
-    loading_stiffness: f64,
-    psd: Option<SizeDistribution>,
-    wall: WallFile,
+/// Refuse a key of `t` that is neither a parameter of the table (`pair`: which of the pair
+/// coefficients this section takes) nor one of `extra`.
+fn known_keys(
+    t: &toml::Table,
+    at: &str,
+    extra: &[&str],
+    pair: impl Fn(&Param<PairCoefficients>) -> bool,
+) -> Result<(), MaterialError> {
+    let names = || {
+        MATERIAL_PARAMS
+            .iter()
+            .map(|p| p.name)
+            .chain(PAIR_PARAMS.iter().filter(|p| pair(p)).map(|p| p.name))
+            .chain(extra.iter().copied())
+    };
+    match t.keys().find(|k| !names().any(|n| n == k.as_str())) {
+        Some(k) => Err(MaterialError(format!(
+            "{at}unknown key '{k}' (expected one of {})",
+            names().collect::<Vec<_>>().join(", ")
+        ))),
+        None => Ok(()),
+    }
 }
 
-fn one() -> f64 {
-    1.0
+/// A parameter's value in `t`, else `fallback`, else the error naming it as required.
+fn value<T>(
+    t: &toml::Table,
+    p: &Param<T>,
+    fallback: Option<f64>,
+    at: &str,
+) -> Result<f64, MaterialError> {
+    number(t, p.name, at)?.or(fallback).ok_or_else(|| {
+        MaterialError(format!(
+            "{at}missing key '{}' ({}, {})",
+            p.name, p.description, p.unit
+        ))
+    })
 }
-fn half() -> f64 {
-    0.5
+
+/// The material of section `t` (both parameters required).
+fn material(t: &toml::Table, at: &str) -> Result<Material, MaterialError> {
+    let mut m = Material {
+        youngs_modulus: 0.0,
+        poissons_ratio: 0.0,
+    };
+    for p in &MATERIAL_PARAMS {
+        (p.set)(&mut m, value(t, p, None, at)?);
+    }
+    Ok(m)
 }
 
 /// A particle material with its particle–particle and particle–wall coefficients.
@@ -136,53 +135,52 @@ impl std::fmt::Display for MaterialError {
 impl std::error::Error for MaterialError {}
 
 impl MaterialSet {
-    /// Parse a material file's text; `origin` names it in messages.
+    /// Parse a material file's text; `origin` names it in messages. The keys are the law's
+    /// parameter names ([`crate::law::table`]), with their defaults; `[wall]` takes the same
+    /// pair coefficients but `LoadingStiffness`, and keys it does not give are the particle's.
     pub fn parse(text: &str, origin: &str, exponent: Exponent) -> Result<Self, MaterialError> {
-        let f: MaterialFile =
+        let top: toml::Table =
             toml::from_str(text).map_err(|e| MaterialError(format!("{origin}: {e}")))?;
-        let pair = PairCoefficients {
-            coefficient_restitution: f.coefficient_restitution,
-            coefficient_friction: f.coefficient_friction,
-            coefficient_rolling_friction: f.coefficient_rolling_friction,
-            unloading_stiffness: f.unloading_stiffness,
-            adhesion_stiffness: f.adhesion_stiffness,
-            plasticity_depth: f.plasticity_depth,
-            pull_off_force: f.pull_off_force,
-            multicontact_prefactor: f.multicontact_prefactor,
-            loading_stiffness: f.loading_stiffness,
+        let at = format!("{origin}: ");
+        known_keys(&top, &at, &["name", "density", "psd", "wall"], |_| true)?;
+        let wall_at = format!("{origin}: [wall] ");
+        let w = match top.get("wall") {
+            Some(toml::Value::Table(w)) => w,
+            Some(_) => return Err(MaterialError(format!("{at}'wall' must be a table"))),
+            None => return Err(MaterialError(format!("{at}missing table [wall]"))),
         };
-        let w = &f.wall;
-        let wall_pair = PairCoefficients {
-            coefficient_restitution: w
-                .coefficient_restitution
-                .unwrap_or(pair.coefficient_restitution),
-            coefficient_friction: w.coefficient_friction.unwrap_or(pair.coefficient_friction),
-            coefficient_rolling_friction: w
-                .coefficient_rolling_friction
-                .unwrap_or(pair.coefficient_rolling_friction),
-            unloading_stiffness: w.unloading_stiffness.unwrap_or(pair.unloading_stiffness),
-            adhesion_stiffness: w.adhesion_stiffness.unwrap_or(pair.adhesion_stiffness),
-            plasticity_depth: w.plasticity_depth.unwrap_or(pair.plasticity_depth),
-            pull_off_force: w.pull_off_force.unwrap_or(pair.pull_off_force),
-            multicontact_prefactor: w
-                .multicontact_prefactor
-                .unwrap_or(pair.multicontact_prefactor),
-            loading_stiffness: pair.loading_stiffness,
+        known_keys(w, &wall_at, &[], |p| p.need != Need::LinearExponent)?;
+        let mut pair = PairCoefficients::hertz(0.0, 0.0);
+        for p in &PAIR_PARAMS {
+            (p.set)(&mut pair, value(&top, p, p.default, &at)?);
+        }
+        let mut wall_pair = pair;
+        for p in &PAIR_PARAMS {
+            (p.set)(&mut wall_pair, value(w, p, Some((p.get)(&pair)), &wall_at)?);
+        }
+        let name = match top.get("name") {
+            None => origin.to_string(),
+            Some(toml::Value::String(n)) => n.clone(),
+            Some(v) => return Err(MaterialError(format!("{at}name = {v}: expected a string"))),
+        };
+        let density = number(&top, "density", &at)?
+            .ok_or_else(|| MaterialError(format!("{at}missing key 'density' (kg/m^3)")))?;
+        let psd = match top.get("psd") {
+            None => None,
+            Some(v) => Some(
+                v.clone()
+                    .try_into::<SizeDistribution>()
+                    .map_err(|e| MaterialError(format!("{at}[psd]: {e}")))?,
+            ),
         };
         let set = MaterialSet {
-            name: f.name.unwrap_or_else(|| origin.to_string()),
-            particle: Material {
-                youngs_modulus: f.youngs_modulus,
-                poissons_ratio: f.poissons_ratio,
-            },
-            density: f.density,
+            name,
+            particle: material(&top, &at)?,
+            density,
             pair,
-            wall: Material {
-                youngs_modulus: w.youngs_modulus,
-                poissons_ratio: w.poissons_ratio,
-            },
+            wall: material(w, &wall_at)?,
             wall_pair,
-            psd: f.psd,
+            psd,
         };
         let at = |section: &str, e: ParamError| MaterialError(format!("{origin}: {section}{e}"));
         set.particle.validate().map_err(|e| at("", e))?;

@@ -10,6 +10,9 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+use crate::law::table::{
+    Need, Param, MATERIAL_PARAMS, MULTICONTACT_PREFACTOR, PAIR_PARAMS, YOUNGS_MODULUS,
+};
 use crate::law::{Exponent, PairCoefficients};
 use crate::material::MaterialSet;
 use crate::output::AtomicFile;
@@ -120,66 +123,43 @@ pub fn property_lines(set: &MaterialSet, opts: &IncludeOptions) -> String {
             format!("peratomtype {p}")
         }
     };
-    let beta = set.pair.multicontact_prefactor;
+    let beta = (MULTICONTACT_PREFACTOR.get)(&set.pair);
     let value = |v: f64, is_beta: bool| match beta_variable {
         Some(b) if is_beta && v == beta => format!("${{{b}}}"),
         _ => deck_number(v),
     };
-    let per_pair = |f: fn(&PairCoefficients) -> f64, is_beta: bool| {
-        let (p, w) = (f(&set.pair), f(&set.wall_pair));
+    let per_pair = |p: &Param<PairCoefficients>| {
+        let is_beta = p.name == MULTICONTACT_PREFACTOR.name;
+        let (v, w) = ((p.get)(&set.pair), (p.get)(&set.wall_pair));
         if wall {
             format!(
                 "peratomtypepair 2 {} {} {} {}",
-                value(p, is_beta),
+                value(v, is_beta),
                 value(w, is_beta),
                 value(w, is_beta),
                 value(w, is_beta)
             )
         } else {
-            format!("peratomtypepair 1 {}", value(p, is_beta))
+            format!("peratomtypepair 1 {}", value(v, is_beta))
         }
     };
-    let mut fixes = vec![
-        ("youngsModulus", per_type(youngs, set.wall.youngs_modulus)),
-        (
-            "poissonsRatio",
-            per_type(
-                deck_number(set.particle.poissons_ratio),
-                set.wall.poissons_ratio,
-            ),
-        ),
-        (
-            "coefficientRestitution",
-            per_pair(|c| c.coefficient_restitution, false),
-        ),
-        (
-            "coefficientFriction",
-            per_pair(|c| c.coefficient_friction, false),
-        ),
-        (
-            "coefficientRollingFriction",
-            per_pair(|c| c.coefficient_rolling_friction, false),
-        ),
-        (
-            "UnloadingStiffness",
-            per_pair(|c| c.unloading_stiffness, false),
-        ),
-        (
-            "coefficientAdhesionStiffness",
-            per_pair(|c| c.adhesion_stiffness, false),
-        ),
-        (
-            "coefficientPlasticityDepth",
-            per_pair(|c| c.plasticity_depth, false),
-        ),
-        (
-            "multicontactPrefactor",
-            per_pair(|c| c.multicontact_prefactor, true),
-        ),
-        ("pullOffForce", per_pair(|c| c.pull_off_force, false)),
-    ];
-    if set.pair.loading_stiffness > 0.0 {
-        fixes.push(("LoadingStiffness", per_pair(|c| c.loading_stiffness, false)));
+    // the materials, then the pair coefficients in the table's order; LoadingStiffness only
+    // where the material gives one (the linear exponent)
+    let mut fixes: Vec<(&str, String)> = MATERIAL_PARAMS
+        .iter()
+        .map(|p| {
+            let v = if p.name == YOUNGS_MODULUS.name {
+                youngs.clone()
+            } else {
+                deck_number((p.get)(&set.particle))
+            };
+            (p.name, per_type(v, (p.get)(&set.wall)))
+        })
+        .collect();
+    for p in &PAIR_PARAMS {
+        if p.need != Need::LinearExponent || (p.get)(&set.pair) > 0.0 {
+            fixes.push((p.name, per_pair(p)));
+        }
     }
     for (k, (name, values)) in fixes.iter().enumerate() {
         let _ = writeln!(s, "fix m{} all property/global {name} {values}", k + 1);

@@ -1,6 +1,7 @@
 //! The MC-DEM contact law: pure, allocation-free functions (docs/model.md).
 //!
 //! * [`params`]: materials, pair coefficients, options and their validation;
+//! * [`table`]: the one table of the parameters: name, unit, range, default, meaning;
 //! * [`pair`]: pair constants E*, G*, ν_eq, β_e and per-contact R*, m*, k1, k2, kc, δ*_max;
 //! * [`normal`]: the hysteretic adhesive elastic–plastic law;
 //! * [`hooke`]: LIGGGHTS' linear `model hooke` (k from the characteristic velocity);
@@ -27,6 +28,7 @@ pub mod rolling;
 pub mod stability;
 pub mod stress;
 pub mod sweep;
+pub mod table;
 pub mod tangential;
 pub mod timestep;
 
