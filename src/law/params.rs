@@ -370,95 +370,18 @@ impl fmt::Display for ParamError {
 
 impl std::error::Error for ParamError {}
 
-fn check(
-    name: &'static str,
-    value: f64,
-    allowed: &'static str,
-    ok: impl Fn(f64) -> bool,
-) -> Result<(), ParamError> {
-    if value.is_finite() && ok(value) {
-        Ok(())
-    } else {
-        Err(ParamError {
-            name,
-            value,
-            allowed,
-        })
-    }
-}
-
 impl Material {
-    /// Check every field; the error names the first bad one.
+    /// Check every field against the law's table ([`super::table::MATERIAL_PARAMS`]); the
+    /// error names the first bad one.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check("youngsModulus", self.youngs_modulus, "> 0 Pa", |v| v > 0.0)?;
-        // [0, 0.5] as LIGGGHTS 3.8 ("0 <= poissonsRatio <= 0.5 required"): ν = 0.5 (an
-        // incompressible solid) leaves every Hertz/Hooke constant finite, E* = E/(1 − ν²) and
-        // G* = E/(2(2 − ν)(1 + ν)) included; nothing in the law divides by 1 − 2ν.
-        check("poissonsRatio", self.poissons_ratio, "[0, 0.5]", |v| {
-            (0.0..=0.5).contains(&v)
-        })
+        super::table::check_material(self)
     }
 }
 
 impl PairCoefficients {
-    /// Check every field against its range for the given exponent.
+    /// Check every field against the law's table ([`super::table::PAIR_PARAMS`]) for the
+    /// given exponent; the error names the first bad one.
     pub fn validate(&self, exponent: Exponent) -> Result<(), ParamError> {
-        check(
-            "coefficientRestitution",
-            self.coefficient_restitution,
-            "(0.05, 1]",
-            |v| v > 0.05 && v <= 1.0,
-        )?;
-        check(
-            "coefficientFriction",
-            self.coefficient_friction,
-            ">= 0",
-            |v| v >= 0.0,
-        )?;
-        check(
-            "coefficientRollingFriction",
-            self.coefficient_rolling_friction,
-            ">= 0",
-            |v| v >= 0.0,
-        )?;
-        check(
-            "UnloadingStiffness",
-            self.unloading_stiffness,
-            ">= 1 (k2/k1)",
-            |v| v >= 1.0,
-        )?;
-        check(
-            "coefficientAdhesionStiffness",
-            self.adhesion_stiffness,
-            ">= 0 (kc/k1)",
-            |v| v >= 0.0,
-        )?;
-        check(
-            "coefficientPlasticityDepth",
-            self.plasticity_depth,
-            "(0, 1)",
-            |v| v > 0.0 && v < 1.0,
-        )?;
-        check("pullOffForce", self.pull_off_force, "finite (N)", |_| true)?;
-        check(
-            "multicontactPrefactor",
-            self.multicontact_prefactor,
-            ">= 0",
-            |v| v >= 0.0,
-        )?;
-        match exponent {
-            Exponent::Linear => check(
-                "LoadingStiffness",
-                self.loading_stiffness,
-                "> 0 N/m (required by the linear exponent)",
-                |v| v > 0.0,
-            ),
-            Exponent::ThreeHalves => check(
-                "LoadingStiffness",
-                self.loading_stiffness,
-                "0 (k1 = 4/3 E* sqrt(R*) is derived for the exponent 3/2)",
-                |v| v == 0.0,
-            ),
-        }
+        super::table::check_pair(self, exponent)
     }
 }

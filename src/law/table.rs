@@ -162,38 +162,35 @@ pub const MULTICONTACT_PREFACTOR: &Param<PairCoefficients> = &PAIR_PARAMS[6];
 mod tests {
     use super::*;
 
-    /// Both sides of every bound, and NaN.
-    const VALUES: [f64; 10] = [-1.0, 0.0, 0.05, 0.06, 0.5, 0.99, 1.0, 1.5, 120.0, f64::NAN];
-
     #[test]
-    fn the_table_checks_as_validate_does() {
-        for exponent in [Exponent::ThreeHalves, Exponent::Linear] {
-            let mut good = PairCoefficients::hertz(0.5, 0.5);
-            if exponent == Exponent::Linear {
-                good.loading_stiffness = 1e3;
-            }
-            for p in &PAIR_PARAMS {
-                for v in VALUES {
-                    let mut c = good;
-                    (p.set)(&mut c, v);
-                    let (table, law) = (check_pair(&c, exponent), c.validate(exponent));
-                    // as Debug text: NaN values compare unequal
-                    assert_eq!(format!("{table:?}"), format!("{law:?}"), "{} = {v}", p.name);
-                }
-            }
-        }
-        let good = Material {
-            youngs_modulus: 1e9,
-            poissons_ratio: 0.3,
+    fn the_ranges_at_their_bounds() {
+        let pair = |name: &str, v: f64, exponent| {
+            let mut c = PairCoefficients::hertz(0.5, 0.5);
+            c.loading_stiffness = if exponent == Exponent::Linear {
+                1e3
+            } else {
+                0.0
+            };
+            let p = PAIR_PARAMS.iter().find(|p| p.name == name).unwrap();
+            (p.set)(&mut c, v);
+            check_pair(&c, exponent).is_ok()
         };
-        for p in &MATERIAL_PARAMS {
-            for v in VALUES {
-                let mut m = good;
-                (p.set)(&mut m, v);
-                let (table, law) = (check_material(&m), m.validate());
-                assert_eq!(format!("{table:?}"), format!("{law:?}"), "{} = {v}", p.name);
-            }
-        }
+        let e = Exponent::ThreeHalves;
+        assert!(!pair("coefficientRestitution", 0.05, e) && pair("coefficientRestitution", 1.0, e));
+        assert!(!pair("UnloadingStiffness", 0.99, e) && pair("UnloadingStiffness", 1.0, e));
+        assert!(!pair("coefficientPlasticityDepth", 1.0, e));
+        assert!(!pair("multicontactPrefactor", -0.1, e) && !pair("pullOffForce", f64::NAN, e));
+        assert!(
+            !pair("LoadingStiffness", 1e3, e) && !pair("LoadingStiffness", 0.0, Exponent::Linear)
+        );
+        let nu = |v| {
+            check_material(&Material {
+                youngs_modulus: 1e9,
+                poissons_ratio: v,
+            })
+            .is_ok()
+        };
+        assert!(nu(0.0) && nu(0.5) && !nu(0.51) && !nu(-0.01));
     }
 
     #[test]

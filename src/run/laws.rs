@@ -8,6 +8,7 @@ use crate::deck::command::{
     GranularModel, NormalModel, PropertyValue, RollingModel, TangentialModel,
 };
 use crate::engine::LawTable;
+use crate::law::table::{Need, MATERIAL_PARAMS, PAIR_PARAMS, YOUNGS_MODULUS};
 use crate::law::{
     AreaMode, CdtForce, CombineMode, EvalMode, Evaluation, Exponent, K2Mode, Material, Options,
     PairCoefficients, PairKind, PairLaw, PressureMode, ResetMode, Rolling, Tangential, VolumeMode,
@@ -328,27 +329,31 @@ pub fn material(
     soft: bool,
     hard: bool,
 ) -> Result<Material, String> {
-    let e = props.per_type("youngsModulus", t, ntypes)?;
-    let nu = props.per_type("poissonsRatio", t, ntypes)?;
+    let mut m = Material {
+        youngs_modulus: 0.0,
+        poissons_ratio: 0.0,
+    };
+    for p in &MATERIAL_PARAMS {
+        (p.set)(&mut m, props.per_type(p.name, t, ntypes)?);
+    }
+    let (e, name) = ((YOUNGS_MODULUS.get)(&m), YOUNGS_MODULUS.name);
     if e < SOFT_LIMIT && !soft {
         return Err(format!(
-            "youngsModulus of atom type {t} = {e} Pa is below {SOFT_LIMIT} Pa, which LIGGGHTS refuses: add 'soft_particles yes' to the deck"
+            "{name} of atom type {t} = {e} Pa is below {SOFT_LIMIT} Pa, which LIGGGHTS refuses: add 'soft_particles yes' to the deck"
         ));
     }
     if e > HARD_LIMIT && !hard {
         return Err(format!(
-            "youngsModulus of atom type {t} = {e} Pa is above {HARD_LIMIT} Pa, which LIGGGHTS refuses: add 'hard_particles yes' to the deck"
+            "{name} of atom type {t} = {e} Pa is above {HARD_LIMIT} Pa, which LIGGGHTS refuses: add 'hard_particles yes' to the deck"
         ));
     }
-    let m = Material {
-        youngs_modulus: e,
-        poissons_ratio: nu,
-    };
     m.validate().map_err(|e| format!("atom type {t}: {e}"))?;
     Ok(m)
 }
 
-/// Pair coefficients of types `a`, `b` as the model requires them.
+/// Pair coefficients of types `a`, `b` as the model requires them: each coefficient of the
+/// law's table ([`crate::law::table::PAIR_PARAMS`]) the model needs is required, the others
+/// keep their defaults (`pullOffForce`, optional, is read by model mcdem).
 pub fn coefficients(
     props: &Properties,
     model: &GranularModel,
@@ -357,72 +362,35 @@ pub fn coefficients(
     b: usize,
     ntypes: usize,
 ) -> Result<PairCoefficients, String> {
-    let e = props.required(
-        "coefficientRestitution",
-        a,
-        b,
-        ntypes,
-        "needed by every model",
-    )?;
-    let friction_needed =
-        model.normal == NormalModel::Mcdem || model.tangential != TangentialModel::Off;
-    let mu = if friction_needed {
-        props.required(
-            "coefficientFriction",
-            a,
-            b,
-            ntypes,
-            "needed by the tangential model",
-        )?
-    } else {
-        0.0
+    let mcdem = model.normal == NormalModel::Mcdem;
+    let rolling = match model.rolling {
+        RollingModel::Off => None,
+        RollingModel::Cdt => Some("needed by rolling_friction cdt"),
+        RollingModel::Epsd2 => Some("needed by rolling_friction epsd2"),
     };
-    let mur = if model.rolling != RollingModel::Off {
-        props.required(
-            "coefficientRollingFriction",
-            a,
-            b,
-            ntypes,
-            if model.rolling == RollingModel::Cdt {
-                "needed by rolling_friction cdt"
-            } else {
-                "needed by rolling_friction epsd2"
-            },
-        )?
-    } else {
-        0.0
-    };
-    let mut c = PairCoefficients::hertz(e, mu);
-    c.coefficient_rolling_friction = mur;
-    if model.normal == NormalModel::Mcdem {
-        c.unloading_stiffness =
-            props.required("UnloadingStiffness", a, b, ntypes, "k2/k1, model mcdem")?;
-        c.adhesion_stiffness = props.required(
-            "coefficientAdhesionStiffness",
-            a,
-            b,
-            ntypes,
-            "kc/k1, model mcdem",
-        )?;
-        c.plasticity_depth = props.required(
-            "coefficientPlasticityDepth",
-            a,
-            b,
-            ntypes,
-            "phi_f, model mcdem",
-        )?;
-        c.multicontact_prefactor =
-            props.required("multicontactPrefactor", a, b, ntypes, "beta, model mcdem")?;
-        c.pull_off_force = props.per_pair("pullOffForce", a, b, ntypes)?.unwrap_or(0.0);
-        if options.exponent == Exponent::Linear {
-            c.loading_stiffness = props.required(
-                "LoadingStiffness",
-                a,
-                b,
-                ntypes,
-                "k1 in N/m, needed by overlap_exponent 1",
-            )?;
-        }
+    let mut c = PairCoefficients::hertz(0.0, 0.0);
+    for p in &PAIR_PARAMS {
+        let model_mcdem = format!("{}, model mcdem", p.symbol);
+        let why = match p.need {
+            Need::Always => Some("needed by every model"),
+            Need::Friction if mcdem || model.tangential != TangentialModel::Off => {
+                Some("needed by the tangential model")
+            }
+            Need::Rolling => rolling,
+            Need::Mcdem if mcdem => Some(model_mcdem.as_str()),
+            Need::LinearExponent if mcdem && options.exponent == Exponent::Linear => {
+                Some("k1 in N/m, needed by overlap_exponent 1")
+            }
+            _ => None,
+        };
+        let value = match why {
+            Some(why) => props.required(p.name, a, b, ntypes, why)?,
+            None if mcdem && p.need == Need::Optional => props
+                .per_pair(p.name, a, b, ntypes)?
+                .unwrap_or(p.default.unwrap_or(0.0)),
+            None => p.default.unwrap_or(0.0),
+        };
+        (p.set)(&mut c, value);
     }
     Ok(c)
 }
