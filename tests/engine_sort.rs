@@ -17,12 +17,12 @@ use nalgebra::Vector3;
 /// down, random velocities of about 1 m/s and gravity: the paper's law with β = 1.3, tangential
 /// history and CDT rolling friction, created in an order far from spatial order (z fastest,
 /// descending).
-fn scene(sort: SortSettings) -> Simulation {
+fn scene(sort: SortSettings, rolling: Rolling) -> Simulation {
     let n = 6;
     let spacing = 1.9 * R;
     let l = n as f64 * spacing;
     let options = Options {
-        rolling: Rolling::Cdt,
+        rolling,
         ..Options::default()
     };
     let mut sim = simulation(
@@ -97,12 +97,26 @@ fn state(sim: &Simulation) -> Vec<[f64; 16]> {
 
 #[test]
 fn re_sorting_changes_the_order_not_the_physics() {
+    same_physics(Rolling::Cdt);
+}
+
+/// The same with `rolling_friction epsd2`, whose history holds a spring torque (the torque on
+/// j) that changes sign when i and j exchange, as ξ does.
+#[test]
+fn re_sorting_keeps_the_epsd2_spring_torque() {
+    same_physics(Rolling::Epsd2);
+}
+
+fn same_physics(rolling: Rolling) {
     let steps = 1200;
-    let mut plain = scene(SortSettings::default());
-    let mut sorted = scene(SortSettings {
-        every: 50,
-        bin: 0.0,
-    });
+    let mut plain = scene(SortSettings::default(), rolling);
+    let mut sorted = scene(
+        SortSettings {
+            every: 50,
+            bin: 0.0,
+        },
+        rolling,
+    );
     plain.run(steps).unwrap();
     sorted.run(steps).unwrap();
     assert_eq!(plain.sorts(), 0);
