@@ -134,22 +134,18 @@ fn assert_same(a: &Simulation, b: &Simulation, what: &str, gains: bool) {
     let h = |x: &Simulation| {
         x.pair_contacts()
             .iter()
-            .map(|c| {
-                let d = c.history.tangential_displacement;
-                (
-                    c.id_i,
-                    c.id_j,
-                    c.history.max_overlap.to_bits(),
-                    d.map(f64::to_bits),
-                )
-            })
+            .map(|c| (c.id_i, c.id_j, c.history.as_slice().map(f64::to_bits)))
             .collect::<Vec<_>>()
     };
     assert_eq!(h(a), h(b), "{what}: contact histories");
 }
 
 fn lanes_against_the_scalar_loop(hertz: bool) {
-    for options in [Options::DEFAULT, Options::DEFAULT_CDT] {
+    for options in [
+        Options::DEFAULT,
+        Options::DEFAULT_CDT,
+        Options::DEFAULT_EPSD2,
+    ] {
         let off = packing(LaneChoice::Off, 1, &options, hertz);
         assert_eq!(off.kernel_config().lanes, Lanes::Off);
         let contacts = off.pair_contacts().len();

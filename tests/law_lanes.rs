@@ -63,14 +63,8 @@ fn bits(v: &Vector3<f64>) -> [u64; 3] {
     [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()]
 }
 
-fn history_bits(h: &ContactHistory) -> [u64; 4] {
-    let d = h.tangential_displacement;
-    [
-        h.max_overlap.to_bits(),
-        d[0].to_bits(),
-        d[1].to_bits(),
-        d[2].to_bits(),
-    ]
+fn history_bits(h: &ContactHistory) -> [u64; 7] {
+    h.as_slice().map(f64::to_bits)
 }
 
 /// Lane `l` against the scalar result `scalar` (with `after`, the history the scalar law left).
@@ -208,7 +202,8 @@ fn case(
         history: ContactHistory {
             max_overlap: max_fraction * overlap.max(0.0),
             tangential_displacement: xi,
-            ..Default::default()
+            // an EPSD2 torque of ±8e-6 N·m: some lanes above their cap μ_r R* |F_n|, some below
+            rolling_torque: xi.map(|x| 2.0 * x),
         },
         input,
     }
@@ -219,13 +214,13 @@ proptest! {
 
     #[test]
     fn lanes_equal_the_scalar_law(
-        cdt in any::<bool>(), update in any::<bool>(),
+        rolling in 0..3usize, update in any::<bool>(),
         beta in prop::sample::select(vec![0.0, 1.3]),
         k2 in prop::sample::select(vec![1.0, 5.0, 120.0]),
         pull_off in prop::sample::select(vec![0.0, 1e-4]),
         contacts in prop::array::uniform4(contact()),
     ) {
-        let options = if cdt { Options::DEFAULT_CDT } else { Options::DEFAULT };
+        let options = [Options::DEFAULT, Options::DEFAULT_CDT, Options::DEFAULT_EPSD2][rolling];
         let law = law(coefficients(k2, beta, pull_off), options);
         prop_assert!(law.supports_lanes());
         let cases: Vec<Case> = contacts.iter().map(|&c| case(&law, update, c)).collect();
@@ -239,15 +234,15 @@ proptest! {
     }
 
     /// `model hertz` as `mcdem run` builds it (restitution and friction only, k2 = k1, no
-    /// adhesion, β or pull-off force), with and without CDT rolling friction.
+    /// adhesion, β or pull-off force), without rolling friction, with CDT and with EPSD2.
     #[test]
     fn lanes_equal_the_scalar_hertz_law(
-        cdt in any::<bool>(), update in any::<bool>(),
-        restitution in 0.05f64..1.0,
+        rolling in 0..3usize, update in any::<bool>(),
+        restitution in 0.051f64..1.0, // (0.05, 1]: see PairCoefficients::validate
         contacts in prop::array::uniform4(contact()),
         more in prop::array::uniform4(contact()),
     ) {
-        let options = if cdt { Options::DEFAULT_CDT } else { Options::DEFAULT };
+        let options = [Options::DEFAULT, Options::DEFAULT_CDT, Options::DEFAULT_EPSD2][rolling];
         let mut coef = PairCoefficients::hertz(restitution, 0.5);
         coef.coefficient_rolling_friction = 0.1;
         let law = law(coef, options);

@@ -290,6 +290,8 @@ pub struct LaneInput {
     pub max_overlap: LaneF64,
     /// Stored tangential displacement ξ, m.
     pub displacement: LaneVec3,
+    /// Stored EPSD2 rolling torque, N·m.
+    pub rolling_torque: LaneVec3,
 }
 
 /// One contact's data, to be put in a lane with [`LaneInput::set`].
@@ -345,6 +347,8 @@ impl LaneInput {
         self.max_overlap.0[l] = c.history.max_overlap;
         self.displacement
             .set_lane(l, &Vector3::from(c.history.tangential_displacement));
+        self.rolling_torque
+            .set_lane(l, &Vector3::from(c.history.rolling_torque));
     }
 }
 
@@ -369,6 +373,8 @@ pub struct LaneOutput {
     pub max_overlap: LaneF64,
     /// Tangential displacement ξ after the evaluation, m.
     pub displacement: LaneVec3,
+    /// EPSD2 rolling torque after the evaluation, N·m (zero for the other rolling models).
+    pub rolling_torque: LaneVec3,
     /// Lanes to evaluate with the scalar law instead (their outputs here are meaningless).
     pub scalar: LaneMask,
 }
@@ -378,22 +384,24 @@ impl LaneOutput {
     #[inline(always)]
     pub fn history(&self, l: usize) -> ContactHistory {
         let d = self.displacement.lane(l);
+        let m = self.rolling_torque.lane(l);
         ContactHistory {
             max_overlap: self.max_overlap.0[l],
             tangential_displacement: [d.x, d.y, d.z],
-            rolling_torque: [0.0; 3],
+            rolling_torque: [m.x, m.y, m.z],
         }
     }
 }
 
 impl PairLaw {
     /// Whether [`PairLaw::evaluate_lanes`] serves this law: two particles and the default
-    /// options with or without CDT rolling friction, for the hysteretic law (k2 > k1) and its
+    /// options with or without CDT or EPSD2 rolling friction, for the hysteretic law (k2 > k1) and its
     /// elastic limit (k2 = k1, `model hertz`) alike.
     pub fn supports_lanes(&self) -> bool {
         self.kind == PairKind::Particle
             && (self.options.same_as(&Options::DEFAULT)
-                || self.options.same_as(&Options::DEFAULT_CDT))
+                || self.options.same_as(&Options::DEFAULT_CDT)
+                || self.options.same_as(&Options::DEFAULT_EPSD2))
     }
 
     /// [`LANES`] contacts of this law at once: for every lane not marked in
@@ -409,6 +417,7 @@ impl PairLaw {
             };
         }
         let cdt = self.options.rolling == Rolling::Cdt;
+        let epsd2 = self.options.rolling == Rolling::Epsd2;
         let coef = &self.coefficients;
         let c = &input.constants;
         let zero = LaneF64::splat(0.0);
@@ -491,6 +500,25 @@ impl PairLaw {
             torque_j = torque_j.plus(&m);
         }
 
+        // EPSD2 rolling friction (Eqs. 35a–35b), without the torsion part, as `epsd2_torque`.
+        // (the other rolling models leave the stored value as it is, as the scalar law does)
+        let mut rolling_torque = input.rolling_torque;
+        if epsd2 {
+            let w = input.omega_i.minus(&input.omega_j);
+            let along = w.dot(n);
+            let w = w.minus(&n.scale(along));
+            let kr = kt * c.effective_radius * c.effective_radius;
+            let m = input.rolling_torque.plus(&w.scale(LaneF64::splat(dt) * kr));
+            let limit = normal_force.abs()
+                * c.effective_radius
+                * LaneF64::splat(coef.coefficient_rolling_friction);
+            let magnitude = m.dot(&m).sqrt();
+            let m = magnitude.gt(limit).select3(m.scale(limit / magnitude), m);
+            torque_i = torque_i.minus(&m);
+            torque_j = torque_j.plus(&m);
+            rolling_torque = m;
+        }
+
         let force_i = n.scale(normal_force).plus(&tangential);
         let (f, ti, tj) = (&force_i, &torque_i, &torque_j);
         let probe =
@@ -519,6 +547,7 @@ impl PairLaw {
             gain_j,
             max_overlap,
             displacement,
+            rolling_torque,
             scalar,
         }
     }

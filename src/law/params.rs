@@ -220,6 +220,12 @@ impl Options {
         rolling: Rolling::Cdt,
         ..Options::DEFAULT
     };
+
+    /// [`Options::DEFAULT`] with EPSD2 rolling friction.
+    pub const DEFAULT_EPSD2: Options = Options {
+        rolling: Rolling::Epsd2,
+        ..Options::DEFAULT
+    };
 }
 
 impl Options {
