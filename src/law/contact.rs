@@ -56,6 +56,21 @@ impl ContactHistory {
     pub fn reset(&mut self) {
         *self = ContactHistory::default();
     }
+
+    /// The same contact seen from the other particle (an engine that swaps i and j of a stored
+    /// pair, e.g. when it re-sorts particles): ξ (the displacement of i relative to j) and the
+    /// EPSD2 torque M_r (the torque on j, integrated from ω_i − ω_j) change sign; δ_max does not.
+    /// Every history value with an i/j orientation is listed here, so that a new one is not
+    /// forgotten by the engine.
+    pub fn exchange_partners(&mut self) {
+        for x in self
+            .tangential_displacement
+            .iter_mut()
+            .chain(self.rolling_torque.iter_mut())
+        {
+            *x = -*x;
+        }
+    }
 }
 
 /// Kinematics and state of one contact, seen from particle i.

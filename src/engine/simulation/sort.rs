@@ -161,15 +161,7 @@ fn permute_pairs(pairs: &mut PairList, inv: &[u32]) {
             if ni < nj {
                 entries.push((ni, nj, h));
             } else {
-                // i and j exchange: ξ (of i relative to j) and the epsd2 spring torque M_r (the
-                // torque on j, integrated from ω_i − ω_j) change sign
-                for x in h
-                    .tangential_displacement
-                    .iter_mut()
-                    .chain(h.rolling_torque.iter_mut())
-                {
-                    *x = -*x;
-                }
+                h.exchange_partners();
                 entries.push((nj, ni, h));
             }
         }
