@@ -118,7 +118,7 @@ int mcdem_cpp_t3_path(const double *overlaps, int n, double *forces, int *branch
         mcdem_options o;
         mcdem_options_default(&o);
         Law law(particle(), particle(), paper(1.0, 0.0), o, false);
-        mcdem_history h = {0.0, {0.0, 0.0, 0.0}};
+        mcdem_history h = {0.0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
         for (int k = 0; k < n; ++k) {
             const mcdem_contact_output out = law.evaluate(contact(overlaps[k]), h);
             forces[k] = out.fn;
@@ -144,7 +144,7 @@ int mcdem_cpp_t11(double *values, int *slip_step, char *buffer, size_t len) {
         c.adhesion_stiffness = 0.0;
         c.plasticity_depth = 0.5;
         Law law(particle(), particle(), c, o, false);
-        mcdem_history h = {0.0, {0.0, 0.0, 0.0}};
+        mcdem_history h = {0.0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
         const int report[5] = {1000, 5000, 9000, 10000, 12001};
         int r = 0;
         double y = 0.0;
@@ -174,12 +174,37 @@ int mcdem_cpp_t11(double *values, int *slip_step, char *buffer, size_t len) {
     }
 }
 
+// EPSD2 through the ABI: a 2 um contact with omega_i = (0, w, 0) rad/s for `steps` steps; writes
+// the stored rolling torque and tau_i, tau_j (y components) after each step.
+int mcdem_cpp_epsd2(int steps, double w, double *stored, double *torque_i, double *torque_j,
+                    char *buffer, size_t len) {
+    try {
+        mcdem_options o;
+        mcdem_options_default(&o);
+        o.rolling = MCDEM_ROLLING_EPSD2;
+        Law law(particle(), particle(), paper(0.352, 0.0), o, false);
+        mcdem_history h = {0.0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
+        for (int k = 0; k < steps; ++k) {
+            mcdem_contact_input in = contact(2e-6);
+            in.omega_i[1] = w;
+            const mcdem_contact_output out = law.evaluate(in, h);
+            stored[k] = h.rolling_torque[1];
+            torque_i[k] = out.torque_i[1];
+            torque_j[k] = out.torque_j[1];
+        }
+        return 0;
+    } catch (const std::exception &e) {
+        copy_message(e, buffer, len);
+        return 1;
+    }
+}
+
 // docs/model.md T9: MCC-A particle against the plate material at overlap delta (m).
 double mcdem_cpp_wall_force(double overlap) {
     mcdem_options o;
     mcdem_options_default(&o);
     Law law(particle(), wall(), paper(1.0, 0.0), o, true);
-    mcdem_history h = {0.0, {0.0, 0.0, 0.0}};
+    mcdem_history h = {0.0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
     mcdem_contact_input in = contact(overlap);
     in.normal[0] = 0.0;
     in.normal[2] = 1.0;
@@ -194,7 +219,7 @@ int mcdem_cpp_overlap_error(char *buffer, size_t len) {
     mcdem_pair_coefficients c = paper(0.352, 1.3);
     mcdem_law *law = nullptr;
     if (mcdem_law_new(&m, &m, &c, &o, 0, &law, buffer, len) != MCDEM_OK) return -1;
-    mcdem_history h = {0.0, {0.0, 0.0, 0.0}};
+    mcdem_history h = {0.0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
     mcdem_contact_input in = contact(2.0 * kRadius);
     mcdem_contact_output out;
     const int status = mcdem_contact_evaluate(law, &in, &h, &out, buffer, len);

@@ -21,6 +21,15 @@ extern "C" {
         buffer: *mut c_char,
         len: usize,
     ) -> i32;
+    pub fn mcdem_cpp_epsd2(
+        steps: i32,
+        w: f64,
+        stored: *mut f64,
+        torque_i: *mut f64,
+        torque_j: *mut f64,
+        buffer: *mut c_char,
+        len: usize,
+    ) -> i32;
     pub fn mcdem_cpp_wall_force(overlap: f64) -> f64;
     pub fn mcdem_cpp_overlap_error(buffer: *mut c_char, len: usize) -> i32;
     pub fn mcdem_cpp_history_layout() -> i32;

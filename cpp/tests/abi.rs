@@ -111,6 +111,68 @@ fn t11_tangential_and_rolling_through_the_abi() {
     }
 }
 
+/// `rolling_friction epsd2` through the ABI (the rolling torque lives in mcdem_history): the same
+/// bits as the Rust law, the torque growing to its cap μ_r R* |F_n| and staying there.
+#[test]
+fn epsd2_through_the_abi_equals_the_rust_law() {
+    let n = 400;
+    let w = 4000.0;
+    let (mut m, mut ti, mut tj) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut buf = [0u8; 256];
+    let status = unsafe {
+        mcdem_cpp_epsd2(
+            n as i32,
+            w,
+            m.as_mut_ptr(),
+            ti.as_mut_ptr(),
+            tj.as_mut_ptr(),
+            buf.as_mut_ptr().cast(),
+            buf.len(),
+        )
+    };
+    assert_eq!(status, 0, "{}", message(&buf));
+    let options = Options {
+        rolling: mcdem::law::Rolling::Epsd2,
+        ..Options::default()
+    };
+    let law = law(common::paper_coefficients(0.352, 0.0), options);
+    let mut h = ContactHistory::default();
+    let mut last = None;
+    for k in 0..n {
+        let mut inp = contact_input(2e-6, R, R);
+        inp.omega_i = Vector3::new(0.0, w, 0.0);
+        let out = law.evaluate(&inp, &mut h).unwrap();
+        assert_eq!(
+            m[k].to_bits(),
+            h.rolling_torque[1].to_bits(),
+            "M at step {k}"
+        );
+        assert_eq!(
+            ti[k].to_bits(),
+            out.torque_i.y.to_bits(),
+            "tau_i at step {k}"
+        );
+        assert_eq!(
+            tj[k].to_bits(),
+            out.torque_j.y.to_bits(),
+            "tau_j at step {k}"
+        );
+        last = Some(out.normal_force);
+    }
+    // at rest apart from the spin: the cap is reached within the 400 steps and holds
+    let cap = 0.3 * (R / 2.0) * last.unwrap().abs();
+    assert!(
+        (m[n - 1] - cap).abs() <= 1e-12 * cap,
+        "{} vs cap {cap}",
+        m[n - 1]
+    );
+    assert!(
+        m[0] > 0.0 && m[0] < 0.1 * cap,
+        "the first step loads the spring: {}",
+        m[0]
+    );
+}
+
 /// The plugin's gain check through the ABI: the law's g, verdict and message (the same text as
 /// mcdem run's).
 #[test]
