@@ -141,3 +141,7 @@ pub(super) fn pair_coeff(a: &mut Args) -> Result<Command, String> {
     }
     Ok(Command::PairCoeff)
 }
+
+#[cfg(test)]
+#[path = "model_tests.rs"]
+mod tests;
