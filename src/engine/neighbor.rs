@@ -386,6 +386,16 @@ mod tests {
         assert_eq!(bins.cell_of(&x[0]), bins.cell_of(&x[1]));
     }
 
+    /// Uniform numbers in [0, 1) from a 64-bit linear congruential generator seeded with `seed`.
+    fn uniform(mut state: u64) -> impl FnMut() -> f64 {
+        move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
     /// With radii from 2 to 50 mm the bins are a third of the largest cutoff, a sphere's reach
     /// spans more bins than the periodic box has (so that bins are met through two images), and
     /// the list is still exactly the pairs of a brute-force minimum-image search.
@@ -398,13 +408,7 @@ mod tests {
             [true, true, false],
         )
         .unwrap();
-        let mut state = 987u64;
-        let mut rnd = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = uniform(987u64);
         let n = 2000;
         let pos: Vec<Vector3<f64>> = (0..n)
             .map(|_| Vector3::new(l[0] * rnd(), l[1] * rnd(), l[2] * rnd()))
@@ -448,13 +452,7 @@ mod tests {
             [true, true, false],
         )
         .unwrap();
-        let mut state = 12345u64;
-        let mut rnd = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = uniform(12345u64);
         let n = 400;
         let pos: Vec<Vector3<f64>> = (0..n)
             .map(|_| Vector3::new(rnd(), 1.2 * rnd(), 0.9 * rnd()))
