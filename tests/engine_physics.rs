@@ -4,7 +4,9 @@
 mod engine_support;
 
 use engine_support::*;
-use mcdem::engine::{EngineError, Gravity, Partner, PlaneWall, Simulation, TriMesh, GROUP_ALL};
+use mcdem::engine::{
+    EngineError, Gravity, MeshHandle, Partner, PlaneWall, Simulation, TriMesh, GROUP_ALL,
+};
 use mcdem::law::{Options, PairCoefficients, Tangential};
 use nalgebra::Vector3;
 
@@ -247,8 +249,9 @@ fn history_survives_neighbour_rebuilds() {
     assert_eq!(wide, narrow);
 }
 
-/// A small random packing settling under gravity on a floor, for the thread tests.
-fn settling_packing(threads: usize, steps: usize) -> Simulation {
+/// A small random packing settling under gravity on a floor (a plane wall, or a mesh of 32
+/// triangles when `mesh`), for the thread tests.
+fn settling_packing(threads: usize, steps: usize, mesh: bool) -> Simulation {
     let l = 1.2e-3;
     let mut sim = simulation(
         domain([0.0, 0.0, -1e-4], [l, l, 3e-3], [true, true, false]),
@@ -261,7 +264,16 @@ fn settling_packing(threads: usize, steps: usize) -> Simulation {
         1e-5,
     );
     sim.set_threads(threads).unwrap();
-    sim.add_plane(plane(2, 0.0)).unwrap();
+    if mesh {
+        // a floor and a ceiling that touch the larger spheres of the first and the last layer
+        // (the first and the last particles: different threads' shares)
+        let floor = TriMesh::grid(2, 0.15 * R, [0.0, 0.0], [l, l], 4, 4);
+        let ceiling = TriMesh::grid(2, 1.85 * R + 9.0 * 1.9e-4, [0.0, 0.0], [l, l], 4, 4);
+        sim.add_mesh(&floor, 2, GROUP_ALL).unwrap();
+        sim.add_mesh(&ceiling, 2, GROUP_ALL).unwrap();
+    } else {
+        sim.add_plane(plane(2, 0.0)).unwrap();
+    }
     let mut rnd = uniform(7);
     for (id, x) in column_sites(6, 10, 2.05e-4) {
         let r = R * (0.8 + 0.2 * rnd());
@@ -274,36 +286,72 @@ fn settling_packing(threads: usize, steps: usize) -> Simulation {
     sim
 }
 
-/// One and two threads agree to round-off; two threads are reproducible bit for bit.
+/// One and two (and three) threads agree to round-off; a thread count is reproducible bit for
+/// bit. With a plane floor and with a mesh floor (whose contacts the threads share).
 #[test]
 fn threads_agree_to_round_off() {
     let steps = 300;
-    let one = settling_packing(1, steps);
-    let two = settling_packing(2, steps);
-    let again = settling_packing(2, steps);
-    assert!(
-        one.contact_count() > 100,
-        "{} contacts",
-        one.contact_count()
-    );
-    assert_eq!(one.kernel_config(), two.kernel_config());
-    let fscale = one
-        .particles
-        .force
-        .iter()
-        .map(|f| f.norm())
-        .fold(0.0, f64::max);
-    for i in 0..one.particles.len() {
-        assert!((one.particles.position[i] - two.particles.position[i]).norm() < 1e-15);
-        assert!((one.particles.force[i] - two.particles.force[i]).norm() < 1e-9 * fscale);
-        assert_eq!(two.particles.force[i], again.particles.force[i]);
-        assert_eq!(two.particles.position[i], again.particles.position[i]);
-    }
-    let (s1, s2) = (one.stress_sum(), two.stress_sum());
-    let sscale = s1.iter().map(|s| s.abs()).fold(0.0, f64::max);
-    assert!(sscale > 0.0);
-    for i in 0..s1.len() {
-        assert!((s1[i] - s2[i]).abs() <= 1e-9 * sscale);
+    for mesh in [false, true] {
+        let one = settling_packing(1, steps, mesh);
+        let two = settling_packing(2, steps, mesh);
+        let again = settling_packing(2, steps, mesh);
+        let three = settling_packing(3, steps, mesh);
+        assert!(
+            one.contact_count() > 100,
+            "{} contacts",
+            one.contact_count()
+        );
+        assert_eq!(one.kernel_config(), two.kernel_config());
+        let fscale = one
+            .particles
+            .force
+            .iter()
+            .map(|f| f.norm())
+            .fold(0.0, f64::max);
+        for other in [&two, &three] {
+            assert_eq!(one.contact_count(), other.contact_count());
+            for i in 0..one.particles.len() {
+                let (a, b) = (&one.particles, &other.particles);
+                assert!((a.position[i] - b.position[i]).norm() < 1e-15);
+                assert!((a.force[i] - b.force[i]).norm() < 1e-9 * fscale);
+            }
+            let (s1, s2) = (one.stress_sum(), other.stress_sum());
+            let sscale = s1.iter().map(|s| s.abs()).fold(0.0, f64::max);
+            assert!(sscale > 0.0);
+            for i in 0..s1.len() {
+                assert!((s1[i] - s2[i]).abs() <= 1e-9 * sscale);
+            }
+        }
+        for i in 0..one.particles.len() {
+            assert_eq!(two.particles.force[i], again.particles.force[i]);
+            assert_eq!(two.particles.position[i], again.particles.position[i]);
+            assert_eq!(two.particles.torque[i], again.particles.torque[i]);
+        }
+        assert_eq!(two.stress_sum(), again.stress_sum());
+        if mesh {
+            for h in [MeshHandle(0), MeshHandle(1)] {
+                let wall = one.mesh_force(h);
+                let count = one.mesh_contact_count(h);
+                assert!(
+                    wall.z.abs() > 0.0 && count > 5,
+                    "{count} contacts, force {wall:?}"
+                );
+                for other in [&two, &three] {
+                    assert_eq!(count, other.mesh_contact_count(h));
+                    let scale = 1e-9 * wall.norm();
+                    assert!((wall - other.mesh_force(h)).norm() < scale);
+                    for (a, b) in one
+                        .mesh_face_forces(h)
+                        .iter()
+                        .zip(other.mesh_face_forces(h))
+                    {
+                        assert!((a - b).norm() < scale);
+                    }
+                }
+                assert_eq!(two.mesh_force(h), again.mesh_force(h));
+                assert_eq!(two.mesh_face_forces(h), again.mesh_face_forces(h));
+            }
+        }
     }
 }
 

@@ -858,6 +858,41 @@ pub(crate) fn mesh_contacts<const MC: bool, const H: bool, const T: bool>(
     mesh: &mut MeshState,
     sums: &mut Sums,
 ) -> Result<(), EngineError> {
+    let mut history = std::mem::take(&mut mesh.history);
+    let mut face = std::mem::take(&mut mesh.face_force);
+    face.fill(Vector3::zeros());
+    let part = MeshPart {
+        active: 0..mesh.active.len(),
+        history: &mut history,
+        face: &mut face,
+    };
+    let result = mesh_part::<MC, H, T>(fr, handle, mesh, part, sums);
+    mesh.history = history;
+    mesh.face_force = face;
+    let (total, contacts) = result?;
+    mesh.force = total;
+    mesh.contacts = contacts;
+    Ok(())
+}
+
+/// A share of one mesh's contacts: the active particles `mesh.active[active]`, the histories
+/// of their entries (`history[0]` is the entry `mesh.row_start[mesh.active[active.start]]`),
+/// and the force per triangle to add this share's forces to.
+pub(crate) struct MeshPart<'a> {
+    pub(crate) active: Range<usize>,
+    pub(crate) history: &'a mut [ContactHistory],
+    pub(crate) face: &'a mut [Vector3<f64>],
+}
+
+/// The contacts of a [`MeshPart`], in the order of [`mesh_contacts`]; returns the force on the
+/// mesh from them and their number.
+pub(crate) fn mesh_part<const MC: bool, const H: bool, const T: bool>(
+    fr: &Frame,
+    handle: usize,
+    mesh: &MeshState,
+    part: MeshPart,
+    sums: &mut Sums,
+) -> Result<(Vector3<f64>, usize), EngineError> {
     let wtype = mesh.wall_type;
     let velocity = mesh.velocity;
     let (angular, pivot) = (mesh.angular, mesh.pivot);
@@ -865,15 +900,18 @@ pub(crate) fn mesh_contacts<const MC: bool, const H: bool, const T: bool>(
     let mut scratch: ContactHistory;
     let mut total = Vector3::zeros();
     let mut contacts = 0;
-    mesh.face_force.fill(Vector3::zeros());
-    for a in 0..mesh.active.len() {
+    let base = match mesh.active.get(part.active.start) {
+        Some(&i) if !part.active.is_empty() => mesh.row_start[i as usize] as usize,
+        _ => 0,
+    };
+    for a in part.active {
         let i = mesh.active[a] as usize;
         let xi = fr.position[i];
         let ri = fr.radius[i];
         for e in mesh.row_start[i] as usize..mesh.row_start[i + 1] as usize {
             let contact = region_contact(mesh, &mesh.entries[e], &xi, ri, &per);
             let hist: &mut ContactHistory = if H {
-                &mut mesh.history[e]
+                &mut part.history[e - base]
             } else {
                 scratch = ContactHistory::default();
                 &mut scratch
@@ -908,13 +946,11 @@ pub(crate) fn mesh_contacts<const MC: bool, const H: bool, const T: bool>(
                     }
                 })?;
             total -= f;
-            if let Some(face) = mesh.face_force.get_mut(triangle as usize) {
+            if let Some(face) = part.face.get_mut(triangle as usize) {
                 *face -= f;
             }
             contacts += 1;
         }
     }
-    mesh.force = total;
-    mesh.contacts = contacts;
-    Ok(())
+    Ok((total, contacts))
 }

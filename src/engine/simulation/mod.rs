@@ -122,14 +122,15 @@ pub struct PassProfile {
     /// Whole force evaluations (pairs, walls, stress trace, and the clear of the forces).
     pub passes: std::time::Duration,
     /// The pair loop, on every thread of the team (the calling thread's wait for the others
-    /// included; the reduction not).
+    /// included; the reduction not); with a team, the mesh contacts too (they run in the
+    /// same round).
     pub pairs: std::time::Duration,
     /// The calling thread waiting for the other threads after its own share (in the pair loop,
     /// and in the reduction).
     pub waited: std::time::Duration,
     /// Adding the other threads' sums to the main arrays (zero on one thread).
     pub reduction: std::time::Duration,
-    /// Plane and mesh walls (on the calling thread).
+    /// Plane walls, and mesh walls without a team (on the calling thread).
     pub walls: std::time::Duration,
 }
 
@@ -159,6 +160,8 @@ struct ThreadBuffer {
     gain: Vec<f64>,
     /// The extra sums of the law variants (`EXTRA` per particle; empty with the defaults).
     extra: Vec<f64>,
+    /// Per mesh, the force per triangle of the thread's mesh contacts.
+    faces: Vec<Vec<Vector3<f64>>>,
 }
 
 /// A DEM scene and its stepper.

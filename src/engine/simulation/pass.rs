@@ -8,10 +8,13 @@ use nalgebra::Vector3;
 
 use crate::engine::consistent::Scene;
 use crate::engine::error::EngineError;
-use crate::engine::kernel::{mesh_contacts, pair_rows, plane_contacts, Frame, Sums};
+use crate::engine::kernel::{
+    mesh_contacts, mesh_part, pair_rows, plane_contacts, Frame, MeshPart, Sums,
+};
 use crate::engine::neighbor::{image_table, PairList};
 use crate::engine::particles::Particles;
 use crate::engine::team::Team;
+use crate::engine::walls::MeshState;
 use crate::law::{ContactHistory, EvalMode};
 
 use super::{KernelConfig, PassFn, Simulation, ThreadBuffer};
@@ -109,15 +112,20 @@ pub(super) fn force_pass<const MC: bool, const H: bool, const T: bool, const G: 
     let pairs = &mut sim.neighbor.pairs;
     let pairs_started = Instant::now();
     let mut reduction = Duration::ZERO;
-    match &sim.team {
-        Some(team) if n > 0 => parallel_pairs::<MC, H, T>(
-            &frame,
-            pairs,
-            &mut sums,
-            team,
-            &mut sim.buffers,
-            &mut reduction,
-        )?,
+    // on the team, the mesh contacts run with the pairs (`parallel_force`)
+    let meshes_done = match &sim.team {
+        Some(team) if n > 0 => {
+            parallel_force::<MC, H, T>(
+                &frame,
+                pairs,
+                &mut sim.meshes,
+                &mut sums,
+                team,
+                &mut sim.buffers,
+                &mut reduction,
+            )?;
+            true
+        }
         _ => {
             if n > 0 {
                 pair_rows::<MC, H, T>(
@@ -131,14 +139,17 @@ pub(super) fn force_pass<const MC: bool, const H: bool, const T: bool, const G: 
                     &mut sums,
                 )?
             }
+            false
         }
-    }
+    };
     let walls_started = Instant::now();
     for (h, plane) in sim.planes.iter_mut().enumerate() {
         plane_contacts::<MC, H, T>(&frame, h, plane, &mut sums)?;
     }
-    for (h, mesh) in sim.meshes.iter_mut().enumerate() {
-        mesh_contacts::<MC, H, T>(&frame, h, mesh, &mut sums)?;
+    if !meshes_done {
+        for (h, mesh) in sim.meshes.iter_mut().enumerate() {
+            mesh_contacts::<MC, H, T>(&frame, h, mesh, &mut sums)?;
+        }
     }
     let walls_ended = Instant::now();
     let profile = &mut sim.profile;
@@ -158,13 +169,57 @@ pub(super) fn force_pass<const MC: bool, const H: bool, const T: bool, const G: 
     Ok(())
 }
 
-/// The pair loop on the team's threads: contiguous row ranges of about equal pair counts,
-/// member 0 writing the main arrays and the others private buffers, then added to the main
-/// arrays in member order (so a result depends on the number of threads only through the order
-/// of those additions, i.e. to round-off).
-pub(super) fn parallel_pairs<const MC: bool, const H: bool, const T: bool>(
+/// Above this many particles in the band the other threads wrote, the reduction is split
+/// between the team's threads (a team round costs more than adding a small band).
+const PARALLEL_REDUCTION: usize = 2048;
+
+/// Weight of one mesh entry (a particle's flat region) against one pair-list entry when the
+/// rows are split between the threads: the region's closest-point search over its candidate
+/// triangles costs a few pair distance checks (the 0.8 mm RVE, one thread: mesh contacts 16 %
+/// of the loop for a tenth as many entries as pairs).
+const MESH_ENTRY_COST: u64 = 4;
+
+/// The row bounds of the parts: contiguous row ranges of about equal cost (pair-list entries
+/// plus [`MESH_ENTRY_COST`] per mesh entry of the rows' particles).
+fn part_bounds(pairs: &PairList, meshes: &[MeshState], n: usize, parts: usize) -> Vec<usize> {
+    let cost = |i: usize| -> u64 {
+        let mut c = pairs.row_start[i] as u64;
+        for m in meshes {
+            c += MESH_ENTRY_COST * m.row_start.get(i).copied().unwrap_or(0) as u64;
+        }
+        c
+    };
+    let total = cost(n);
+    let mut bounds = vec![0usize];
+    for t in 1..parts {
+        let target = total * t as u64 / parts as u64;
+        // the first row whose prefix cost reaches the target (cost is monotone in i)
+        let (mut lo, mut hi) = (*bounds.last().unwrap(), n);
+        while lo < hi {
+            let mid = (lo + hi) / 2;
+            if cost(mid) < target {
+                lo = mid + 1;
+            } else {
+                hi = mid;
+            }
+        }
+        bounds.push(lo);
+    }
+    bounds.push(n);
+    bounds
+}
+
+/// The pair loop and the mesh contacts on the team's threads. Part k takes the rows
+/// `bounds[k]..bounds[k + 1]` ([`part_bounds`]) and the mesh contacts of those particles;
+/// part 0 writes the main arrays, part k > 0 its private buffer, which (the list being a half
+/// list, partners j > i) it writes only from `bounds[k]` on: only that band is cleared and
+/// then added to the main arrays, in member order. A result thus depends on the number of
+/// threads only through the order of those additions (round-off), never on the scheduling.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn parallel_force<const MC: bool, const H: bool, const T: bool>(
     fr: &Frame,
     pairs: &mut PairList,
+    meshes: &mut [MeshState],
     main: &mut Sums,
     team: &Team,
     buffers: &mut Vec<ThreadBuffer>,
@@ -172,38 +227,63 @@ pub(super) fn parallel_pairs<const MC: bool, const H: bool, const T: bool>(
 ) -> Result<(), EngineError> {
     let threads = team.members();
     let n = fr.position.len();
-    let total = pairs.partner.len();
-    let mut bounds = vec![0usize];
-    for t in 1..threads {
-        let target = (total * t / threads) as u32;
-        let row = pairs.row_start[..n].partition_point(|&s| s < target);
-        bounds.push(row.clamp(*bounds.last().unwrap(), n));
-    }
-    bounds.push(n);
+    let bounds = part_bounds(pairs, meshes, n, threads);
     buffers.resize_with(threads - 1, ThreadBuffer::default);
     for b in buffers.iter_mut() {
         b.force.resize(n, Vector3::zeros());
-        b.torque.resize(n, Vector3::zeros());
+        if T {
+            b.torque.resize(n, Vector3::zeros());
+        }
         if MC {
             b.stress.resize(n, 0.0);
             b.gain.resize(n, 0.0);
             b.extra.resize(main.extra.len(), 0.0);
         }
+        b.faces.resize_with(meshes.len(), Vec::new);
+        for (f, m) in b.faces.iter_mut().zip(meshes.iter()) {
+            f.clear();
+            f.resize(m.face_force.len(), Vector3::zeros());
+        }
     }
 
+    /// One part's share of one mesh.
+    struct MeshShare<'a> {
+        active: std::ops::Range<usize>,
+        history: &'a mut [ContactHistory],
+        face: &'a mut [Vector3<f64>],
+        total: Vector3<f64>,
+        contacts: usize,
+    }
     struct Job<'a> {
         rows: std::ops::Range<usize>,
         history: &'a mut [ContactHistory],
         sums: Sums<'a>,
-        zero: bool,
+        meshes: Vec<MeshShare<'a>>,
         result: Result<(), EngineError>,
     }
+    // the meshes' histories and face forces, out of the meshes while the parts write them
+    let mut mesh_history: Vec<Vec<ContactHistory>> = meshes
+        .iter_mut()
+        .map(|m| std::mem::take(&mut m.history))
+        .collect();
+    let mut mesh_face: Vec<Vec<Vector3<f64>>> = meshes
+        .iter_mut()
+        .map(|m| {
+            let mut f = std::mem::take(&mut m.face_force);
+            f.fill(Vector3::zeros());
+            f
+        })
+        .collect();
+    let meshes_read: &[MeshState] = meshes;
     let row_start = &pairs.row_start;
     let partner = &pairs.partner;
     let image = &pairs.image;
     let constants = &pairs.constants;
     let mut rest: &mut [ContactHistory] = &mut pairs.history;
+    let mut mesh_rest: Vec<&mut [ContactHistory]> =
+        mesh_history.iter_mut().map(|h| h.as_mut_slice()).collect();
     let mut offset = 0usize;
+    let mut mesh_offset = vec![0usize; meshes_read.len()];
     let mut jobs: Vec<Mutex<Job>> = Vec::with_capacity(threads);
     let mut buffer_iter = buffers.iter_mut();
     let mut main_sums = Some(Sums {
@@ -215,14 +295,21 @@ pub(super) fn parallel_pairs<const MC: bool, const H: bool, const T: bool>(
         contacts: 0,
         virial: [0.0; 6],
     });
+    let mut main_faces = Some(mesh_face.iter_mut());
     for t in 0..threads {
         let (a, b) = (bounds[t], bounds[t + 1]);
         let end = row_start[b] as usize;
         let (head, tail) = std::mem::take(&mut rest).split_at_mut(end - offset);
         rest = tail;
         offset = end;
-        let sums = if t == 0 {
-            main_sums.take().expect("thread 0 writes the main arrays")
+        let (sums, faces): (Sums, Vec<&mut [Vector3<f64>]>) = if t == 0 {
+            let faces = main_faces
+                .take()
+                .expect("thread 0 writes the meshes' faces");
+            (
+                main_sums.take().expect("thread 0 writes the main arrays"),
+                faces.map(|f| f.as_mut_slice()).collect(),
+            )
         } else {
             let buf = buffer_iter.next().expect("one buffer per extra thread");
             let (stress, gain, extra): (&mut [f64], &mut [f64], &mut [f64]) = if MC {
@@ -230,36 +317,63 @@ pub(super) fn parallel_pairs<const MC: bool, const H: bool, const T: bool>(
             } else {
                 (&mut [], &mut [], &mut [])
             };
-            Sums {
-                force: &mut buf.force,
-                torque: &mut buf.torque,
-                stress,
-                gain,
-                extra,
-                contacts: 0,
-                virial: [0.0; 6],
-            }
+            let torque: &mut [Vector3<f64>] = if T { &mut buf.torque } else { &mut [] };
+            (
+                Sums {
+                    force: &mut buf.force,
+                    torque,
+                    stress,
+                    gain,
+                    extra,
+                    contacts: 0,
+                    virial: [0.0; 6],
+                },
+                buf.faces.iter_mut().map(|f| f.as_mut_slice()).collect(),
+            )
         };
+        let mut shares = Vec::with_capacity(meshes_read.len());
+        for (((m, hist), off), face) in meshes_read
+            .iter()
+            .zip(mesh_rest.iter_mut())
+            .zip(mesh_offset.iter_mut())
+            .zip(faces)
+        {
+            let first = m.active.partition_point(|&i| (i as usize) < a);
+            let last = m.active.partition_point(|&i| (i as usize) < b);
+            let end = m.row_start.get(b).map_or(0, |&e| e as usize);
+            let (head, tail) = std::mem::take(hist).split_at_mut(end - *off);
+            *hist = tail;
+            *off = end;
+            shares.push(MeshShare {
+                active: first..last,
+                history: head,
+                face,
+                total: Vector3::zeros(),
+                contacts: 0,
+            });
+        }
         jobs.push(Mutex::new(Job {
             rows: a..b,
             history: head,
             sums,
-            zero: t > 0,
+            meshes: shares,
             result: Ok(()),
         }));
     }
     // Each member locks only its own job: the locks are never contended.
     team.run(|k| {
-        let mut guard = jobs[k].lock().expect("pair job");
+        let mut guard = jobs[k].lock().expect("force job");
         let job = &mut *guard;
-        if job.zero {
-            job.sums.force.fill(Vector3::zeros());
+        if k > 0 {
+            // (a buffer is written only from the part's first row on)
+            let lo = job.rows.start;
+            job.sums.force[lo..].fill(Vector3::zeros());
             if T {
-                job.sums.torque.fill(Vector3::zeros());
+                job.sums.torque[lo..].fill(Vector3::zeros());
             }
             if MC {
-                job.sums.stress.fill(0.0);
-                job.sums.gain.fill(0.0);
+                job.sums.stress[lo..].fill(0.0);
+                job.sums.gain[lo..].fill(0.0);
                 job.sums.extra.fill(0.0);
             }
         }
@@ -275,84 +389,161 @@ pub(super) fn parallel_pairs<const MC: bool, const H: bool, const T: bool>(
                 &mut job.sums,
             );
         }
+        for (h, share) in job.meshes.iter_mut().enumerate() {
+            if job.result.is_err() {
+                break;
+            }
+            if share.active.is_empty() {
+                continue;
+            }
+            let part = MeshPart {
+                active: share.active.clone(),
+                history: share.history,
+                face: share.face,
+            };
+            match mesh_part::<MC, H, T>(fr, h, &meshes_read[h], part, &mut job.sums) {
+                Ok((total, contacts)) => {
+                    share.total = total;
+                    share.contacts = contacts;
+                }
+                Err(e) => job.result = Err(e),
+            }
+        }
     });
     let mut contacts = 0;
     let mut virial = [0.0; 6];
+    let mut totals = vec![(Vector3::zeros(), 0usize); meshes_read.len()];
+    let mut result = Ok(());
     for job in jobs {
-        let job = job.into_inner().expect("pair job");
-        job.result?;
+        let job = job.into_inner().expect("force job");
+        if result.is_ok() {
+            result = job.result;
+        }
         contacts += job.sums.contacts;
         for (v, w) in virial.iter_mut().zip(job.sums.virial) {
             *v += w;
         }
+        for (t, share) in totals.iter_mut().zip(&job.meshes) {
+            t.0 += share.total;
+            t.1 += share.contacts;
+        }
     }
+    drop(mesh_rest);
+    for (h, (((m, history), mut face), (total, count))) in meshes
+        .iter_mut()
+        .zip(mesh_history)
+        .zip(mesh_face)
+        .zip(totals)
+        .enumerate()
+    {
+        m.history = history;
+        for b in buffers.iter() {
+            for (a, x) in face.iter_mut().zip(&b.faces[h]) {
+                *a += x;
+            }
+        }
+        m.face_force = face;
+        m.force = total;
+        m.contacts = count;
+    }
+    result?;
     main.contacts += contacts;
     for (v, w) in main.virial.iter_mut().zip(virial) {
         *v += w;
     }
-
-    // Add the buffers to the main arrays, each member over its own range of particles.
     let reduction_started = Instant::now();
-    let chunk = n.div_ceil(threads);
-    /// One member's range of the main force, torque, stress and gain arrays.
-    type Range<'a> = (
-        &'a mut [Vector3<f64>],
-        &'a mut [Vector3<f64>],
-        &'a mut [f64],
-        &'a mut [f64],
-    );
-    let parts: Vec<Mutex<Range>> = {
-        let mut force = &mut *main.force;
-        let mut torque: &mut [Vector3<f64>] = if T { &mut *main.torque } else { &mut [] };
-        let mut stress: &mut [f64] = if MC { &mut *main.stress } else { &mut [] };
-        let mut gain: &mut [f64] = if MC { &mut *main.gain } else { &mut [] };
-        (0..threads)
-            .map(|_| {
-                // (the lengths are read before `take` empties the slices)
-                let (nf, nt, ns, ng) = (
-                    chunk.min(force.len()),
-                    chunk.min(torque.len()),
-                    chunk.min(stress.len()),
-                    chunk.min(gain.len()),
-                );
-                let (f, f_rest) = std::mem::take(&mut force).split_at_mut(nf);
-                force = f_rest;
-                let (t, t_rest) = std::mem::take(&mut torque).split_at_mut(nt);
-                torque = t_rest;
-                let (s, s_rest) = std::mem::take(&mut stress).split_at_mut(ns);
-                stress = s_rest;
-                let (g, g_rest) = std::mem::take(&mut gain).split_at_mut(ng);
-                gain = g_rest;
-                Mutex::new((f, t, s, g))
-            })
-            .collect()
-    };
-    let buffers = &*buffers;
-    team.run(|k| {
-        let mut guard = parts[k].lock().expect("reduction range");
-        let (force, torque, stress, gain) = &mut *guard;
-        // (members past the last particle have an empty range: more threads than particles)
-        let start = (k * chunk).min(n);
-        for b in buffers {
-            let range = start..start + force.len();
-            for (a, x) in force.iter_mut().zip(&b.force[range.clone()]) {
+    add_buffers::<MC, T>(main, buffers, &bounds, team);
+    *reduction += reduction_started.elapsed();
+    Ok(())
+}
+
+/// Add the buffers to the main arrays: buffer k (of part k + 1) from its part's first row on,
+/// each element in member order. A large band is split between the team's threads (the split
+/// does not change any sum).
+fn add_buffers<const MC: bool, const T: bool>(
+    main: &mut Sums,
+    buffers: &[ThreadBuffer],
+    bounds: &[usize],
+    team: &Team,
+) {
+    let n = main.force.len();
+    let lo = bounds[1].min(n);
+    let band = n - lo;
+    /// Add the buffers over the particles `start..start + force.len()`.
+    fn add<const MC: bool, const T: bool>(
+        buffers: &[ThreadBuffer],
+        bounds: &[usize],
+        start: usize,
+        force: &mut [Vector3<f64>],
+        torque: &mut [Vector3<f64>],
+        stress: &mut [f64],
+        gain: &mut [f64],
+    ) {
+        let end = start + force.len();
+        for (k, b) in buffers.iter().enumerate() {
+            let from = bounds[k + 1].clamp(start, end);
+            let (o, range) = (from - start, from..end);
+            for (a, x) in force[o..].iter_mut().zip(&b.force[range.clone()]) {
                 *a += x;
             }
             if T {
-                for (a, x) in torque.iter_mut().zip(&b.torque[range.clone()]) {
+                for (a, x) in torque[o..].iter_mut().zip(&b.torque[range.clone()]) {
                     *a += x;
                 }
             }
             if MC {
-                for (a, x) in stress.iter_mut().zip(&b.stress[range.clone()]) {
+                for (a, x) in stress[o..].iter_mut().zip(&b.stress[range.clone()]) {
                     *a += x;
                 }
-                for (a, x) in gain.iter_mut().zip(&b.gain[range]) {
+                for (a, x) in gain[o..].iter_mut().zip(&b.gain[range]) {
                     *a += x;
                 }
             }
         }
-    });
+    }
+    let force = &mut main.force[lo..];
+    let torque: &mut [Vector3<f64>] = if T { &mut main.torque[lo..] } else { &mut [] };
+    let (stress, gain): (&mut [f64], &mut [f64]) = if MC {
+        (&mut main.stress[lo..], &mut main.gain[lo..])
+    } else {
+        (&mut [], &mut [])
+    };
+    if band < PARALLEL_REDUCTION {
+        add::<MC, T>(buffers, bounds, lo, force, torque, stress, gain);
+    } else {
+        // one chunk of the band per member
+        let members = team.members();
+        let chunk = band.div_ceil(members);
+        /// One member's chunk of the main force, torque, stress and gain arrays.
+        type Chunk<'a> = (
+            usize,
+            &'a mut [Vector3<f64>],
+            &'a mut [Vector3<f64>],
+            &'a mut [f64],
+            &'a mut [f64],
+        );
+        let mut parts: Vec<Mutex<Chunk>> = Vec::with_capacity(members);
+        let (mut f, mut t, mut s, mut g) = (force, torque, stress, gain);
+        let mut start = lo;
+        for _ in 0..members {
+            let len = chunk.min(f.len());
+            let (f0, f1) = std::mem::take(&mut f).split_at_mut(len);
+            f = f1;
+            let (t0, t1) = std::mem::take(&mut t).split_at_mut(len.min(t.len()));
+            t = t1;
+            let (s0, s1) = std::mem::take(&mut s).split_at_mut(len.min(s.len()));
+            s = s1;
+            let (g0, g1) = std::mem::take(&mut g).split_at_mut(len.min(g.len()));
+            g = g1;
+            parts.push(Mutex::new((start, f0, t0, s0, g0)));
+            start += len;
+        }
+        team.run(|k| {
+            let mut guard = parts[k].lock().expect("reduction chunk");
+            let (start, f, t, s, g) = &mut *guard;
+            add::<MC, T>(buffers, bounds, *start, f, t, s, g);
+        });
+    }
     // The law variants' extra sums (rare: added on the calling thread, in member order).
     if MC && !main.extra.is_empty() {
         for b in buffers {
@@ -361,8 +552,6 @@ pub(super) fn parallel_pairs<const MC: bool, const H: bool, const T: bool>(
             }
         }
     }
-    *reduction += reduction_started.elapsed();
-    Ok(())
 }
 
 /// The kernel instance for a combination.

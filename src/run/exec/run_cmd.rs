@@ -362,7 +362,7 @@ fn thread_profile(
         }
     };
     format!(
-        "Threads: pair loop {:.1} % of the loop time (the first thread waiting for the others {:.1} %), reduction {:.1} %, walls {:.1} %, the rest of the force evaluations {:.1} %, outside them (integration, neighbour lists, output) {:.1} %",
+        "Threads: pair loop and mesh contacts {:.1} % of the loop time (the first thread waiting for the others {:.1} %), reduction {:.1} %, plane walls {:.1} %, the rest of the force evaluations {:.1} %, outside them (integration, neighbour lists, output) {:.1} %",
         pct(pairs),
         pct(s(b.waited, a.waited)),
         pct(reduction),
