@@ -211,32 +211,35 @@ fn errors_name_the_file_the_key_and_the_allowed_values() {
     assert!(e.contains("at least one parameter"), "{e}");
 }
 
+/// The curve of the case's first target (a curve target).
+fn first_curve(c: &Case) -> &Curve {
+    let TargetKind::Curve { curve, .. } = &c.targets[0].kind else {
+        panic!("not a curve target")
+    };
+    curve
+}
+
 #[test]
 fn curve_targets_read_their_file_branch_factor_range_and_noise() {
-    let dir = std::env::temp_dir().join(format!("mcdem-case-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("target.csv");
-    std::fs::write(&file, "eps,s_MPa\n0,0\n0.1,1\n0.2,3\n0.3,6\n0.25,2\n").unwrap();
+    let (dir, file) = crate::deck::scratch_file(
+        "case",
+        "target.csv",
+        "eps,s_MPa\n0,0\n0.1,1\n0.2,3\n0.3,6\n0.25,2\n",
+    );
     let text = format!(
         "deck = \"d.in\"\n[[parameter]]\nname = \"beta\"\nlower = 0\nupper = 3\n[[target]]\nkind = \"curve\"\nfile = \"{}\"\nx_column = \"eps\"\ny_column = \"s_MPa\"\ny_factor = 1e6\nmapping = \"strain_current\"\ny = \"sigma_top\"\n",
         file.display()
     );
     let c = parse(&text).unwrap();
     assert_eq!(c.method(), Method::Brent);
-    let TargetKind::Curve { curve, .. } = &c.targets[0].kind else {
-        panic!()
-    };
+    let curve = first_curve(&c);
     assert_eq!(curve.x, [0.0, 0.1, 0.2, 0.3], "loading branch only");
     assert_eq!(curve.y, [0.0, 1e6, 3e6, 6e6]);
     let c = parse(&text.replace("y_factor", "x_min = 0.05\ny_factor")).unwrap();
-    let TargetKind::Curve { curve, .. } = &c.targets[0].kind else {
-        panic!()
-    };
+    let curve = first_curve(&c);
     assert_eq!(curve.x, [0.1, 0.2, 0.3]);
     let noisy = parse(&text.replace("y_factor", "noise = 0.02\nnoise_seed = 7\ny_factor")).unwrap();
-    let TargetKind::Curve { curve: n, .. } = &noisy.targets[0].kind else {
-        panic!()
-    };
+    let n = first_curve(&noisy);
     let f: Vec<f64> = noise_factors(4, 0.02, 7);
     assert_eq!(n.y[3], 6e6 * f[3]);
     assert!(f.iter().all(|v| (v - 1.0).abs() < 0.1) && f.iter().any(|v| *v != 1.0));
@@ -265,18 +268,17 @@ fn seeded_noise_is_standard_normal() {
 
 #[test]
 fn unloading_branches_and_ensembles() {
-    let dir = std::env::temp_dir().join(format!("mcdem-case-unl-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("full.csv");
-    std::fs::write(&file, "eps,s\n0,0\n0.2,3\n0.3,6\n0.28,2\n0.27,0\n").unwrap();
+    let (dir, file) = crate::deck::scratch_file(
+        "case-unl",
+        "full.csv",
+        "eps,s\n0,0\n0.2,3\n0.3,6\n0.28,2\n0.27,0\n",
+    );
     let text = format!(
         "deck = \"d.in\"\n[[parameter]]\nname = \"beta\"\nlower = 0\nupper = 3\n[[target]]\nkind = \"curve\"\nfile = \"{}\"\nx_column = \"eps\"\ny_column = \"s\"\nbranch = \"unloading\"\nmapping = \"strain_current\"\ny = \"sigma_top\"\n",
         file.display()
     );
     let c = parse(&text).unwrap();
-    let TargetKind::Curve { curve, .. } = &c.targets[0].kind else {
-        panic!()
-    };
+    let curve = first_curve(&c);
     assert_eq!(curve.x, [0.3, 0.28, 0.27], "from the largest x on");
     assert_eq!(c.targets[0].branch, Branch::Unloading);
     assert!(c.ensemble.is_none());

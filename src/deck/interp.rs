@@ -451,10 +451,11 @@ mod tests {
 
     #[test]
     fn include_reads_another_file() {
-        let dir = std::env::temp_dir().join(format!("mcdem-deck-inc-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let inc = dir.join("mat.in");
-        std::fs::write(&inc, "variable e index 0.5\nprint \"inc $e\"\n").unwrap();
+        let (dir, _) = crate::deck::scratch_file(
+            "deck-inc",
+            "mat.in",
+            "variable e index 0.5\nprint \"inc $e\"\n",
+        );
         let t = format!(
             "variable d index {}\ninclude ${{d}}/mat.in\nprint \"after $e\"\n",
             dir.display()

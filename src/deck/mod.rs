@@ -85,3 +85,18 @@ impl fmt::Display for DeckError {
 }
 
 impl std::error::Error for DeckError {}
+
+/// For unit tests: `text` written to the file `name` in the scratch folder `mcdem-TAG-PID` of
+/// the system's temporary folder; the folder and the file.
+#[cfg(test)]
+pub(crate) fn scratch_file(
+    tag: &str,
+    name: &str,
+    text: &str,
+) -> (std::path::PathBuf, std::path::PathBuf) {
+    let dir = std::env::temp_dir().join(format!("mcdem-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join(name);
+    std::fs::write(&file, text).unwrap();
+    (dir, file)
+}

@@ -182,14 +182,11 @@ mod tests {
 
     #[test]
     fn one_tetrahedron() {
-        let dir = std::env::temp_dir().join(format!("mcdem-tet-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let f = dir.join("t.vtk");
-        std::fs::write(
-            &f,
+        let (dir, f) = crate::deck::scratch_file(
+            "tet",
+            "t.vtk",
             "# vtk DataFile Version 2.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 double\n0 0 0\n1 0 0\n0 1 0\n0 0 1\nCELLS 2 7\n1 0\n4 0 1 2 3\nCELL_TYPES 2\n1\n10\n",
-        )
-        .unwrap();
+        );
         let t = TetRegion::read(&f, 2.0, [1.0, 0.0, 0.0]).unwrap();
         assert_eq!(t.tets.len(), 1);
         assert!((t.volume() - 8.0 / 6.0).abs() < 1e-12);
