@@ -439,30 +439,35 @@ Velocities
 
     #[test]
     fn errors_name_the_line() {
-        let e = parse_data(&GOOD.replace("2 atoms", "3 atoms")).unwrap_err();
-        assert!(e.contains("ends after 2 of 3"), "{e}");
-        let e = parse_data(&GOOD.replace("2 1 2e-4", "2 2 2e-4")).unwrap_err();
+        let error = |from: &str, to: &str| parse_data(&GOOD.replace(from, to)).unwrap_err();
+        let e = error("2 1 2e-4", "2 2 2e-4");
         assert!(e.starts_with("13: atom type 2 is outside 1..1"), "{e}");
-        let e = parse_data(&GOOD.replace("1541.1 1e-4 0 0", "1541.1 1e-4 0")).unwrap_err();
+        let e = error("1541.1 1e-4 0 0", "1541.1 1e-4 0");
         assert!(e.starts_with("13: an Atoms line has 7 values"), "{e}");
-        let e = parse_data(&GOOD.replace("2 1 2e-4 1541.1", "1 1 2e-4 1541.1")).unwrap_err();
-        assert!(e.contains("appears twice"), "{e}");
-        let e = parse_data(&GOOD.replace("0 0 0 xy", "0.1 0 0 xy")).unwrap_err();
-        assert!(e.contains("triclinic"), "{e}");
-        let e = parse_data(&GOOD.replace("Velocities", "Bonds")).unwrap_err();
-        assert!(e.contains("section 'Bonds' is not supported"), "{e}");
-        let e = parse_data(&GOOD.replace(" 1 atom types", " 1 atom types\n 3 bonds")).unwrap_err();
-        assert!(e.contains("only spheres"), "{e}");
-        let e = parse_data(&GOOD.replace("-3e-4 3e-4 zlo zhi", "")).unwrap_err();
-        assert!(e.contains("zlo zhi"), "{e}");
-        let e = parse_data(&GOOD.replace("2 1 2e-4 1541.1", "2 1 0 1541.1")).unwrap_err();
-        assert!(e.contains("point particles"), "{e}");
-        let e = parse_data(&GOOD.replace("1 0.1 0 0", "7 0.1 0 0")).unwrap_err();
-        let e2 = parse_data(&GOOD.replace("2 0 0 0 0 0 0\n", "")).unwrap_err();
-        assert!(e2.contains("section Velocities ends after 1 of 2"), "{e2}");
-        assert!(e.contains("atom 7"), "{e}");
-        let e =
-            parse_data(&GOOD.replace(" 1 atom types", " 1 atom types\n 4 wombats")).unwrap_err();
-        assert!(e.contains("unknown header line '4 wombats'"), "{e}");
+        // (the text replaced, its replacement, what the message says)
+        let cases = [
+            ("2 atoms", "3 atoms", "ends after 2 of 3"),
+            ("2 1 2e-4 1541.1", "1 1 2e-4 1541.1", "appears twice"),
+            ("0 0 0 xy", "0.1 0 0 xy", "triclinic"),
+            ("Velocities", "Bonds", "section 'Bonds' is not supported"),
+            (" 1 atom types", " 1 atom types\n 3 bonds", "only spheres"),
+            ("-3e-4 3e-4 zlo zhi", "", "zlo zhi"),
+            ("2 1 2e-4 1541.1", "2 1 0 1541.1", "point particles"),
+            ("1 0.1 0 0", "7 0.1 0 0", "atom 7"),
+            (
+                "2 0 0 0 0 0 0\n",
+                "",
+                "section Velocities ends after 1 of 2",
+            ),
+            (
+                " 1 atom types",
+                " 1 atom types\n 4 wombats",
+                "unknown header line '4 wombats'",
+            ),
+        ];
+        for (from, to, says) in cases {
+            let e = error(from, to);
+            assert!(e.contains(says), "{from} -> {to}: {e}");
+        }
     }
 }

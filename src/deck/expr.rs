@@ -123,6 +123,64 @@ pub const MATH_FUNCTIONS: &[&str] = &[
     "cwiggle",
 ];
 
+/// A comparison: of two values in a formula (`a < b` is 1 or 0) and of an ID in
+/// `group ... id < 10`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Comparison {
+    /// `<`
+    Lt,
+    /// `<=`
+    Le,
+    /// `>`
+    Gt,
+    /// `>=`
+    Ge,
+    /// `==`
+    Eq,
+    /// `!=`
+    Ne,
+}
+
+impl Comparison {
+    /// The symbols, as decks write them.
+    pub const SYMBOLS: [(&'static str, Comparison); 6] = [
+        ("<", Comparison::Lt),
+        ("<=", Comparison::Le),
+        (">", Comparison::Gt),
+        (">=", Comparison::Ge),
+        ("==", Comparison::Eq),
+        ("!=", Comparison::Ne),
+    ];
+
+    /// The comparison a deck writes as `symbol`, if any.
+    pub fn from_symbol(symbol: &str) -> Option<Comparison> {
+        Self::SYMBOLS
+            .iter()
+            .find(|(s, _)| *s == symbol)
+            .map(|(_, c)| *c)
+    }
+
+    /// The symbol a deck writes.
+    pub fn symbol(self) -> &'static str {
+        Self::SYMBOLS
+            .iter()
+            .find(|(_, c)| *c == self)
+            .map_or("", |(s, _)| s)
+    }
+
+    /// Whether `a` compares to `b` so.
+    pub fn holds<T: PartialOrd>(self, a: T, b: T) -> bool {
+        match self {
+            Comparison::Lt => a < b,
+            Comparison::Le => a <= b,
+            Comparison::Gt => a > b,
+            Comparison::Ge => a >= b,
+            Comparison::Eq => a == b,
+            Comparison::Ne => a != b,
+        }
+    }
+}
+
 /// A binary operator.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BinOp {
@@ -136,18 +194,8 @@ pub enum BinOp {
     Div,
     /// `a ^ b` (`x^0` is 1; 0 to a negative power is an error).
     Pow,
-    /// `a < b`: 1 or 0.
-    Lt,
-    /// `a <= b`: 1 or 0.
-    Le,
-    /// `a > b`: 1 or 0.
-    Gt,
-    /// `a >= b`: 1 or 0.
-    Ge,
-    /// `a == b`: 1 or 0.
-    Eq,
-    /// `a != b`: 1 or 0.
-    Ne,
+    /// `a < b`, `a <= b`, …: 1 or 0.
+    Compare(Comparison),
     /// `a && b`: 1 when both are non-zero, else 0.
     And,
     /// `a || b`: 1 when either is non-zero, else 0.
@@ -371,12 +419,15 @@ pub const MAX_EVAL_LEVELS: usize = 1000;
 const LEVELS: &[&[(&str, BinOp)]] = &[
     &[("||", BinOp::Or)],
     &[("&&", BinOp::And)],
-    &[("==", BinOp::Eq), ("!=", BinOp::Ne)],
     &[
-        ("<", BinOp::Lt),
-        ("<=", BinOp::Le),
-        (">", BinOp::Gt),
-        (">=", BinOp::Ge),
+        ("==", BinOp::Compare(Comparison::Eq)),
+        ("!=", BinOp::Compare(Comparison::Ne)),
+    ],
+    &[
+        ("<", BinOp::Compare(Comparison::Lt)),
+        ("<=", BinOp::Compare(Comparison::Le)),
+        (">", BinOp::Compare(Comparison::Gt)),
+        (">=", BinOp::Compare(Comparison::Ge)),
     ],
     &[("+", BinOp::Add), ("-", BinOp::Sub)],
     &[("*", BinOp::Mul), ("/", BinOp::Div)],
@@ -691,12 +742,7 @@ impl Expr {
                             x.powf(y)
                         }
                     }
-                    BinOp::Lt => bool_f(x < y),
-                    BinOp::Le => bool_f(x <= y),
-                    BinOp::Gt => bool_f(x > y),
-                    BinOp::Ge => bool_f(x >= y),
-                    BinOp::Eq => bool_f(x == y),
-                    BinOp::Ne => bool_f(x != y),
+                    BinOp::Compare(c) => bool_f(c.holds(x, y)),
                     BinOp::And => bool_f(x != 0.0 && y != 0.0),
                     BinOp::Or => bool_f(x != 0.0 || y != 0.0),
                 }

@@ -426,18 +426,8 @@ pub struct DtAdapt {
 /// The comparison of `fix halt`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum HaltOperator {
-    /// `<`
-    Less,
-    /// `<=`
-    LessEqual,
-    /// `>`
-    Greater,
-    /// `>=`
-    GreaterEqual,
-    /// `==`
-    Equal,
-    /// `!=`
-    NotEqual,
+    /// `<`, `<=`, `>`, `>=`, `==`, `!=`.
+    Compare(Comparison),
     /// `|^`: exactly one of the two is non-zero.
     Xor,
 }
@@ -446,12 +436,7 @@ impl HaltOperator {
     /// Whether `a OP b` holds.
     pub fn holds(self, a: f64, b: f64) -> bool {
         match self {
-            HaltOperator::Less => a < b,
-            HaltOperator::LessEqual => a <= b,
-            HaltOperator::Greater => a > b,
-            HaltOperator::GreaterEqual => a >= b,
-            HaltOperator::Equal => a == b,
-            HaltOperator::NotEqual => a != b,
+            HaltOperator::Compare(c) => c.holds(a, b),
             HaltOperator::Xor => (a != 0.0) != (b != 0.0),
         }
     }
@@ -459,12 +444,7 @@ impl HaltOperator {
     /// The operator as written in decks.
     pub fn symbol(self) -> &'static str {
         match self {
-            HaltOperator::Less => "<",
-            HaltOperator::LessEqual => "<=",
-            HaltOperator::Greater => ">",
-            HaltOperator::GreaterEqual => ">=",
-            HaltOperator::Equal => "==",
-            HaltOperator::NotEqual => "!=",
+            HaltOperator::Compare(c) => c.symbol(),
             HaltOperator::Xor => "|^",
         }
     }

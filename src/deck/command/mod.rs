@@ -9,6 +9,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use super::data::DataFile;
+pub use super::expr::Comparison;
 use super::vars::VariableDef;
 
 mod fixes;
@@ -556,14 +557,7 @@ impl IdSelection {
     pub fn contains(&self, v: u64) -> bool {
         match self {
             IdSelection::List(seqs) => seqs.iter().any(|s| s.contains(v)),
-            IdSelection::Compare(op, x) => match op {
-                Comparison::Lt => v < *x,
-                Comparison::Le => v <= *x,
-                Comparison::Gt => v > *x,
-                Comparison::Ge => v >= *x,
-                Comparison::Eq => v == *x,
-                Comparison::Ne => v != *x,
-            },
+            IdSelection::Compare(op, x) => op.holds(v, *x),
             IdSelection::Between(a, b) => v >= *a && v <= *b,
         }
     }
@@ -585,23 +579,6 @@ impl IdSequence {
     pub fn contains(&self, v: u64) -> bool {
         v >= self.first && v <= self.last && (v - self.first) % self.step == 0
     }
-}
-
-/// Comparison operators of `group ... id < 10`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Comparison {
-    /// `<`
-    Lt,
-    /// `<=`
-    Le,
-    /// `>`
-    Gt,
-    /// `>=`
-    Ge,
-    /// `==`
-    Eq,
-    /// `!=`
-    Ne,
 }
 
 /// `group ID style args`

@@ -19,6 +19,21 @@ impl<'a> Args<'a> {
         self.i += 1;
         Ok(w)
     }
+    /// The next word must be `expected` (`what` names it when missing); another is the
+    /// error `wrong(word)`.
+    pub(super) fn expect(
+        &mut self,
+        what: &str,
+        expected: &str,
+        wrong: impl FnOnce(&str) -> String,
+    ) -> Result<(), String> {
+        let w = self.word(what)?;
+        if w == expected {
+            Ok(())
+        } else {
+            Err(wrong(w))
+        }
+    }
     pub(super) fn id(&mut self, what: &str) -> Result<String, String> {
         let w = self.word(what)?;
         if w.is_empty() || !w.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {

@@ -88,10 +88,9 @@ pub(super) fn if_command(a: &mut Args) -> Result<Command, String> {
     let mut branches = Vec::new();
     let mut otherwise = Vec::new();
     let cond = a.word("the condition")?.to_string();
-    match a.word("'then'")? {
-        "then" => {}
-        w => return Err(format!("expected 'then' after the condition, got '{w}'")),
-    }
+    a.expect("'then'", "then", |w| {
+        format!("expected 'then' after the condition, got '{w}'")
+    })?;
     let mut current = (cond, Vec::new());
     let mut in_else = false;
     while let Some(w) = a.peek() {

@@ -173,14 +173,9 @@ pub(super) fn fix(a: &mut Args) -> Result<Command, String> {
         "property/global" => property_global(a)?,
         "gravity" => {
             let magnitude = a.f64("the gravity magnitude (m/s^2)")?;
-            match a.word("the gravity style (vector)")? {
-                "vector" => {}
-                w => {
-                    return Err(format!(
-                        "gravity style '{w}' is not supported (supported: vector)"
-                    ))
-                }
-            }
+            a.expect("the gravity style (vector)", "vector", |w| {
+                format!("gravity style '{w}' is not supported (supported: vector)")
+            })?;
             let direction = a.vec3("the gravity direction")?;
             if direction == [0.0; 3] {
                 return Err("the gravity direction must not be 0 0 0".into());
@@ -383,10 +378,9 @@ pub(super) fn wall_gran(a: &mut Args) -> Result<FixStyle, String> {
         match a.peek() {
             Some("primitive") => {
                 a.i += 1;
-                match a.word("'type'")? {
-                    "type" => {}
-                    w => return Err(format!("primitive: expected 'type N', got '{w}'")),
-                }
+                a.expect("'type'", "type", |w| {
+                    format!("primitive: expected 'type N', got '{w}'")
+                })?;
                 let atom_type = a.count("the wall's atom type")?;
                 let shape = a.word("the primitive shape")?;
                 const SHAPES: &[&str] = &[
@@ -424,19 +418,13 @@ pub(super) fn wall_gran(a: &mut Args) -> Result<FixStyle, String> {
             }
             Some("mesh") => {
                 a.i += 1;
-                match a.word("'n_meshes'")? {
-                    "n_meshes" => {}
-                    w => {
-                        return Err(format!(
-                            "mesh: expected 'n_meshes K meshes ID...', got '{w}'"
-                        ))
-                    }
-                }
+                a.expect("'n_meshes'", "n_meshes", |w| {
+                    format!("mesh: expected 'n_meshes K meshes ID...', got '{w}'")
+                })?;
                 let n = a.count("n_meshes")?;
-                match a.word("'meshes'")? {
-                    "meshes" => {}
-                    w => return Err(format!("mesh: expected 'meshes ID...', got '{w}'")),
-                }
+                a.expect("'meshes'", "meshes", |w| {
+                    format!("mesh: expected 'meshes ID...', got '{w}'")
+                })?;
                 let mut ids = Vec::new();
                 for k in 0..n {
                     ids.push(a.id(&format!("mesh ID {} of {n}", k + 1))?);
@@ -474,10 +462,9 @@ pub(super) fn wall_gran(a: &mut Args) -> Result<FixStyle, String> {
 }
 
 pub(super) fn mesh_surface(a: &mut Args, stress: bool) -> Result<FixStyle, String> {
-    match a.word("'file'")? {
-        "file" => {}
-        w => return Err(format!("expected 'file NAME' first, got '{w}'")),
-    }
+    a.expect("'file'", "file", |w| {
+        format!("expected 'file NAME' first, got '{w}'")
+    })?;
     let file = PathBuf::from(a.word("the mesh file name")?);
     let mut m = MeshSurface {
         file,
@@ -513,22 +500,16 @@ pub(super) fn mesh_surface(a: &mut Args, stress: bool) -> Result<FixStyle, Strin
                 .push(MeshTransform::Scale(a.positive("scale")?)),
             "move" => m.transforms.push(MeshTransform::Move(a.vec3("move")?)),
             "rotate" => {
-                match a.word("'axis'")? {
-                    "axis" => {}
-                    w => {
-                        return Err(format!(
-                            "rotate: expected 'axis ax ay az angle deg', got '{w}'"
-                        ))
-                    }
-                }
+                a.expect("'axis'", "axis", |w| {
+                    format!("rotate: expected 'axis ax ay az angle deg', got '{w}'")
+                })?;
                 let axis = a.vec3("the rotation axis")?;
                 if axis == [0.0; 3] {
                     return Err("rotate: the axis must not be 0 0 0".into());
                 }
-                match a.word("'angle'")? {
-                    "angle" => {}
-                    w => return Err(format!("rotate: expected 'angle deg', got '{w}'")),
-                }
+                a.expect("'angle'", "angle", |w| {
+                    format!("rotate: expected 'angle deg', got '{w}'")
+                })?;
                 let angle_deg = a.f64("the rotation angle (degrees)")?;
                 m.transforms.push(MeshTransform::Rotate { axis, angle_deg });
             }
@@ -566,10 +547,9 @@ pub(super) fn mesh_surface(a: &mut Args, stress: bool) -> Result<FixStyle, Strin
 }
 
 pub(super) fn move_mesh(a: &mut Args) -> Result<FixStyle, String> {
-    match a.word("'mesh'")? {
-        "mesh" => {}
-        w => return Err(format!("expected 'mesh MESH-ID', got '{w}'")),
-    }
+    a.expect("'mesh'", "mesh", |w| {
+        format!("expected 'mesh MESH-ID', got '{w}'")
+    })?;
     let mesh = a.id("the mesh ID")?;
     let motion = match a.word("the motion style")? {
         "linear" => {

@@ -118,15 +118,27 @@ fn seed_and_distribution(a: &mut Args) -> Result<(u64, String), String> {
     Ok((seed, a.id("the distribution fix ID")?))
 }
 
+/// The keywords of [`general_keyword`].
+const GENERAL_KEYWORDS: [&str; 5] = [
+    "verbose",
+    "maxattempt",
+    "random_distribute",
+    "compress_tags",
+    "omega",
+];
+
 /// The keywords insert/pack and insert/stream read alike (`w` already read): verbose,
-/// maxattempt, random_distribute, compress_tags and omega; false: `w` is none of them.
+/// maxattempt, random_distribute, compress_tags and omega; the ones neither supports are
+/// refused, any other is unknown to the `style` (the message lists these and its `keywords`).
 fn general_keyword(
     a: &mut Args,
+    style: &str,
     w: &str,
+    keywords: &[&str],
     verbose: &mut bool,
     maxattempt: &mut u64,
     omega: &mut [f64; 3],
-) -> Result<bool, String> {
+) -> Result<(), String> {
     match w {
         "verbose" => *verbose = a.yes_no("verbose (yes or no)")?,
         "maxattempt" => {
@@ -148,9 +160,15 @@ fn general_keyword(
             a.keyword("the omega style", &["constant"])?;
             *omega = a.vec3("the angular velocity (rad/s)")?;
         }
-        _ => return Ok(false),
+        "orientation" | "set_property" | "duration" | "extrude_length" => {
+            return Err(format!("{style} keyword '{w}' is not supported"))
+        }
+        _ => {
+            let all = [&GENERAL_KEYWORDS[..], keywords].concat();
+            return Err(unknown(&format!("{style} keyword"), w, &all));
+        }
     }
-    Ok(true)
+    Ok(())
 }
 
 /// `insert/pack seed S distributiontemplate D [general keywords] [pack keywords]`.
@@ -174,16 +192,11 @@ pub(super) fn insert_pack(a: &mut Args) -> Result<FixStyle, String> {
     let mut every = false;
     let mut targets = 0;
     const KEYWORDS: &[&str] = &[
-        "verbose",
-        "maxattempt",
         "insert_every",
         "start",
         "overlapcheck",
         "all_in",
-        "random_distribute",
-        "compress_tags",
         "vel",
-        "omega",
         "region",
         "volumefraction_region",
         "particles_in_region",
@@ -246,14 +259,15 @@ pub(super) fn insert_pack(a: &mut Args) -> Result<FixStyle, String> {
                     return Err("ntry_mc must be > 1000".into());
                 }
             }
-            "orientation" | "set_property" | "duration" | "extrude_length" => {
-                return Err(format!("insert/pack keyword '{w}' is not supported"))
-            }
-            _ => {
-                if !general_keyword(a, w, &mut p.verbose, &mut p.maxattempt, &mut p.omega)? {
-                    return Err(unknown("insert/pack keyword", w, KEYWORDS));
-                }
-            }
+            _ => general_keyword(
+                a,
+                "insert/pack",
+                w,
+                KEYWORDS,
+                &mut p.verbose,
+                &mut p.maxattempt,
+                &mut p.omega,
+            )?,
         }
     }
     if p.region.is_empty() {
@@ -307,8 +321,6 @@ pub(super) fn insert_stream(a: &mut Args) -> Result<FixStyle, String> {
     };
     let (mut totals, mut rates) = (0, 0);
     const KEYWORDS: &[&str] = &[
-        "verbose",
-        "maxattempt",
         "nparticles",
         "mass",
         "particlerate",
@@ -317,10 +329,7 @@ pub(super) fn insert_stream(a: &mut Args) -> Result<FixStyle, String> {
         "start",
         "overlapcheck",
         "all_in",
-        "random_distribute",
-        "compress_tags",
         "vel",
-        "omega",
         "insertion_face",
         "extrude_length",
         "parallel",
@@ -367,14 +376,15 @@ pub(super) fn insert_stream(a: &mut Args) -> Result<FixStyle, String> {
             "vel" => p.velocity = insert_velocity(a)?,
             "insertion_face" => p.face = a.id("the insertion face (a fix mesh/surface ID)")?,
             "extrude_length" => p.extrude_length = Some(a.positive("extrude_length (m)")?),
-            "orientation" | "set_property" | "duration" => {
-                return Err(format!("insert/stream keyword '{w}' is not supported"))
-            }
-            _ => {
-                if !general_keyword(a, w, &mut p.verbose, &mut p.maxattempt, &mut p.omega)? {
-                    return Err(unknown("insert/stream keyword", w, KEYWORDS));
-                }
-            }
+            _ => general_keyword(
+                a,
+                "insert/stream",
+                w,
+                KEYWORDS,
+                &mut p.verbose,
+                &mut p.maxattempt,
+                &mut p.omega,
+            )?,
         }
     }
     if p.face.is_empty() {

@@ -158,7 +158,11 @@ pub const FIX_STYLES: &[&str] = &[
 /// Parse one command from its words (`words[0]` is the command name).
 pub fn parse_command(words: &[String]) -> Result<Command, CommandError> {
     let name = words.first().map(String::as_str).unwrap_or("");
-    let mut label = name.to_string();
+    // An error names the style too where the command has one (`fix ID group STYLE`).
+    let label = match (name, words.get(3)) {
+        ("fix" | "compute" | "dump", Some(style)) => format!("{name} {style}"),
+        _ => name.to_string(),
+    };
     let mut a = Args { w: words, i: 1 };
     let result = match name {
         "units" => units(&mut a),
@@ -190,29 +194,14 @@ pub fn parse_command(words: &[String]) -> Result<Command, CommandError> {
         "pair_style" => pair_style(&mut a),
         "pair_coeff" => pair_coeff(&mut a),
         "timestep" => a.positive("the time step (s)").map(Command::Timestep),
-        "fix" => {
-            if let Some(style) = words.get(3) {
-                label = format!("fix {style}");
-            }
-            fix(&mut a)
-        }
+        "fix" => fix(&mut a),
         "unfix" => a.id("the fix ID").map(Command::Unfix),
-        "compute" => {
-            if let Some(style) = words.get(3) {
-                label = format!("compute {style}");
-            }
-            compute(&mut a)
-        }
+        "compute" => compute(&mut a),
         "compute_modify" => compute_modify(&mut a),
         "thermo_style" => thermo_style(&mut a),
         "thermo" => a.u64("the output interval N").map(Command::Thermo),
         "thermo_modify" => thermo_modify(&mut a),
-        "dump" => {
-            if let Some(style) = words.get(3) {
-                label = format!("dump {style}");
-            }
-            dump(&mut a)
-        }
+        "dump" => dump(&mut a),
         "undump" => a.id("the dump ID").map(Command::Undump),
         "run" => run(&mut a),
         "print" => print(&mut a),

@@ -3,6 +3,15 @@
 
 use super::*;
 
+/// `value` of the dt/adapt/mcdem keyword `key` if `ok`; else the error naming what is `allowed`.
+fn in_range(key: &str, value: f64, ok: bool, allowed: &str) -> Result<f64, String> {
+    if ok {
+        Ok(value)
+    } else {
+        Err(format!("dt/adapt/mcdem {key} {value}: allowed {allowed}"))
+    }
+}
+
 /// `fix ID group dt/adapt/mcdem fraction F [every N] [margin M] [growth X] [rayleigh R]
 /// [min T|NULL] [max T|NULL]`.
 pub(super) fn dt_adapt(a: &mut Args) -> Result<FixStyle, String> {
@@ -28,13 +37,13 @@ pub(super) fn dt_adapt(a: &mut Args) -> Result<FixStyle, String> {
     while !a.done() {
         match a.keyword("dt/adapt/mcdem keyword", KEYS)? {
             "fraction" => {
-                d.fraction = a.f64("dt/adapt/mcdem fraction (the largest C = dt/(2/omega_max))")?;
-                if !(d.fraction > 0.0 && d.fraction < 1.0) {
-                    return Err(format!(
-                        "dt/adapt/mcdem fraction {}: allowed 0 < F < 1 (C >= 1 is unstable; docs/model.md §12 advises 0.1-0.2)",
-                        d.fraction
-                    ));
-                }
+                let f = a.f64("dt/adapt/mcdem fraction (the largest C = dt/(2/omega_max))")?;
+                d.fraction = in_range(
+                    "fraction",
+                    f,
+                    f > 0.0 && f < 1.0,
+                    "0 < F < 1 (C >= 1 is unstable; docs/model.md §12 advises 0.1-0.2)",
+                )?;
             }
             "every" => {
                 d.every = a.u64(
@@ -42,34 +51,33 @@ pub(super) fn dt_adapt(a: &mut Args) -> Result<FixStyle, String> {
                 )?
             }
             "margin" => {
-                d.margin = a.f64("dt/adapt/mcdem margin")?;
-                if !(0.0..1.0).contains(&d.margin) {
-                    return Err(format!(
-                        "dt/adapt/mcdem margin {}: allowed 0 <= margin < 1 (the step aims at C = F*(1 - margin))",
-                        d.margin
-                    ));
-                }
+                let m = a.f64("dt/adapt/mcdem margin")?;
+                d.margin = in_range(
+                    "margin",
+                    m,
+                    (0.0..1.0).contains(&m),
+                    "0 <= margin < 1 (the step aims at C = F*(1 - margin))",
+                )?;
             }
             "growth" => {
-                d.growth =
-                    a.positive("dt/adapt/mcdem growth (largest relative increase per step)")?;
-                if d.growth > 1.0 {
-                    return Err(format!(
-                        "dt/adapt/mcdem growth {}: allowed 0 < growth <= 1 (at most doubling per step)",
-                        d.growth
-                    ));
-                }
+                let g = a.positive("dt/adapt/mcdem growth (largest relative increase per step)")?;
+                d.growth = in_range(
+                    "growth",
+                    g,
+                    g <= 1.0,
+                    "0 < growth <= 1 (at most doubling per step)",
+                )?;
             }
             "rayleigh" => {
-                d.rayleigh = a.positive(
+                let r = a.positive(
                     "dt/adapt/mcdem rayleigh (the cap as a fraction of the Rayleigh step)",
                 )?;
-                if d.rayleigh > 1.0 {
-                    return Err(format!(
-                        "dt/adapt/mcdem rayleigh {}: allowed 0 < R <= 1 (a step above the Rayleigh step is refused)",
-                        d.rayleigh
-                    ));
-                }
+                d.rayleigh = in_range(
+                    "rayleigh",
+                    r,
+                    r <= 1.0,
+                    "0 < R <= 1 (a step above the Rayleigh step is refused)",
+                )?;
             }
             "min" => d.min = bound(a, "dt/adapt/mcdem min (s, or NULL)")?,
             _ => d.max = bound(a, "dt/adapt/mcdem max (s, or NULL)")?,
@@ -101,15 +109,11 @@ pub(super) fn halt(a: &mut Args) -> Result<FixStyle, String> {
             ))
         }
     };
-    let operator = match a.word("the halt operator")? {
-        "<" => HaltOperator::Less,
-        "<=" => HaltOperator::LessEqual,
-        ">" => HaltOperator::Greater,
-        ">=" => HaltOperator::GreaterEqual,
-        "==" => HaltOperator::Equal,
-        "!=" => HaltOperator::NotEqual,
-        "|^" => HaltOperator::Xor,
-        w => {
+    let w = a.word("the halt operator")?;
+    let operator = match Comparison::from_symbol(w) {
+        Some(c) => HaltOperator::Compare(c),
+        None if w == "|^" => HaltOperator::Xor,
+        None => {
             return Err(format!(
                 "unknown halt operator '{w}' (supported: < <= > >= == != |^)"
             ))

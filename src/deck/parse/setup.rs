@@ -427,16 +427,7 @@ pub(super) fn set(a: &mut Args) -> Result<Command, String> {
 
 pub(super) fn id_selection(a: &mut Args, what: &str) -> Result<IdSelection, String> {
     let first = a.word(&format!("a list of {what}"))?;
-    let cmp = match first {
-        "<" => Some(Comparison::Lt),
-        "<=" => Some(Comparison::Le),
-        ">" => Some(Comparison::Gt),
-        ">=" => Some(Comparison::Ge),
-        "==" => Some(Comparison::Eq),
-        "!=" => Some(Comparison::Ne),
-        _ => None,
-    };
-    if let Some(op) = cmp {
+    if let Some(op) = Comparison::from_symbol(first) {
         return Ok(IdSelection::Compare(op, a.u64(what)?));
     }
     if first == "<>" {

@@ -803,10 +803,11 @@ fn control_commands() {
 
 #[test]
 fn read_data_reads_the_file() {
-    let dir = std::env::temp_dir().join(format!("mcdem-deck-rd-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let f = dir.join("p.data");
-    std::fs::write(&f, "t\n1 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms\n\n1 1 0.1 1000 0.5 0.5 0.5\n").unwrap();
+    let (dir, f) = crate::deck::scratch_file(
+        "deck-rd",
+        "p.data",
+        "t\n1 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms\n\n1 1 0.1 1000 0.5 0.5 0.5\n",
+    );
     match p(&format!("read_data {}", f.display())) {
         Command::ReadData { data, .. } => assert_eq!(data.atoms.len(), 1),
         c => panic!("{c:?}"),
@@ -856,7 +857,7 @@ fn dt_adapt_and_halt() {
         FixStyle::Halt(Halt {
             every: 10,
             variable: "t".into(),
-            operator: HaltOperator::GreaterEqual,
+            operator: HaltOperator::Compare(Comparison::Ge),
             value: 1.5e-4,
             hard: false,
             message: false,
