@@ -404,9 +404,7 @@ pub fn noise_factors(n: usize, sigma: f64, seed: u64) -> Vec<f64> {
 impl Case {
     /// Read and check a case file.
     pub fn load(path: &Path) -> Result<Case, String> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read case file {}: {e}", path.display()))?;
-        Case::parse(&text, path)
+        Case::parse(&crate::study::case::read_case_file(path)?, path)
     }
 
     /// Parse and check the text of a case file named `path`.

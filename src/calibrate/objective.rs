@@ -407,70 +407,27 @@ H_m,sigma_top_Pa,mean_pressure_Pa,D_nom,D_corr,behind_plates,gain_max
         }
     }
 
+    /// The loading branch of the table `t` (run.csv) mapped so.
+    fn loading(t: &Table, mapping: Mapping, column: &str, die: Option<f64>) -> Curve {
+        mapped_branch(t, "run.csv", mapping, column, die, Branch::Loading).unwrap()
+    }
+
     #[test]
     fn mappings_of_the_loading_branch() {
         let t = run();
-        let eng = mapped_branch(
-            &t,
-            "run.csv",
-            Mapping::StrainEng,
-            "sigma_top_Pa",
-            None,
-            Branch::Loading,
-        )
-        .unwrap();
+        let eng = loading(&t, Mapping::StrainEng, "sigma_top_Pa", None);
         assert_eq!(eng.x.len(), 3, "loading branch stops at the smallest H");
         assert!((eng.x[1] - 0.2).abs() < 1e-12 && (eng.x[2] - 0.5).abs() < 1e-12);
-        let tr = mapped_branch(
-            &t,
-            "run.csv",
-            Mapping::StrainTrue,
-            "sigma_top_Pa",
-            None,
-            Branch::Loading,
-        )
-        .unwrap();
+        let tr = loading(&t, Mapping::StrainTrue, "sigma_top_Pa", None);
         assert!((tr.x[2] - 2f64.ln()).abs() < 1e-12);
-        let cur = mapped_branch(
-            &t,
-            "run.csv",
-            Mapping::StrainCurrent,
-            "sigma_top_Pa",
-            None,
-            Branch::Loading,
-        )
-        .unwrap();
+        let cur = loading(&t, Mapping::StrainCurrent, "sigma_top_Pa", None);
         assert!((cur.x[1] - 0.25).abs() < 1e-12 && (cur.x[2] - 1.0).abs() < 1e-12);
-        let die = mapped_branch(
-            &t,
-            "run.csv",
-            Mapping::StrainDie,
-            "sigma_top_Pa",
-            Some(0.4),
-            Branch::Loading,
-        )
-        .unwrap();
+        let die = loading(&t, Mapping::StrainDie, "sigma_top_Pa", Some(0.4));
         assert!((die.x[0] - 0.2).abs() < 1e-12 && (die.x[2] - 0.6).abs() < 1e-12);
-        let dn = mapped_branch(
-            &t,
-            "run.csv",
-            Mapping::DensityNominal,
-            "mean_pressure_Pa",
-            None,
-            Branch::Loading,
-        )
-        .unwrap();
+        let dn = loading(&t, Mapping::DensityNominal, "mean_pressure_Pa", None);
         assert_eq!(dn.x, [0.5, 0.625, 1.0]);
         assert_eq!(dn.y, [0.0, 0.5e6, 2e6]);
-        let dc = mapped_branch(
-            &t,
-            "run.csv",
-            Mapping::DensityCorrected,
-            "sigma_top_Pa",
-            None,
-            Branch::Loading,
-        )
-        .unwrap();
+        let dc = loading(&t, Mapping::DensityCorrected, "sigma_top_Pa", None);
         assert_eq!(dc.x, [0.5, 0.62, 0.9]);
     }
 

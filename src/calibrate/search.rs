@@ -65,6 +65,26 @@ pub struct Outcome {
     pub stop: Stop,
 }
 
+impl Outcome {
+    /// The outcome with the `best` point found (none: NaNs in `n` coordinates) after
+    /// `evaluations`.
+    fn of(best: Option<(Vec<f64>, Value)>, n: usize, evaluations: usize, stop: Stop) -> Outcome {
+        let (best, value) = best.unwrap_or((
+            vec![f64::NAN; n],
+            Value {
+                f: f64::NAN,
+                done: false,
+            },
+        ));
+        Outcome {
+            best,
+            value,
+            evaluations,
+            stop,
+        }
+    }
+}
+
 /// A batch evaluator: values of the points, in order.
 pub type Batch<'a> = dyn FnMut(&[Vec<f64>]) -> Vec<Value> + 'a;
 
@@ -125,19 +145,7 @@ impl<'a, 'b> Tracker<'a, 'b> {
     }
 
     fn outcome(self, stop: Stop) -> Outcome {
-        let (best, value) = self.best.unwrap_or((
-            vec![f64::NAN],
-            Value {
-                f: f64::NAN,
-                done: false,
-            },
-        ));
-        Outcome {
-            best,
-            value,
-            evaluations: self.count,
-            stop,
-        }
+        Outcome::of(self.best, 1, self.count, stop)
     }
 }
 
@@ -562,34 +570,28 @@ pub fn gauss_newton(
     let n = start.len();
     let mut count = 0usize;
     let mut best: Option<(Vec<f64>, Value)> = None;
-    let note = |p: &[f64], res: &Residuals, best: &mut Option<(Vec<f64>, Value)>| {
-        let v = Value {
-            f: sum_squares(&res.r),
-            done: res.done,
-        };
-        let better = match best {
-            None => true,
-            Some((_, b)) => (v.done && !b.done) || (v.done == b.done && v.f < b.f),
-        };
-        if better {
-            *best = Some((p.to_vec(), v));
+    // Count a batch of evaluations and keep the best point; true: one meets the targets.
+    let record = |points: &[Vec<f64>],
+                  results: &[Residuals],
+                  best: &mut Option<(Vec<f64>, Value)>,
+                  count: &mut usize| {
+        *count += points.len();
+        for (p, res) in points.iter().zip(results) {
+            let v = Value {
+                f: sum_squares(&res.r),
+                done: res.done,
+            };
+            let better = match best {
+                None => true,
+                Some((_, b)) => (v.done && !b.done) || (v.done == b.done && v.f < b.f),
+            };
+            if better {
+                *best = Some((p.clone(), v));
+            }
         }
+        results.iter().any(|q| q.done)
     };
-    let finish = |best: Option<(Vec<f64>, Value)>, count: usize, stop: Stop| {
-        let (best, value) = best.unwrap_or((
-            vec![f64::NAN; n],
-            Value {
-                f: f64::NAN,
-                done: false,
-            },
-        ));
-        Outcome {
-            best,
-            value,
-            evaluations: count,
-            stop,
-        }
-    };
+    let finish = |best, count, stop| Outcome::of(best, n, count, stop);
     let mut x: Vec<f64> = start.iter().map(|t| t.clamp(0.0, 1.0)).collect();
     let mut points = vec![x.clone()];
     let mut steps = Vec::with_capacity(n);
@@ -601,11 +603,7 @@ pub fn gauss_newton(
         points.push(p);
     }
     let first = eval(&points);
-    count += points.len();
-    for (p, r) in points.iter().zip(&first) {
-        note(p, r, &mut best);
-    }
-    if first.iter().any(|r| r.done) {
+    if record(&points, &first, &mut best, &mut count) {
         return finish(best, count, Stop::Target);
     }
     let mut r = first[0].r.clone();
@@ -676,11 +674,7 @@ pub fn gauss_newton(
                 spans.push(hi - lo);
             }
             let res = eval(&pts);
-            count += 2 * n;
-            for (p, q) in pts.iter().zip(&res) {
-                note(p, q, &mut best);
-            }
-            if res.iter().any(|q| q.done) {
+            if record(&pts, &res, &mut best, &mut count) {
                 return finish(best, count, Stop::Target);
             }
             if res.iter().all(|q| q.r.len() == m) {
@@ -710,11 +704,7 @@ pub fn gauss_newton(
             }
         }
         let results = eval(&trial);
-        count += trial.len();
-        for (p, q) in trial.iter().zip(&results) {
-            note(p, q, &mut best);
-        }
-        if results.iter().any(|q| q.done) {
+        if record(&trial, &results, &mut best, &mut count) {
             return finish(best, count, Stop::Target);
         }
         // Broyden: J += (Δr − J s) sᵀ / sᵀs for each trial, s and Δr from the current x; then

@@ -62,13 +62,9 @@ impl Distribution {
             return 0.0;
         }
         match *self {
-            Distribution::TwoPieceLogNormal {
-                x50,
-                sigma_low,
-                sigma_high,
-            } => {
-                let u = (x / x50).ln();
-                phi(u / if u < 0.0 { sigma_low } else { sigma_high })
+            Distribution::TwoPieceLogNormal { .. } => {
+                let (u, s) = self.log_normal_branch(x);
+                phi(u / s)
             }
             Distribution::Rrsb { scale, exponent } => 1.0 - (-(x / scale).powf(exponent)).exp(),
         }
@@ -77,19 +73,30 @@ impl Distribution {
     /// dQ3/d(ln x).
     pub fn density_ln(&self, x: f64) -> f64 {
         match *self {
-            Distribution::TwoPieceLogNormal {
-                x50,
-                sigma_low,
-                sigma_high,
-            } => {
-                let u = (x / x50).ln();
-                let s = if u < 0.0 { sigma_low } else { sigma_high };
+            Distribution::TwoPieceLogNormal { .. } => {
+                let (u, s) = self.log_normal_branch(x);
                 (-0.5 * (u / s).powi(2)).exp() / (s * (2.0 * std::f64::consts::PI).sqrt())
             }
             Distribution::Rrsb { scale, exponent } => {
                 let r = (x / scale).powf(exponent);
                 exponent * r * (-r).exp()
             }
+        }
+    }
+
+    /// A two-piece log-normal's u = ln(x/x50) at x and the σ of u's side of x50 (below:
+    /// σ_low); NaNs for another distribution.
+    fn log_normal_branch(&self, x: f64) -> (f64, f64) {
+        match *self {
+            Distribution::TwoPieceLogNormal {
+                x50,
+                sigma_low,
+                sigma_high,
+            } => {
+                let u = (x / x50).ln();
+                (u, if u < 0.0 { sigma_low } else { sigma_high })
+            }
+            Distribution::Rrsb { .. } => (f64::NAN, f64::NAN),
         }
     }
 

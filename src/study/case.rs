@@ -192,12 +192,16 @@ fn out_var_name(v: &Option<String>) -> &str {
     v.as_deref().unwrap_or("out")
 }
 
+/// The text of the case file at `path` (a study's or a calibration's).
+pub fn read_case_file(path: &Path) -> Result<String, String> {
+    std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read case file {}: {e}", path.display()))
+}
+
 impl Case {
     /// Read the case file at `path`.
     pub fn load(path: &Path) -> Result<Case, String> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        Case::parse(&text, path)
+        Case::parse(&read_case_file(path)?, path)
     }
 
     /// Parse case text (`path` names it in messages).

@@ -353,14 +353,20 @@ pub fn study(
     }
     mark_front(case, &mut rows);
     write_csv(case, &rows, &out.join("report.csv"))?;
-    write_ensemble_csv(case, e, &rows, &vs, &out.join("ensemble.csv"))?;
+    let report = EnsembleReport {
+        case,
+        e,
+        rows: &rows,
+        vs: &vs,
+    };
+    write_ensemble_csv(&report, &out.join("ensemble.csv"))?;
     super::report::write_page(
         case,
         &rows,
         (load_before, load_after),
         &out.join("report.md"),
     )?;
-    append_page(case, e, &rows, &vs, &out.join("report.md"))?;
+    append_page(&report, &out.join("report.md"))?;
     super::speed_error::plot(case, &rows, &out.join("work-precision.png"))?;
     plot_means(case, &reference, &done, &out.join("ensemble.png"))?;
     Ok(rows)
@@ -385,6 +391,15 @@ pub const ENSEMBLE_COLUMNS: [&str; 15] = [
     "verdict",
 ];
 
+/// What `ensemble.csv` and the page's ensemble section are written from: the case, its
+/// ensemble, the report's rows and each setting's means against the reference's (None: failed).
+struct EnsembleReport<'a> {
+    case: &'a Case,
+    e: &'a Ensemble,
+    rows: &'a [Row],
+    vs: &'a [Option<Versus>],
+}
+
 fn f(x: f64) -> String {
     if x.is_finite() {
         format!("{x:.6e}")
@@ -395,13 +410,8 @@ fn f(x: f64) -> String {
     }
 }
 
-fn write_ensemble_csv(
-    case: &Case,
-    e: &Ensemble,
-    rows: &[Row],
-    vs: &[Option<Versus>],
-    path: &Path,
-) -> Result<(), String> {
+fn write_ensemble_csv(o: &EnsembleReport, path: &Path) -> Result<(), String> {
+    let EnsembleReport { case, e, rows, vs } = *o;
     let mut w = csv::Writer::from_path(path).map_err(|err| format!("{}: {err}", path.display()))?;
     w.write_record(ENSEMBLE_COLUMNS)
         .map_err(|err| err.to_string())?;
@@ -488,13 +498,8 @@ pub fn convergence_sentence(check: &str, v: &Versus) -> String {
     )
 }
 
-fn append_page(
-    case: &Case,
-    e: &Ensemble,
-    rows: &[Row],
-    vs: &[Option<Versus>],
-    path: &Path,
-) -> Result<(), String> {
+fn append_page(o: &EnsembleReport, path: &Path) -> Result<(), String> {
+    let EnsembleReport { case, e, rows, vs } = *o;
     let mut s =
         std::fs::read_to_string(path).map_err(|err| format!("{}: {err}", path.display()))?;
     let _ = writeln!(
