@@ -257,6 +257,14 @@ impl State {
     }
 }
 
+impl State {
+    /// The fix `id` of a formula's `f_id`; else the error naming it.
+    fn fix_with_id(&self, id: &str) -> Result<&super::exec::FixEntry, String> {
+        let f = self.fixes.iter().find(|f| f.id == id);
+        f.ok_or_else(|| format!("no fix with ID '{id}'"))
+    }
+}
+
 impl EvalContext for State {
     fn thermo(&self, keyword: &str) -> Result<f64, String> {
         let p = self.parts();
@@ -350,11 +358,7 @@ impl EvalContext for State {
     }
 
     fn fix(&self, id: &str, index: Option<usize>) -> Result<f64, String> {
-        let f = self
-            .fixes
-            .iter()
-            .find(|f| f.id == id)
-            .ok_or_else(|| format!("no fix with ID '{id}'"))?;
+        let f = self.fix_with_id(id)?;
         match &f.kind {
             FixKind::AveTime(a) => {
                 let n = a.spec.values.len();
@@ -434,11 +438,7 @@ impl EvalContext for State {
     }
 
     fn fix_atom(&self, id: &str, atom: u64, column: usize) -> Result<f64, String> {
-        let f = self
-            .fixes
-            .iter()
-            .find(|f| f.id == id)
-            .ok_or_else(|| format!("no fix with ID '{id}'"))?;
+        let f = self.fix_with_id(id)?;
         let FixKind::PropertyAtom { name, defaults } = &f.kind else {
             return Err(format!(
                 "fix {} {id} is not a per-atom fix (fix property/atom)",
@@ -473,11 +473,8 @@ impl EvalContext for State {
     }
 
     fn compute(&self, id: &str, index: Option<usize>) -> Result<f64, String> {
-        let c = self
-            .computes
-            .iter()
-            .find(|c| c.id == id)
-            .ok_or_else(|| format!("no compute with ID '{id}'"))?;
+        let c = self.computes.iter().find(|c| c.id == id);
+        let c = c.ok_or_else(|| format!("no compute with ID '{id}'"))?;
         if let Some(k) = index {
             return Err(format!(
                 "compute {id} is a scalar: write c_{id}, not c_{id}[{k}]"

@@ -51,7 +51,7 @@ mod stream;
 mod timestep_check;
 
 use state::*;
-pub(crate) use state::{DumpEntry, FixKind, State};
+pub(crate) use state::{DumpEntry, FixEntry, FixKind, State};
 
 /// LAMMPS' default time step for `units si`, s.
 const DEFAULT_TIMESTEP: f64 = 1e-8;

@@ -322,37 +322,27 @@ impl Executor<'_> {
     pub(super) fn fill_before_step(&mut self, s: &Statement) -> Result<(), DeckError> {
         let next = self.st.step() + 1;
         for k in 0..self.st.fixes.len() {
-            if matches!(&self.st.fixes[k].kind, FixKind::Fill(f) if matches!(&**f, Fill::Stream(_)))
-            {
-                let lines = self.st.stream_before_step(k, next).map_err(|m| {
-                    let f = &self.st.fixes[k];
-                    err(s, format!("fix insert/stream {} ({}): {m}", f.id, f.origin))
-                })?;
-                for l in lines {
-                    self.say(&l);
-                }
+            let FixKind::Fill(f) = &self.st.fixes[k].kind else {
                 continue;
-            }
-            let due = match &self.st.fixes[k].kind {
-                FixKind::Fill(f) => match &**f {
-                    Fill::Pack(p) => {
-                        next == p.first
-                            || p.spec
-                                .insert_every
-                                .is_some_and(|e| next > p.first && (next - p.first) % e == 0)
-                    }
-                    _ => false,
-                },
-                _ => false,
             };
-            if due {
-                let line = self.st.insert_pack(k, next).map_err(|m| {
-                    let f = &self.st.fixes[k];
-                    err(s, format!("fix insert/pack {} ({}): {m}", f.id, f.origin))
-                })?;
-                for l in line {
-                    self.say(&l);
+            let (style, lines) = match &**f {
+                Fill::Stream(_) => ("insert/stream", self.st.stream_before_step(k, next)),
+                Fill::Pack(p)
+                    if next == p.first
+                        || p.spec
+                            .insert_every
+                            .is_some_and(|e| next > p.first && (next - p.first) % e == 0) =>
+                {
+                    ("insert/pack", self.st.insert_pack(k, next))
                 }
+                _ => continue,
+            };
+            let lines = lines.map_err(|m| {
+                let f = &self.st.fixes[k];
+                err(s, format!("fix {style} {} ({}): {m}", f.id, f.origin))
+            })?;
+            for l in lines {
+                self.say(&l);
             }
         }
         Ok(())
