@@ -21,23 +21,11 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use mcdem::law::lanes::{LaneContact, LaneInput, LANES};
-use mcdem::law::{
-    ContactConstants, ContactHistory, ContactInput, Options, PairKind, PairLaw, Rolling,
-};
+use mcdem::law::{ContactConstants, ContactHistory, ContactInput, PairLaw};
 use nalgebra::Vector3;
 
 const RADIUS: f64 = 1e-4;
 const DENSITY: f64 = 1541.1;
-
-fn law() -> PairLaw {
-    let m = common::particle();
-    let c = common::paper_coefficients(0.352, 1.3);
-    let o = Options {
-        rolling: Rolling::Cdt,
-        ..Options::default()
-    };
-    PairLaw::new(&m, &m, &c, &o, PairKind::Particle).unwrap()
-}
 
 fn mass(r: f64) -> f64 {
     DENSITY * 4.0 / 3.0 * std::f64::consts::PI * r * r * r
@@ -45,30 +33,7 @@ fn mass(r: f64) -> f64 {
 
 /// The single contact of the `one contact repeated` figures, on its un/reloading branch.
 fn one_contact() -> (ContactInput<'static>, ContactHistory) {
-    let r = RADIUS;
-    let input = ContactInput {
-        normal: Vector3::new(0.6, 0.0, 0.8),
-        overlap: 4.6e-6,
-        radius_i: r,
-        radius_j: 0.8 * r,
-        mass_i: mass(r),
-        mass_j: mass(0.8 * r),
-        velocity_i: Vector3::new(0.0, 0.01, -0.02),
-        velocity_j: Vector3::new(0.001, 0.0, 0.0),
-        omega_i: Vector3::new(0.0, 0.0, 3.0),
-        omega_j: Vector3::new(1.0, 0.0, 0.0),
-        trace_i: 2e7,
-        trace_j: 3e7,
-        dt: 1e-8,
-        update_history: true,
-        ..Default::default()
-    };
-    let history = ContactHistory {
-        max_overlap: 5e-6,
-        tangential_displacement: [0.0; 3],
-        ..Default::default()
-    };
-    (input, history)
+    common::one_contact(RADIUS, mass(RADIUS), mass(0.8 * RADIUS))
 }
 
 /// 64 different contacts: k cycles through loading (δ_max < δ), un/reloading (δ_max > δ),
@@ -123,7 +88,7 @@ fn contact_set(law: &PairLaw) -> Vec<(ContactInput<'static>, ContactConstants, C
 }
 
 fn bench(c: &mut Criterion) {
-    let law = law();
+    let law = common::cdt_law();
 
     let set = contact_set(&law);
     let start: Vec<ContactHistory> = set.iter().map(|s| s.2).collect();

@@ -9,46 +9,16 @@ mod common;
 use std::hint::black_box;
 use std::time::Instant;
 
-use mcdem::law::{ContactHistory, ContactInput, Options, PairKind, PairLaw, Rolling};
-use nalgebra::Vector3;
-
 fn main() {
     let n: usize = std::env::args()
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(1_000_000);
-    let m = common::particle();
-    let c = common::paper_coefficients(0.352, 1.3);
-    let o = Options {
-        rolling: Rolling::Cdt,
-        ..Options::default()
-    };
-    let law = PairLaw::new(&m, &m, &c, &o, PairKind::Particle).unwrap();
+    let law = common::cdt_law();
     let r = 1e-4;
     let mass = 1541.1 * 4.0 / 3.0 * std::f64::consts::PI * r * r * r;
-    let mut input = ContactInput {
-        normal: Vector3::new(0.6, 0.0, 0.8),
-        overlap: 4.6e-6,
-        radius_i: r,
-        radius_j: 0.8 * r,
-        mass_i: mass,
-        mass_j: 0.512 * mass,
-        velocity_i: Vector3::new(0.0, 0.01, -0.02),
-        velocity_j: Vector3::new(0.001, 0.0, 0.0),
-        omega_i: Vector3::new(0.0, 0.0, 3.0),
-        omega_j: Vector3::new(1.0, 0.0, 0.0),
-        trace_i: 2e7,
-        trace_j: 3e7,
-        dt: 1e-8,
-        update_history: true,
-        ..Default::default()
-    };
+    let (mut input, mut h) = common::one_contact(r, mass, 0.512 * mass);
     let k_ = law.contact_constants(input.radius_i, input.radius_j, input.mass_i, input.mass_j);
-    let mut h = ContactHistory {
-        max_overlap: 5e-6,
-        tangential_displacement: [0.0; 3],
-        ..Default::default()
-    };
     let mut sum = 0.0;
     let t = Instant::now();
     for i in 0..n {

@@ -78,6 +78,15 @@ fn calibrate(case: &Path, out: &Path) -> (bool, String, String) {
     common::outcome(&o)
 }
 
+/// Write `text` to `case`, calibrate it into `out`, and return result.toml and the standard
+/// output; the run must succeed.
+fn calibrate_ok(case: &Path, text: &str, out: &Path) -> (toml::Table, String) {
+    std::fs::write(case, text).unwrap();
+    let (ok, stdout, stderr) = calibrate(case, out);
+    assert!(ok, "{stdout}\n{stderr}");
+    (result(out), stdout)
+}
+
 fn result(out: &Path) -> toml::Table {
     let text = std::fs::read_to_string(out.join("result.toml")).unwrap();
     text.parse::<toml::Table>().unwrap()
@@ -102,11 +111,8 @@ fn beta_from_one_point_by_root_finding_and_a_cached_rerun() {
     let point = format!(
         "[[target]]\nkind = \"point\"\nname = \"cal\"\nx = 0.35\nvalue = {value:e}\nmapping = \"strain_current\"\ny = \"sigma_top\""
     );
-    std::fs::write(&case, case_text(&point, "point_tolerance = 2e-4")).unwrap();
     let out = dir.join("out");
-    let (ok, stdout, stderr) = calibrate(&case, &out);
-    assert!(ok, "{stdout}\n{stderr}");
-    let r = result(&out);
+    let (r, stdout) = calibrate_ok(&case, &case_text(&point, "point_tolerance = 2e-4"), &out);
     assert_eq!(r["method"].as_str(), Some("brent-root"));
     let b = beta(&r);
     assert!((b - 1.0).abs() < 0.02, "beta {b}\n{stdout}");
@@ -189,18 +195,8 @@ fn beta_from_the_loading_curve_by_brent_minimisation() {
     );
     // R² 0.999 is met far from β = 1 (the β term moves the curve by a few per cent): search to
     // the parameter tolerance instead.
-    std::fs::write(
-        &case,
-        case_text(
-            &curve,
-            "r2_target = 1.0\ntolerance = 1e-2\nsensitivity = false",
-        ),
-    )
-    .unwrap();
-    let out = dir.join("out");
-    let (ok, stdout, stderr) = calibrate(&case, &out);
-    assert!(ok, "{stdout}\n{stderr}");
-    let r = result(&out);
+    let search = "r2_target = 1.0\ntolerance = 1e-2\nsensitivity = false";
+    let (r, stdout) = calibrate_ok(&case, &case_text(&curve, search), &dir.join("out"));
     assert_eq!(r["method"].as_str(), Some("brent-min"));
     let b = beta(&r);
     assert!((b - 1.0).abs() < 0.02, "beta {b}\n{stdout}");
@@ -225,18 +221,10 @@ fn an_ensemble_on_loading_and_unloading() {
         target("loading", "loading"),
         target("unloading", "unloading")
     );
-    std::fs::write(
-        &case,
-        case_text(
-            &targets,
-            "r2_target = 1.0\nmax_evaluations = 4\nsensitivity = false\nmethod = \"gauss-newton\"",
-        ),
-    )
-    .unwrap();
+    let search =
+        "r2_target = 1.0\nmax_evaluations = 4\nsensitivity = false\nmethod = \"gauss-newton\"";
     let out = dir.join("out");
-    let (ok, stdout, stderr) = calibrate(&case, &out);
-    assert!(ok, "{stdout}\n{stderr}");
-    let r = result(&out);
+    let (r, stdout) = calibrate_ok(&case, &case_text(&targets, search), &out);
     // Every evaluation is two runs, the members listed in evaluations.csv.
     assert_eq!(int(&r, "runs"), 2 * int(&r, "evaluations"), "{stdout}");
     let evals = std::fs::read_to_string(out.join("evaluations.csv")).unwrap();

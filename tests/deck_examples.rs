@@ -43,6 +43,12 @@ fn run_at(dir: std::path::PathBuf, name: &str, deck: &str) -> (std::path::PathBu
     (dir, String::from_utf8(screen).unwrap())
 }
 
+/// The error of a deck that must fail, as text.
+fn run_error(name: &str, deck: &str) -> String {
+    let e = run_deck_text(name, deck, &[], &opts(), &mut Vec::new()).unwrap_err();
+    e.to_string()
+}
+
 /// The value after `key ` on the last line that has it.
 fn printed(screen: &str, key: &str) -> f64 {
     let line = screen
@@ -107,15 +113,10 @@ print \"E0 ${{e}}\"
     common::assert_rel(rows[0][2], (400.0 - 300.0 - 2.0 * dt_k) * hc, 1e-5);
     // the heat is conserved
     common::assert_rel(printed(&screen, "E0"), mc * 700.0, 1e-10);
-    assert!(run_deck_text(
+    assert!(run_error(
         "noheat",
-        &format!("{HEAD}{PAIR}set atom 2 property/atom Temp 400.\n"),
-        &[],
-        &opts(),
-        &mut Vec::new()
+        &format!("{HEAD}{PAIR}set atom 2 property/atom Temp 400.\n")
     )
-    .unwrap_err()
-    .to_string()
     .contains("no fix heat/gran"));
 }
 
@@ -143,15 +144,8 @@ run 10
         2500.0 * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3),
         1e-5,
     );
-    let e = run_deck_text(
-        "adapt-global",
-        &format!("{HEAD}compute rad all property/atom radius\nvariable v equal c_rad\nprint \"$(v_v)\"\n"),
-        &[],
-        &opts(),
-        &mut Vec::new(),
-    )
-    .unwrap_err();
-    assert!(e.to_string().contains("is per-atom"), "{e}");
+    let e = run_error("adapt-global", &format!("{HEAD}compute rad all property/atom radius\nvariable v equal c_rad\nprint \"$(v_v)\"\n"));
+    assert!(e.contains("is per-atom"), "{e}");
 }
 
 #[test]
@@ -175,13 +169,12 @@ print \"F ${{f}}\"
 
 #[test]
 fn mesh_tet_region_holds_the_lattice_points_strictly_inside() {
-    let dir = common::scratch("deck-examples", "tet");
-    let f = dir.join("t.vtk");
-    std::fs::write(
-        &f,
+    let (dir, f) = common::scratch_file(
+        "deck-examples",
+        "tet",
+        "t.vtk",
         "# vtk DataFile Version 2.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 double\n0 0 0\n1 0 0\n0 1 0\n0 0 1\nCELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n",
-    )
-    .unwrap();
+    );
     let deck = format!(
         "units si\natom_style granular\nboundary f f f\nregion reg block -1 3 -1 3 -1 3 units box\ncreate_box 1 reg
 region t mesh/tet file {} scale 2. move 0. 0. 0. rotate 0. 0. 0. units box
@@ -201,24 +194,14 @@ fn insert_stream_releases_the_particles_at_the_face_with_their_velocity() {
     let deck = format!(
         "{HEAD}pair_style gran model hertz tangential history
 pair_coeff * *
-fix face all mesh/surface file DIR/face.stl type 1
-fix pts1 all particletemplate/sphere 15485863 atom_type 1 density constant 2500 radius constant 0.001
-fix pdd1 all particledistribution/discrete 15485867 1 pts1 1.0
-fix ins all insert/stream seed 32452843 distributiontemplate pdd1 nparticles 30 particlerate 100000 &
-    overlapcheck yes vel constant 0. 0. -1. insertion_face face extrude_length 0.005
-fix integr all nve/sphere
-dump d all custom 2000 DIR/s.txt id z vz
+{}dump d all custom 2000 DIR/s.txt id z vz
 run 2000
-"
+",
+        stream_fixes("all", 30, 100000)
     );
     let dir = common::scratch("deck-examples", "stream");
-    let stl = "solid f\nfacet normal 0 0 1\nouter loop\nvertex -0.01 -0.01 0.05\nvertex 0.01 -0.01 0.05\nvertex 0.01 0.01 0.05\nendloop\nendfacet\nfacet normal 0 0 1\nouter loop\nvertex -0.01 -0.01 0.05\nvertex 0.01 0.01 0.05\nvertex -0.01 0.01 0.05\nendloop\nendfacet\nendsolid f\n";
-    std::fs::write(dir.join("face.stl"), stl).unwrap();
-    let deck = deck.replace("DIR", dir.to_str().unwrap());
-    let mut screen = Vec::new();
-    run_deck_text("stream", &deck, &[], &opts(), &mut screen)
-        .unwrap_or_else(|e| panic!("{e}\n{}", String::from_utf8_lossy(&screen)));
-    let screen = String::from_utf8(screen).unwrap();
+    face_stl(&dir);
+    let (dir, screen) = run_at(dir, "stream", &deck);
     // the interval is 0.005 / (1 m/s · 1e-5 s) = 500 steps and 500 per packet: 30 at once
     assert!(
         screen.contains("inserted 30 particle templates"),
@@ -262,18 +245,31 @@ print \"V ${{v}}\"
     );
 }
 
+/// The face of [`face_stl`] as a mesh, 1 mm spheres streamed from it into `group` at 1 m/s
+/// downwards (`n` of them at `rate` per second), and the integration.
+fn stream_fixes(group: &str, n: u32, rate: u32) -> String {
+    format!(
+        "fix face all mesh/surface file DIR/face.stl type 1
+fix pts1 all particletemplate/sphere 15485863 atom_type 1 density constant 2500 radius constant 0.001
+fix pdd1 all particledistribution/discrete 15485867 1 pts1 1.0
+fix ins {group} insert/stream seed 32452843 distributiontemplate pdd1 nparticles {n} particlerate {rate} &
+    overlapcheck yes vel constant 0. 0. -1. insertion_face face extrude_length 0.005
+fix integr all nve/sphere
+"
+    )
+}
+
 /// A falling pair fed by an insert/stream, for the restart tests: `fix` lines after the box.
-const STREAM_FIXES: &str = "pair_style gran model hertz tangential history
+fn stream_restart_fixes() -> String {
+    format!(
+        "pair_style gran model hertz tangential history
 pair_coeff * *
 timestep 0.00001
 fix gravi all gravity 9.81 vector 0.0 0.0 -1.0
-fix face all mesh/surface file DIR/face.stl type 1
-fix pts1 all particletemplate/sphere 15485863 atom_type 1 density constant 2500 radius constant 0.001
-fix pdd1 all particledistribution/discrete 15485867 1 pts1 1.0
-fix ins nve_group insert/stream seed 32452843 distributiontemplate pdd1 nparticles 40 particlerate 2000 &
-    overlapcheck yes vel constant 0. 0. -1. insertion_face face extrude_length 0.005
-fix integr all nve/sphere
-";
+{}",
+        stream_fixes("nve_group", 40, 2000)
+    )
+}
 
 fn face_stl(dir: &std::path::Path) {
     let stl = "solid f\nfacet normal 0 0 1\nouter loop\nvertex -0.01 -0.01 0.05\nvertex 0.01 -0.01 0.05\nvertex 0.01 0.01 0.05\nendloop\nendfacet\nfacet normal 0 0 1\nouter loop\nvertex -0.01 -0.01 0.05\nvertex 0.01 0.01 0.05\nvertex -0.01 0.01 0.05\nendloop\nendfacet\nendsolid f\n";
@@ -300,6 +296,7 @@ fn data_rows(path: &std::path::Path) -> Vec<(u64, Vec<f64>)> {
 fn a_restart_carries_the_state_and_the_insertion_on() {
     let dir = common::scratch("deck-examples", "restart");
     face_stl(&dir);
+    let fixes = stream_restart_fixes();
     let head = HEAD
         .split_once("neighbor")
         .map(|(a, b)| format!("{a}group nve_group region reg\nneighbor{b}"))
@@ -307,13 +304,13 @@ fn a_restart_carries_the_state_and_the_insertion_on() {
     let head = head.replace("boundary f f f", "boundary f f m");
     // one deck straight through, one in two parts through a restart file
     let whole = format!(
-        "{head}{STREAM_FIXES}create_atoms 1 single 0.005 0.005 0.01\nset atom 1 diameter 0.002 density 2500 vx 0.3\nrun 700\nrun 700\nwrite_data DIR/whole.data\n"
+        "{head}{fixes}create_atoms 1 single 0.005 0.005 0.01\nset atom 1 diameter 0.002 density 2500 vx 0.3\nrun 700\nrun 700\nwrite_data DIR/whole.data\n"
     );
     let first = format!(
-        "{head}{STREAM_FIXES}create_atoms 1 single 0.005 0.005 0.01\nset atom 1 diameter 0.002 density 2500 vx 0.3\nrun 700\nwrite_restart DIR/r_*.restart\n"
+        "{head}{fixes}create_atoms 1 single 0.005 0.005 0.01\nset atom 1 diameter 0.002 density 2500 vx 0.3\nrun 700\nwrite_restart DIR/r_*.restart\n"
     );
     let second_head = head.replace("create_box 1 reg\n", "read_restart DIR/r_700.restart\n");
-    let second = format!("{second_head}{STREAM_FIXES}run 700\nwrite_data DIR/split.data\n");
+    let second = format!("{second_head}{fixes}run 700\nwrite_data DIR/split.data\n");
     let (_, s1) = run_at(dir.clone(), "whole", &whole);
     run_at(dir.clone(), "first", &first);
     let (_, s2) = run_at(dir.clone(), "second", &second);
@@ -361,16 +358,14 @@ fn read_restart_refuses_liggghts_files_and_a_second_box() {
         "atom_style granular\nread_restart {}/liggghts.restart\n",
         dir.display()
     );
-    let mut screen = Vec::new();
-    let e = run_deck_text("lig", &deck, &[], &opts(), &mut screen).unwrap_err();
-    let m = e.to_string();
+    let m = run_error("lig", &deck);
     assert!(
         m.contains("lig:2") && m.contains("binary") && m.contains("write_data"),
         "{m}"
     );
     let deck = format!("{HEAD}read_restart {}/liggghts.restart\n", dir.display());
-    let e = run_deck_text("box", &deck, &[], &opts(), &mut screen).unwrap_err();
-    assert!(e.to_string().contains("box already exists"), "{e}");
+    let e = run_error("box", &deck);
+    assert!(e.contains("box already exists"), "{e}");
 }
 
 #[test]
@@ -378,8 +373,9 @@ fn reset_timestep_moves_the_step_the_time_and_the_insertion_schedule() {
     let dir = common::scratch("deck-examples", "reset");
     face_stl(&dir);
     let head = HEAD.replace("neighbor", "group nve_group region reg\nneighbor");
+    let fixes = stream_restart_fixes();
     let deck = format!(
-        "{head}{STREAM_FIXES}reset_timestep 5000\nvariable t equal time\nvariable s equal step\nrun 300\nprint \"S ${{s}}\"\nprint \"T ${{t}}\"\n"
+        "{head}{fixes}reset_timestep 5000\nvariable t equal time\nvariable s equal step\nrun 300\nprint \"S ${{s}}\"\nprint \"T ${{t}}\"\n"
     );
     let (_, screen) = run_at(dir, "reset", &deck);
     assert_eq!(printed(&screen, "S"), 5300.0);
@@ -396,9 +392,8 @@ fn reset_timestep_moves_the_step_the_time_and_the_insertion_schedule() {
         "{HEAD}fix f all mesh/surface file {0}/face.stl type 1\nfix w all wall/gran model hertz tangential history mesh n_meshes 1 meshes f\nfix mv all move/mesh mesh f linear 0 0 1\nreset_timestep 10\n",
         dir.display()
     );
-    let mut screen = Vec::new();
-    let e = run_deck_text("mv", &deck, &[], &opts(), &mut screen).unwrap_err();
-    assert!(e.to_string().contains("time-dependent fix"), "{e}");
+    let e = run_error("mv", &deck);
+    assert!(e.contains("time-dependent fix"), "{e}");
 }
 
 #[test]
@@ -431,16 +426,8 @@ print \"VZ ${{vz1}}\"
     assert!(printed(&screen, "PX").abs() < 1e-18, "{screen}");
     assert!(printed(&screen, "PY").abs() < 1e-18, "{screen}");
     assert_eq!(printed(&screen, "VZ"), -0.3);
-    let mut screen = Vec::new();
-    let e = run_deck_text(
-        "m",
-        "fix m all momentum 1 rescale\n",
-        &[],
-        &opts(),
-        &mut screen,
-    )
-    .unwrap_err();
-    assert!(e.to_string().contains("needs 'linear"), "{e}");
+    let e = run_error("m", "fix m all momentum 1 rescale\n");
+    assert!(e.contains("needs 'linear"), "{e}");
 }
 
 /// A square of side 0.02 m at z = 0.01 (two triangles), rotated by move/mesh.
@@ -495,14 +482,9 @@ print \"VY ${{vy}}\"
         (first[0] - expect[0]).abs() < 1e-6 && (first[1] - expect[1]).abs() < 1e-6,
         "{first:?} vs {expect:?}"
     );
-    let mut screen = Vec::new();
-    let e = run_deck_text(
+    let e = run_error(
         "r",
         "fix s all move/mesh mesh d rotate origin 0 0 0 axis 0 0 0 period 1\n",
-        &[],
-        &opts(),
-        &mut screen,
-    )
-    .unwrap_err();
-    assert!(e.to_string().contains("axis must not be 0 0 0"), "{e}");
+    );
+    assert!(e.contains("axis must not be 0 0 0"), "{e}");
 }

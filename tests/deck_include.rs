@@ -66,13 +66,12 @@ fn committed_material_includes_are_generated_from_the_material_files() {
 
 #[test]
 fn deck_include_reports_a_bad_material_file() {
-    let dir = common::scratch("deck-include", "bad");
-    let bad = dir.join("bad.toml");
-    std::fs::write(
-        &bad,
+    let (dir, bad) = common::scratch_file(
+        "deck-include",
+        "bad",
+        "bad.toml",
         "youngsModulus = -1\npoissonsRatio = 0.3\ndensity = 1500\ncoefficientRestitution = 0.5\ncoefficientFriction = 0.4\n[wall]\nyoungsModulus = 2e11\npoissonsRatio = 0.3\n",
-    )
-    .unwrap();
+    );
     let out = mcdem_output!("deck-include", &bad);
     common::assert_one_line_failure(&out, &["bad.toml", "youngsModulus"]);
     let _ = std::fs::remove_dir_all(&dir);

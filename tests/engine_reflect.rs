@@ -30,6 +30,18 @@ fn free_sphere(z: f64, vz: f64) -> Simulation {
     sim
 }
 
+/// [`free_sphere`] with a low face at z = 0 (`inelastic`: its `inelastic yes`), and the face's fix.
+fn over_low_face(z: f64, vz: f64, inelastic: bool) -> (Simulation, FixHandle) {
+    let mut sim = free_sphere(z, vz);
+    let h = sim
+        .add_wall_reflect(GROUP_ALL, vec![face(2, false, 0.0)])
+        .unwrap();
+    if inelastic {
+        sim.set_reflect_inelastic(h, true).unwrap();
+    }
+    (sim, h)
+}
+
 fn face(axis: usize, hi: bool, position: f64) -> ReflectFace {
     ReflectFace { axis, hi, position }
 }
@@ -45,10 +57,7 @@ fn counters(sim: &Simulation, h: mcdem::engine::FixHandle) -> (Vec<u64>, Vec<f64
 /// 1 µs: it ends at z = +0.75 µm with +1 m/s, then moves on at +1 m/s.
 #[test]
 fn a_centre_beyond_a_low_face_comes_back_by_the_same_distance() {
-    let mut sim = free_sphere(0.25e-6, -1.0);
-    let h = sim
-        .add_wall_reflect(GROUP_ALL, vec![face(2, false, 0.0)])
-        .unwrap();
+    let (mut sim, h) = over_low_face(0.25e-6, -1.0, false);
     sim.run(1).unwrap();
     let (x, v) = (sim.particles.position[0], sim.particles.velocity[0]);
     let z1 = 0.25e-6 - DT; // the position update x += dt·v with v = −1 m/s: −0.75 µm
@@ -69,11 +78,7 @@ fn a_centre_beyond_a_low_face_comes_back_by_the_same_distance() {
 /// the face moving inward keeps its velocity.
 #[test]
 fn an_inelastic_face_removes_the_outward_velocity() {
-    let mut sim = free_sphere(0.25e-6, -1.0);
-    let h = sim
-        .add_wall_reflect(GROUP_ALL, vec![face(2, false, 0.0)])
-        .unwrap();
-    sim.set_reflect_inelastic(h, true).unwrap();
+    let (mut sim, h) = over_low_face(0.25e-6, -1.0, true);
     sim.run(1).unwrap();
     let (x, v) = (sim.particles.position[0], sim.particles.velocity[0]);
     assert!((x.z - 0.75e-6).abs() < 1e-18, "{}", x.z);
@@ -84,11 +89,7 @@ fn an_inelastic_face_removes_the_outward_velocity() {
     assert!((sim.particles.position[0].z - 0.75e-6).abs() < 1e-18);
     assert_eq!(counters(&sim, h).0, vec![1], "no second reflection");
     // behind the face but moving in: put back, the velocity kept, no impulse
-    let mut sim = free_sphere(-2e-6, 0.5);
-    let h = sim
-        .add_wall_reflect(GROUP_ALL, vec![face(2, false, 0.0)])
-        .unwrap();
-    sim.set_reflect_inelastic(h, true).unwrap();
+    let (mut sim, h) = over_low_face(-2e-6, 0.5, true);
     sim.run(1).unwrap();
     assert!((sim.particles.position[0].z - 1.5e-6).abs() < 1e-18);
     assert_eq!(sim.particles.velocity[0].z, 0.5);

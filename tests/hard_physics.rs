@@ -365,6 +365,10 @@ struct Pressed {
 }
 
 impl Pressed {
+    fn new(name: &'static str, what: &'static str, vars: Vec<(&'static str, f64)>) -> Pressed {
+        Pressed { name, what, vars }
+    }
+
     fn get(&self, name: &str, default: f64) -> f64 {
         self.vars
             .iter()
@@ -459,61 +463,41 @@ fn parameter_edges(suite: &mut Suite, liggghts: Option<&Path>) {
         vars
     };
     let cases = [
-        Pressed {
-            name: "k2k1-1e4",
-            what: "k2/k1 = 1e4",
-            vars: vec![("k2k1", 1e4)],
-        },
-        Pressed {
-            name: "phif-0.01",
-            what: "phi_f = 0.01 (saturated at 1 um)",
-            vars: vec![("phif", 0.01)],
-        },
-        Pressed {
-            name: "phif-0.999",
-            what: "phi_f = 0.999",
-            vars: vec![("phif", 0.999)],
-        },
-        Pressed {
-            name: "kck1-0",
-            what: "kc/k1 = 0 (no adhesion)",
-            vars: vec![("kck1", 0.0)],
-        },
-        Pressed {
-            name: "kck1-2",
-            what: "kc/k1 = 2",
-            vars: vec![("kck1", 2.0)],
-        },
-        Pressed {
-            name: "nu-0",
-            what: "nu = 0 (both)",
-            vars: vec![("nu1", 0.0), ("nu2", 0.0)],
-        },
-        Pressed {
-            name: "nu-0.49",
-            what: "nu = 0.49 (both)",
-            vars: vec![("nu1", 0.49), ("nu2", 0.49)],
-        },
-        Pressed {
-            name: "wall-E-1e4",
-            what: "zplane wall with E = 1e4 x the particle's",
-            vars: vec![("wall", 1.0), ("E2", 2.58e12), ("v", 0.01)],
-        },
-        Pressed {
-            name: "overlap-1.9R",
-            what: "equal spheres to delta = 1.9 R, past delta*_max = 0.998 R, and back",
-            vars: fast(vec![("d1", 1.9e-4), ("d2", 1.5e-4), ("d3", 1.9e-4)]),
-        },
-        Pressed {
-            name: "embedded-fine",
-            what: "R = 100 and 25 um to delta = 110 um, past full embedding 2 R_min = 50 um",
-            vars: fast(vec![
+        Pressed::new("k2k1-1e4", "k2/k1 = 1e4", vec![("k2k1", 1e4)]),
+        Pressed::new(
+            "phif-0.01",
+            "phi_f = 0.01 (saturated at 1 um)",
+            vec![("phif", 0.01)],
+        ),
+        Pressed::new("phif-0.999", "phi_f = 0.999", vec![("phif", 0.999)]),
+        Pressed::new("kck1-0", "kc/k1 = 0 (no adhesion)", vec![("kck1", 0.0)]),
+        Pressed::new("kck1-2", "kc/k1 = 2", vec![("kck1", 2.0)]),
+        Pressed::new("nu-0", "nu = 0 (both)", vec![("nu1", 0.0), ("nu2", 0.0)]),
+        Pressed::new(
+            "nu-0.49",
+            "nu = 0.49 (both)",
+            vec![("nu1", 0.49), ("nu2", 0.49)],
+        ),
+        Pressed::new(
+            "wall-E-1e4",
+            "zplane wall with E = 1e4 x the particle's",
+            vec![("wall", 1.0), ("E2", 2.58e12), ("v", 0.01)],
+        ),
+        Pressed::new(
+            "overlap-1.9R",
+            "equal spheres to delta = 1.9 R, past delta*_max = 0.998 R, and back",
+            fast(vec![("d1", 1.9e-4), ("d2", 1.5e-4), ("d3", 1.9e-4)]),
+        ),
+        Pressed::new(
+            "embedded-fine",
+            "R = 100 and 25 um to delta = 110 um, past full embedding 2 R_min = 50 um",
+            fast(vec![
                 ("r2", 2.5e-5),
                 ("d1", 1.1e-4),
                 ("d2", 0.8e-4),
                 ("d3", 1.1e-4),
             ]),
-        },
+        ),
     ];
     for p in &cases {
         let case = format!("pressed-{}", p.name);

@@ -6,11 +6,19 @@ mod common;
 use common::*;
 use mcdem::law::normal::pow_n;
 use mcdem::law::{
-    Branch, ContactHistory, ContactInput, Exponent, Material, NormalInput, Options,
-    PairCoefficients, PairKind, PairLaw, ResetMode, Rolling, Tangential,
+    Branch, ContactHistory, ContactInput, ContactOutput, Exponent, LawError, Material, NormalInput,
+    Options, PairCoefficients, PairKind, PairLaw, ResetMode, Rolling, Tangential,
 };
 use nalgebra::Vector3;
 use proptest::prelude::*;
+
+/// The law at a contact with no history: [`contact_input`]`(overlap, ri, rj)`.
+fn fresh(law: &PairLaw, overlap: f64, ri: f64, rj: f64) -> Result<ContactOutput, LawError> {
+    law.evaluate(
+        &contact_input(overlap, ri, rj),
+        &mut ContactHistory::default(),
+    )
+}
 
 /// A random overlap path: `legs` turning points (fractions of `span`) visited in steps of `step`.
 fn path(turns: &[f64], span: f64, steps_per_leg: usize) -> Vec<f64> {
@@ -148,12 +156,7 @@ proptest! {
 #[test]
 fn overlap_beyond_the_range_is_an_error() {
     let law = law(paper_coefficients(0.352, 1.3), Options::default());
-    let err = law
-        .evaluate(
-            &contact_input(2.0 * R, R, R),
-            &mut ContactHistory::default(),
-        )
-        .unwrap_err();
+    let err = fresh(&law, 2.0 * R, R, R).unwrap_err();
     assert!(
         err.message.contains("beyond the law's range"),
         "{}",
@@ -162,33 +165,13 @@ fn overlap_beyond_the_range_is_an_error() {
     let wall_law = wall_law(paper_coefficients(0.352, 0.0), Options::default());
     // a wall's range is δ < 2R (a one-sided wall gives R < δ < 2R while the centre is behind
     // its plane): evaluated there, with no stress (the branch length is clamped at 0)
-    let behind = wall_law
-        .evaluate(
-            &contact_input(1.5 * R, R, R),
-            &mut ContactHistory::default(),
-        )
-        .unwrap();
-    let front = wall_law
-        .evaluate(
-            &contact_input(0.9 * R, R, R),
-            &mut ContactHistory::default(),
-        )
-        .unwrap();
+    let behind = fresh(&wall_law, 1.5 * R, R, R).unwrap();
+    let front = fresh(&wall_law, 0.9 * R, R, R).unwrap();
     assert!(behind.force_i.norm() > front.force_i.norm() && front.force_i.norm() > 0.0);
     assert_eq!(behind.stress_i, 0.0);
     assert!(front.stress_i > 0.0);
-    assert!(wall_law
-        .evaluate(
-            &contact_input(2.0 * R, R, R),
-            &mut ContactHistory::default()
-        )
-        .is_err());
-    assert!(law
-        .evaluate(
-            &contact_input(f64::NAN, R, R),
-            &mut ContactHistory::default()
-        )
-        .is_err());
+    assert!(fresh(&wall_law, 2.0 * R, R, R).is_err());
+    assert!(fresh(&law, f64::NAN, R, R).is_err());
 }
 
 /// A fine wholly inside a large particle (MCC-A's 12.8 µm and 159 µm radii, 2·R_f ≤ δ <
@@ -230,12 +213,7 @@ fn an_embedded_fine_keeps_the_force_of_full_embedding() {
     assert!(back.normal_force > 0.0 && back.normal_force < full.normal_force);
     // Centres meeting (δ = R_f + R_b) is still an error; so are equal spheres at δ = 2R (their
     // centres meet there).
-    let err = law
-        .evaluate(
-            &contact_input(rf + rb, rf, rb),
-            &mut ContactHistory::default(),
-        )
-        .unwrap_err();
+    let err = fresh(&law, rf + rb, rf, rb).unwrap_err();
     assert!(
         err.message.contains("centres would meet"),
         "{}",

@@ -7,8 +7,8 @@ use common::*;
 use mcdem::law::multicontact::{area_over_pi, combine_factor};
 use mcdem::law::stress::branch_length;
 use mcdem::law::{
-    AreaMode, CombineMode, ContactHistory, ContactInput, Options, PairCoefficients, PairKind,
-    PairLaw, VolumeMode, WallMode,
+    AreaMode, CombineMode, ContactHistory, ContactInput, ContactOutput, Options, PairCoefficients,
+    PairKind, PairLaw, VolumeMode, WallMode,
 };
 use nalgebra::Vector3;
 
@@ -24,6 +24,17 @@ fn mc_law(options: Options, kind: PairKind) -> PairLaw {
     let mut c = PairCoefficients::hertz(1.0, 0.5);
     c.multicontact_prefactor = 1.3;
     PairLaw::new(&particle(), &particle(), &c, &options, kind).unwrap()
+}
+
+/// The law at a contact with no history.
+fn fresh(law: &PairLaw, input: &ContactInput) -> ContactOutput {
+    law.evaluate(input, &mut ContactHistory::default()).unwrap()
+}
+
+/// The particle law with the default options (hertz area, summed) and with `variant`, each at a
+/// fresh contact `input`.
+fn default_and(variant: Options, input: &ContactInput) -> [ContactOutput; 2] {
+    [Options::default(), variant].map(|o| fresh(&mc_law(o, PairKind::Particle), input))
 }
 
 #[test]
@@ -67,17 +78,12 @@ fn lens_area_of_unequal_spheres_is_the_same_circle_seen_from_both() {
 fn combine_average_halves_the_multicontact_force_and_the_gain() {
     assert_eq!(combine_factor(CombineMode::Sum), 1.0);
     assert_eq!(combine_factor(CombineMode::Average), 0.5);
-    let sum = mc_law(Options::default(), PairKind::Particle);
-    let avg = mc_law(
-        Options {
-            mc_combine: CombineMode::Average,
-            ..Options::default()
-        },
-        PairKind::Particle,
-    );
     let inp = input(2e-6, R, R);
-    let a = sum.evaluate(&inp, &mut ContactHistory::default()).unwrap();
-    let b = avg.evaluate(&inp, &mut ContactHistory::default()).unwrap();
+    let o = Options {
+        mc_combine: CombineMode::Average,
+        ..Options::default()
+    };
+    let [a, b] = default_and(o, &inp);
     // The paper's value (docs/model.md §17 T6): 3.675663e-3 N with the sum.
     assert_printed(a.multicontact_force, "3.675663e-3");
     assert_rel(b.multicontact_force, 0.5 * a.multicontact_force, 1e-14);
@@ -87,20 +93,13 @@ fn combine_average_halves_the_multicontact_force_and_the_gain() {
 
 #[test]
 fn lens_area_scales_the_multicontact_force_by_the_area_ratio() {
-    let hertz = mc_law(Options::default(), PairKind::Particle);
-    let lens = mc_law(
-        Options {
-            mc_area: AreaMode::Lens,
-            ..Options::default()
-        },
-        PairKind::Particle,
-    );
     let d = 2e-6;
     let inp = input(d, R, R);
-    let a = hertz
-        .evaluate(&inp, &mut ContactHistory::default())
-        .unwrap();
-    let b = lens.evaluate(&inp, &mut ContactHistory::default()).unwrap();
+    let o = Options {
+        mc_area: AreaMode::Lens,
+        ..Options::default()
+    };
+    let [a, b] = default_and(o, &inp);
     let ratio = (R * d - d * d / 4.0) / (R / 2.0 * d);
     assert_rel(b.multicontact_force / a.multicontact_force, ratio, 1e-12);
     assert_rel(b.gain_i / a.gain_i, ratio, 1e-12);
@@ -110,9 +109,7 @@ fn lens_area_scales_the_multicontact_force_by_the_area_ratio() {
 fn gain_numerators_are_beta_nu_area_branch() {
     let law = mc_law(Options::default(), PairKind::Particle);
     let (ri, rj, d) = (4e-5, 6e-5, 3e-6);
-    let out = law
-        .evaluate(&input(d, ri, rj), &mut ContactHistory::default())
-        .unwrap();
+    let out = fresh(&law, &input(d, ri, rj));
     let rstar = ri * rj / (ri + rj);
     let bn = 1.3 * law.poisson_eq;
     let area = std::f64::consts::PI * rstar * d;
@@ -120,15 +117,11 @@ fn gain_numerators_are_beta_nu_area_branch() {
     assert_rel(out.gain_j, bn * area * branch_length(rj, d, false), 1e-13);
     // Without β, no gain.
     let plain = common::law(PairCoefficients::hertz(1.0, 0.5), Options::default());
-    let o = plain
-        .evaluate(&input(d, ri, rj), &mut ContactHistory::default())
-        .unwrap();
+    let o = fresh(&plain, &input(d, ri, rj));
     assert_eq!((o.gain_i, o.gain_j), (0.0, 0.0));
     // A wall without the mirror term has no gain; with it, l = R − δ and j's side is 0.
     let wall_off = mc_law(Options::default(), PairKind::Wall);
-    let w = wall_off
-        .evaluate(&input(d, ri, 0.0), &mut ContactHistory::default())
-        .unwrap();
+    let w = fresh(&wall_off, &input(d, ri, 0.0));
     assert_eq!((w.gain_i, w.gain_j), (0.0, 0.0));
     let mirror = mc_law(
         Options {
@@ -137,9 +130,7 @@ fn gain_numerators_are_beta_nu_area_branch() {
         },
         PairKind::Wall,
     );
-    let m = mirror
-        .evaluate(&input(d, ri, 0.0), &mut ContactHistory::default())
-        .unwrap();
+    let m = fresh(&mirror, &input(d, ri, 0.0));
     let area_w = std::f64::consts::PI * ri * d;
     assert_rel(m.gain_i, bn * area_w * (ri - d), 1e-13);
     assert_eq!(m.gain_j, 0.0);

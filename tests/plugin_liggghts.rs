@@ -84,6 +84,25 @@ struct Segment {
     velocity: Vec<f64>,
 }
 
+/// The load 5 µm / unload 0.8 µm / reload 1.8 µm / separate 6.5 µm chain of both decks:
+/// `closing` the velocities (one per body) that load the contact, `steps(d)` the steps to move d.
+fn load_unload_reload(closing: &[f64], steps: impl Fn(f64) -> i64) -> Vec<Segment> {
+    let opening: Vec<f64> = closing.iter().map(|v| -v).collect();
+    let opening = opening.as_slice();
+    [
+        (5e-6, closing),
+        (0.8e-6, opening),
+        (1.8e-6, closing),
+        (6.5e-6, opening),
+    ]
+    .into_iter()
+    .map(|(d, velocity)| Segment {
+        steps: steps(d),
+        velocity: velocity.to_vec(),
+    })
+    .collect()
+}
+
 /// The positions (one coordinate per body) at every step 1..=total of a chain of segments,
 /// as fix move linear computes them, with the velocities in force at that step.
 fn prescribed_path(start: &[f64], segments: &[Segment]) -> Vec<(Vec<f64>, Vec<f64>)> {
@@ -120,24 +139,7 @@ fn two_particle_case(restitution: f64) {
     );
     let v = 0.005;
     let n = |d: f64| (d / (2.0 * v * DT)).round() as i64;
-    let segments = [
-        Segment {
-            steps: n(5e-6),
-            velocity: vec![v, -v],
-        },
-        Segment {
-            steps: n(0.8e-6),
-            velocity: vec![-v, v],
-        },
-        Segment {
-            steps: n(1.8e-6),
-            velocity: vec![v, -v],
-        },
-        Segment {
-            steps: n(6.5e-6),
-            velocity: vec![-v, v],
-        },
-    ];
+    let segments = load_unload_reload(&[v, -v], n);
     let path = prescribed_path(&[-RADIUS, RADIUS], &segments);
     let law = law(coefficients(restitution, 0.0), Options::default());
     let m = sphere_mass(RADIUS);
@@ -191,24 +193,7 @@ fn wall_case(wall_style: &str) {
     let rows = run_deck(&launcher, "wall_normal", &[("wall", wall_style)], &output);
     let v = 0.01;
     let n = |d: f64| (d / (v * DT)).round() as i64;
-    let segments = [
-        Segment {
-            steps: n(5e-6),
-            velocity: vec![-v],
-        },
-        Segment {
-            steps: n(0.8e-6),
-            velocity: vec![v],
-        },
-        Segment {
-            steps: n(1.8e-6),
-            velocity: vec![-v],
-        },
-        Segment {
-            steps: n(6.5e-6),
-            velocity: vec![v],
-        },
-    ];
+    let segments = load_unload_reload(&[-v], n);
     let path = prescribed_path(&[RADIUS], &segments);
     let law = wall_law(coefficients(0.352, 0.0), Options::default());
     let m = sphere_mass(RADIUS);

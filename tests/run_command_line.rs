@@ -8,17 +8,22 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const DECK: &str = concat!(
-    "\
-units si
-atom_style granular
-boundary f f f
-region box block -5e-4 5e-4 -5e-4 5e-4 -5e-4 5e-4 units box
-create_box 1 box
-region left block INF 0 EDGE EDGE INF INF units box
-",
-    hertz_materials!("5e6", "0.3", "0.5", "0.5"),
-    "\
+/// A one-type deck in the closed cube of half-edge `h` (m): the box, the `regions` (lines 6 on),
+/// the Hertz materials of both decks, then `body`.
+fn cube_deck(h: &str, regions: &str, body: &str) -> String {
+    format!(
+        "units si\natom_style granular\nboundary f f f
+region box block -{h} {h} -{h} {h} -{h} {h} units box\ncreate_box 1 box\n{regions}{}{body}",
+        hertz_materials!("5e6", "0.3", "0.5", "0.5")
+    )
+}
+
+/// Two spheres, one left of x = 0; the `echo` and `log` commands.
+fn deck() -> String {
+    cube_deck(
+        "5e-4",
+        "region left block INF 0 EDGE EDGE INF INF units box\n",
+        "\
 timestep 1e-7
 create_atoms 1 single -2e-4 0 0 units box
 create_atoms 1 single 2e-4 0 0 units box
@@ -28,8 +33,9 @@ variable n equal count(lefties)
 print \"left: ${n} of ${m}\"
 echo none
 print \"after echo none\"
-"
-);
+",
+    )
+}
 
 fn dir(name: &str) -> PathBuf {
     let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
@@ -38,10 +44,11 @@ fn dir(name: &str) -> PathBuf {
     d
 }
 
-fn mcdem(d: &Path, args: &[&str]) -> (bool, String, String) {
+/// `mcdem` in `d` with the words of `line` (split at white space) as its arguments.
+fn mcdem(d: &Path, line: &str) -> (bool, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_mcdem"))
         .current_dir(d)
-        .args(args)
+        .args(line.split_whitespace())
         .output()
         .unwrap();
     common::outcome(&out)
@@ -50,24 +57,11 @@ fn mcdem(d: &Path, args: &[&str]) -> (bool, String, String) {
 #[test]
 fn liggghts_switches_in_any_order_with_a_log() {
     let d = dir("cmdline-switches");
-    std::fs::write(d.join("deck.in"), DECK).unwrap();
+    std::fs::write(d.join("deck.in"), deck()).unwrap();
     // The LIGGGHTS order (-in first, -var before an mcdem option) and a log file.
     let (ok, stdout, stderr) = mcdem(
         &d,
-        &[
-            "run",
-            "-in",
-            "deck.in",
-            "-var",
-            "m",
-            "2",
-            "--progress",
-            "off",
-            "-log",
-            "run.log",
-            "-echo",
-            "both",
-        ],
+        "run -in deck.in -var m 2 --progress off -log run.log -echo both",
     );
     assert!(ok, "{stderr}");
     // One of the two spheres is left of x = 0: INF as a lower bound is -infinity.
@@ -82,20 +76,7 @@ fn liggghts_switches_in_any_order_with_a_log() {
     assert!(log.contains("mcdem run: 0 runs"), "{log}");
 
     // -screen none: nothing on the standard output; the log still gets everything.
-    let (ok, stdout, stderr) = mcdem(
-        &d,
-        &[
-            "run",
-            "deck.in",
-            "-screen",
-            "none",
-            "-v",
-            "m",
-            "2",
-            "-log",
-            "quiet.log",
-        ],
-    );
+    let (ok, stdout, stderr) = mcdem(&d, "run deck.in -screen none -v m 2 -log quiet.log");
     assert!(ok, "{stderr}");
     assert_eq!(stdout, "");
     let log = std::fs::read_to_string(d.join("quiet.log")).unwrap();
@@ -105,25 +86,12 @@ fn liggghts_switches_in_any_order_with_a_log() {
 #[test]
 fn log_command_switches_the_file_and_errors_reach_it() {
     let d = dir("cmdline-log-command");
-    let deck = DECK.replace(
+    let deck = deck().replace(
         "echo none\n",
         "log second.log\nprint \"in the second log\"\nlog none\nprint \"in no log\"\nlog second.log append\nfix bad all nve/nothing\n",
     );
     std::fs::write(d.join("deck.in"), deck).unwrap();
-    let (ok, stdout, stderr) = mcdem(
-        &d,
-        &[
-            "run",
-            "deck.in",
-            "--progress",
-            "off",
-            "-var",
-            "m",
-            "2",
-            "-log",
-            "first.log",
-        ],
-    );
+    let (ok, stdout, stderr) = mcdem(&d, "run deck.in --progress off -var m 2 -log first.log");
     assert!(!ok);
     assert!(stdout.contains("in no log"), "{stdout}");
     assert!(stderr.contains("deck.in:"), "{stderr}");
@@ -142,7 +110,7 @@ fn region_bounds_refused_as_liggghts_refuses_them() {
     let d = dir("cmdline-region-bounds");
     let before_box = "atom_style granular\nregion r block INF 1 0 1 0 1\n";
     std::fs::write(d.join("a.in"), before_box).unwrap();
-    let (ok, _, stderr) = mcdem(&d, &["run", "a.in"]);
+    let (ok, _, stderr) = mcdem(&d, "run a.in");
     assert!(!ok);
     assert!(
         stderr.contains("a.in:2") && stderr.contains("need the box"),
@@ -150,33 +118,28 @@ fn region_bounds_refused_as_liggghts_refuses_them() {
     );
     std::fs::write(
         d.join("b.in"),
-        DECK.replace("region left block INF 0", "region left block -INF 0"),
+        deck().replace("region left block INF 0", "region left block -INF 0"),
     )
     .unwrap();
-    let (ok, _, stderr) = mcdem(&d, &["run", "b.in", "-var", "m", "2"]);
+    let (ok, _, stderr) = mcdem(&d, "run b.in -var m 2");
     assert!(!ok);
     assert!(
         stderr.contains("b.in:6") && stderr.contains("'-INF' is not a bound"),
         "{stderr}"
     );
     // -in twice, a switch without its value.
-    let (ok, _, stderr) = mcdem(&d, &["run", "-in", "a.in", "-in", "b.in"]);
+    let (ok, _, stderr) = mcdem(&d, "run -in a.in -in b.in");
     assert!(!ok && stderr.contains("given twice"), "{stderr}");
-    let (ok, _, stderr) = mcdem(&d, &["run", "b.in", "-log"]);
+    let (ok, _, stderr) = mcdem(&d, "run b.in -log");
     assert!(!ok && stderr.contains("-log needs a value"), "{stderr}");
 }
 
 /// Three free spheres; `temp` before and after `compute_modify thermo_temp extra/dof 0`.
-const TEMP_DECK: &str = concat!(
-    "\
-units si
-atom_style granular
-boundary f f f
-region box block -5e-3 5e-3 -5e-3 5e-3 -5e-3 5e-3 units box
-create_box 1 box
-",
-    hertz_materials!("5e6", "0.3", "0.5", "0.5"),
-    "\
+fn temp_deck() -> String {
+    cube_deck(
+        "5e-3",
+        "",
+        "\
 timestep 1e-7
 create_atoms 1 single -2e-3 0 0 units box
 create_atoms 1 single 2e-3 0 0 units box
@@ -192,14 +155,15 @@ thermo 10
 run 10
 compute_modify thermo_temp extra/dof 0
 run 10
-"
-);
+",
+    )
+}
 
 #[test]
 fn temp_keyword_and_thermo_temp_as_liggghts() {
     let d = dir("cmdline-temp");
-    std::fs::write(d.join("t.in"), TEMP_DECK).unwrap();
-    let (ok, stdout, stderr) = mcdem(&d, &["run", "t.in", "--progress", "off"]);
+    std::fs::write(d.join("t.in"), temp_deck()).unwrap();
+    let (ok, stdout, stderr) = mcdem(&d, "run t.in --progress off");
     assert!(ok, "{stderr}");
     // T = Σ m v² / (dof k_B), dof = 3N − extra (LAMMPS compute temp, units si).
     let mass = |d: f64| 2500.0 * std::f64::consts::PI / 6.0 * d * d * d;
@@ -223,12 +187,12 @@ fn temp_keyword_and_thermo_temp_as_liggghts() {
         "{stdout}"
     );
     // Any other compute ID must exist.
-    let bad = TEMP_DECK.replace(
+    let bad = temp_deck().replace(
         "compute_modify thermo_temp dynamic",
         "compute_modify mytemp dynamic",
     );
     std::fs::write(d.join("bad.in"), bad).unwrap();
-    let (ok, _, stderr) = mcdem(&d, &["run", "bad.in"]);
+    let (ok, _, stderr) = mcdem(&d, "run bad.in");
     assert!(
         !ok && stderr.contains("no compute with ID 'mytemp'"),
         "{stderr}"

@@ -8,13 +8,10 @@ use std::process::Command;
 
 use mcdem::study::speed_error::COLUMNS;
 
-const CASE: &str = r#"
-material = "mcc-a"
-case = "smoke"
+/// What both smoke cases share (MCC-A 0.6 mm RVE to 30 % strain): the deck, its `[vars]` and
+/// the settings `ref` and `base`.
+const SMOKE_VARS: &str = r#"material = "mcc-a"
 deck = "{root}/inputs/decks/compaction.in"
-reference = "ref"
-baseline = "base"
-check = "fine"
 [vars]
 root = "{root}"
 material = "mcc-a"
@@ -23,22 +20,38 @@ strain = 0.3
 every = 100
 chunk = 100
 reflect = 0
-[[setting]]
-name = "fine"
-vars = { dt = "0.5e-9", nload = 8000 }
-[[setting]]
+"#;
+
+const REF_AND_BASE: &str = r#"[[setting]]
 name = "ref"
 vars = { dt = "1e-9", nload = 4000 }
 [[setting]]
 name = "base"
 vars = { dt = "2e-9", nload = 2000 }
-[[setting]]
+"#;
+
+/// A smoke case: its top-level `keys`, [`SMOKE_VARS`], the settings `before`, [`REF_AND_BASE`]
+/// and the tables `after`, with `{root}` the repository.
+fn smoke_case(keys: &str, before: &str, after: &str) -> String {
+    format!("{keys}{SMOKE_VARS}{before}{REF_AND_BASE}{after}")
+        .replace("{root}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The study of `smoke_study_report`: a finer setting, the reference, the baseline, a broken
+/// setting and a grid of two.
+fn study_case() -> String {
+    smoke_case(
+        "case = \"smoke\"\nreference = \"ref\"\nbaseline = \"base\"\ncheck = \"fine\"\n",
+        "[[setting]]\nname = \"fine\"\nvars = { dt = \"0.5e-9\", nload = 8000 }\n",
+        r#"[[setting]]
 name = "broken"
 vars = { dt = "-1", nload = 2000 }
 [grid]
 nload = [1000, 2000]
 dt = ["4e-9"]
-"#;
+"#,
+    )
+}
 
 fn dir(name: &str) -> PathBuf {
     let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
@@ -51,14 +64,19 @@ fn study(d: &Path) -> String {
     study_jobs(d, 1)
 }
 
-/// The study with `--jobs jobs` (runs at a time).
-fn study_jobs(d: &Path, jobs: usize) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_mcdem"))
+/// `mcdem study speed-error case.toml --out out` in `d`, with the options `extra`.
+fn run_study(d: &Path, extra: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_mcdem"))
         .current_dir(d)
         .args(["study", "speed-error", "case.toml", "--out", "out"])
-        .args(["--jobs", &jobs.to_string()])
+        .args(extra)
         .output()
-        .unwrap();
+        .unwrap()
+}
+
+/// The study with `--jobs jobs` (runs at a time).
+fn study_jobs(d: &Path, jobs: usize) -> String {
+    let out = run_study(d, &["--jobs", &jobs.to_string()]);
     let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
     assert!(
         out.status.success(),
@@ -71,8 +89,7 @@ fn study_jobs(d: &Path, jobs: usize) -> String {
 #[test]
 fn smoke_study_report() {
     let d = dir("study-smoke");
-    let root = env!("CARGO_MANIFEST_DIR");
-    std::fs::write(d.join("case.toml"), CASE.replace("{root}", root)).unwrap();
+    std::fs::write(d.join("case.toml"), study_case()).unwrap();
     let first = study(&d);
     assert!(
         first.contains("study 4/6: broken") && first.contains("FAILED"),
@@ -163,48 +180,21 @@ fn the_repository_study_cases_parse() {
     assert_eq!(n, 9);
 }
 
-/// A tiny ensemble: two settings, three members each that differ in `escale` by 10⁻¹² (far too
+/// A tiny ensemble: two settings, three members each that differ in `var` by 10⁻¹² (far too
 /// few steps to be quasi-static: this checks the ensemble harness).
-const ENSEMBLE: &str = r#"
-material = "mcc-a"
-case = "ensemble-smoke"
-deck = "{root}/inputs/decks/compaction.in"
-reference = "ref"
-check = "base"
-baseline = "base"
-[vars]
-root = "{root}"
-material = "mcc-a"
-edge = 0.6
-strain = 0.3
-every = 100
-chunk = 100
-reflect = 0
-[[setting]]
-name = "ref"
-vars = { dt = "1e-9", nload = 4000 }
-[[setting]]
-name = "base"
-vars = { dt = "2e-9", nload = 2000 }
-[ensemble]
-var = "{var}"
-values = ["1", "1.000000000001", "1.000000000002"]
-"#;
-
-fn run_study(d: &Path) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_mcdem"))
-        .current_dir(d)
-        .args(["study", "speed-error", "case.toml", "--out", "out"])
-        .output()
-        .unwrap()
+fn ensemble_case(var: &str) -> String {
+    let keys =
+        "case = \"ensemble-smoke\"\nreference = \"ref\"\ncheck = \"base\"\nbaseline = \"base\"\n";
+    let ensemble = format!(
+        "[ensemble]\nvar = \"{var}\"\nvalues = [\"1\", \"1.000000000001\", \"1.000000000002\"]\n"
+    );
+    smoke_case(keys, "", &ensemble)
 }
 
 #[test]
 fn ensemble_members_are_different_runs_and_reported() {
     let d = dir("study-ensemble");
-    let root = env!("CARGO_MANIFEST_DIR");
-    let case = ENSEMBLE.replace("{root}", root).replace("{var}", "escale");
-    std::fs::write(d.join("case.toml"), case).unwrap();
+    std::fs::write(d.join("case.toml"), ensemble_case("escale")).unwrap();
     // Two runs at a time: the members finish in any order, each with its own CPU time.
     let first = study_jobs(&d, 2);
     assert!(first.contains("study 6/6: "), "{first}");
@@ -270,12 +260,8 @@ fn ensemble_members_are_different_runs_and_reported() {
 #[test]
 fn an_ensemble_variable_the_deck_ignores_is_refused() {
     let d = dir("study-ensemble-same");
-    let root = env!("CARGO_MANIFEST_DIR");
-    let case = ENSEMBLE
-        .replace("{root}", root)
-        .replace("{var}", "unused_by_the_deck");
-    std::fs::write(d.join("case.toml"), case).unwrap();
-    let out = run_study(&d);
+    std::fs::write(d.join("case.toml"), ensemble_case("unused_by_the_deck")).unwrap();
+    let out = run_study(&d, &[]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
     assert!(

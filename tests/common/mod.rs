@@ -1,7 +1,9 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
-use mcdem::law::{ContactInput, Material, Options, PairCoefficients, PairKind, PairLaw};
+use mcdem::law::{
+    ContactHistory, ContactInput, Material, Options, PairCoefficients, PairKind, PairLaw, Rolling,
+};
 
 /// docs/model.md §17 common set-up: E = 2.58e8 Pa, ν = 0.3, ρ = 1541.1 kg/m³, R = 100 µm.
 pub const E: f64 = 2.58e8;
@@ -88,6 +90,19 @@ pub fn scratch(prefix: &str, name: &str) -> std::path::PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
+}
+
+/// [`scratch`]`(prefix, name)` holding the file `file` with `text`: the folder and the file.
+pub fn scratch_file(
+    prefix: &str,
+    name: &str,
+    file: &str,
+    text: &str,
+) -> (std::path::PathBuf, std::path::PathBuf) {
+    let dir = scratch(prefix, name);
+    let path = dir.join(file);
+    std::fs::write(&path, text).unwrap();
+    (dir, path)
 }
 
 /// The LIGGGHTS launcher with the mcdem plugin: `$MCDEM_LIGGGHTS`, else
@@ -190,6 +205,44 @@ pub fn contact_input(overlap: f64, ri: f64, rj: f64) -> ContactInput<'static> {
         dt: 1e-8,
         ..Default::default()
     }
+}
+
+/// The particle law of the contact bench and the contact_loop example: [`paper_coefficients`]
+/// with e = 0.352 and β = 1.3, CDT rolling.
+pub fn cdt_law() -> PairLaw {
+    let o = Options {
+        rolling: Rolling::Cdt,
+        ..Options::default()
+    };
+    law(paper_coefficients(0.352, 1.3), o)
+}
+
+/// The one contact of the contact bench and the contact_loop example, on its un/reloading
+/// branch: spheres of radii `r` and 0.8 `r` and masses `mass_i`, `mass_j`, sliding and rolling.
+pub fn one_contact(r: f64, mass_i: f64, mass_j: f64) -> (ContactInput<'static>, ContactHistory) {
+    let input = ContactInput {
+        normal: nalgebra::Vector3::new(0.6, 0.0, 0.8),
+        overlap: 4.6e-6,
+        radius_i: r,
+        radius_j: 0.8 * r,
+        mass_i,
+        mass_j,
+        velocity_i: nalgebra::Vector3::new(0.0, 0.01, -0.02),
+        velocity_j: nalgebra::Vector3::new(0.001, 0.0, 0.0),
+        omega_i: nalgebra::Vector3::new(0.0, 0.0, 3.0),
+        omega_j: nalgebra::Vector3::new(1.0, 0.0, 0.0),
+        trace_i: 2e7,
+        trace_j: 3e7,
+        dt: 1e-8,
+        update_history: true,
+        ..Default::default()
+    };
+    let history = ContactHistory {
+        max_overlap: 5e-6,
+        tangential_displacement: [0.0; 3],
+        ..Default::default()
+    };
+    (input, history)
 }
 
 /// The law between a particle and a wall of the common set-up ([`particle`], [`wall`]).
