@@ -106,20 +106,20 @@ r=$runs
 plot() { "$MCDEM" plot --size 900x600 --x-label "strain (H0 - H)/H" "$@"; }
 splot() { plot --y-scale 1e-6 --y-label "axial stress on the top plate (MPa)" "$@"; }
 at_low=0.02,0.05,0.08,0.1
-splot $r/a-cal-b1.3.csv $r/a-cal-b0.csv $r/a-high-b1.3.csv $r/a-high-b0.csv \
-  --label "57 %, beta 1.3" --label "57 %, beta 0" --label "71 %, beta 1.3" --label "71 %, beta 0" \
-  --colors 0,0,1,1 --dashed 2,4 --title "MCC-A (0.8 mm): beta = 1.3 against beta = 0" \
-  -o results/mcc-a-beta.png --at $at_low,0.2,0.3,0.4,0.5,0.57 >$r/check-a-cal.txt
-splot $r/a-high-b1.3.csv $r/a-high-b0.csv --label "beta 1.3" --label "beta 0" --log-y \
-  --dashed 2 --title "MCC-A (0.8 mm), 71 %: beta = 1.3 against beta = 0 (log scale)" \
-  -o results/mcc-a-beta-log.png --at $at_low,0.2,0.3,0.4,0.5,0.6,0.71 >$r/check-a-high.txt
-splot $r/p-cal-b1.5.csv $r/p-cal-b0.csv $r/p-high-b1.5.csv $r/p-high-b0.csv \
-  --label "53 %, beta 1.5" --label "53 %, beta 0" --label "69 %, beta 1.5" --label "69 %, beta 0" \
-  --colors 0,0,1,1 --dashed 2,4 --title "MCC-P (0.8 mm): beta = 1.5 against beta = 0" \
-  -o results/mcc-p-beta.png --at $at_low,0.2,0.3,0.4,0.5,0.53 >$r/check-p-cal.txt
-splot $r/p-high-b1.5.csv $r/p-high-b0.csv --label "beta 1.5" --label "beta 0" --log-y \
-  --dashed 2 --title "MCC-P (0.8 mm), 69 %: beta = 1.5 against beta = 0 (log scale)" \
-  -o results/mcc-p-beta-log.png --at $at_low,0.2,0.3,0.4,0.5,0.6,0.69 >$r/check-p-high.txt
+# beta_plots m M b cal high: material m's calibrated beta b against beta 0, to the calibration
+# strain cal % and the high strain high % (linear), and to the high strain alone (log scale)
+beta_plots() {
+  local m=$1 M=$2 b=$3 cal=$4 high=$5
+  splot $r/$m-cal-b$b.csv $r/$m-cal-b0.csv $r/$m-high-b$b.csv $r/$m-high-b0.csv \
+    --label "$cal %, beta $b" --label "$cal %, beta 0" --label "$high %, beta $b" --label "$high %, beta 0" \
+    --colors 0,0,1,1 --dashed 2,4 --title "$M (0.8 mm): beta = $b against beta = 0" \
+    -o results/mcc-$m-beta.png --at $at_low,0.2,0.3,0.4,0.5,0.$cal >$r/check-$m-cal.txt
+  splot $r/$m-high-b$b.csv $r/$m-high-b0.csv --label "beta $b" --label "beta 0" --log-y \
+    --dashed 2 --title "$M (0.8 mm), $high %: beta = $b against beta = 0 (log scale)" \
+    -o results/mcc-$m-beta-log.png --at $at_low,0.2,0.3,0.4,0.5,0.6,0.$high >$r/check-$m-high.txt
+}
+beta_plots a MCC-A 1.3 57 71
+beta_plots p MCC-P 1.5 53 69
 for m in a p; do
   M=$([ $m = a ] && echo MCC-A || echo MCC-P)
   splot $r/$m-rve-1.4.csv $r/$m-rve-1.0.csv $r/$m-rve-0.8.csv $r/$m-rve-0.6.csv \

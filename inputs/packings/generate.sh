@@ -51,14 +51,11 @@ lower_of() { sed -n 's/^lower_truncation_m = //p' "$here/$1.summary.txt"; }
 a=(--z-margin 0.2e-3)
 pack mcc-a 0.8 "${a[@]}" --upper 0.36e-3 --match-count 698
 a_lower=$(lower_of mcc-a-0.8)
-pack mcc-a 1.0 "${a[@]}" --upper 0.36e-3 --lower "$a_lower"
-pack mcc-a 1.4 "${a[@]}" --upper 0.36e-3 --lower "$a_lower"
+for e in 1.0 1.4; do pack mcc-a $e "${a[@]}" --upper 0.36e-3 --lower "$a_lower"; done
 pack mcc-a 0.6 "${a[@]}" --upper 0.26e-3 --lower "$a_lower"
 
 # MCC-P
 p=(--z-margin 0.14e-3)
 pack mcc-p 0.8 "${p[@]}" --upper 0.25e-3 --match-count 1193
 p_lower=$(lower_of mcc-p-0.8)
-pack mcc-p 0.6 "${p[@]}" --upper 0.25e-3 --lower "$p_lower"
-pack mcc-p 1.0 "${p[@]}" --upper 0.25e-3 --lower "$p_lower"
-pack mcc-p 1.4 "${p[@]}" --upper 0.25e-3 --lower "$p_lower"
+for e in 0.6 1.0 1.4; do pack mcc-p $e "${p[@]}" --upper 0.25e-3 --lower "$p_lower"; done
