@@ -8,14 +8,19 @@
 # Per size, the four runs alternate (mcdem 1 thread, LIGGGHTS 1 rank, mcdem 2 threads,
 # LIGGGHTS 2 ranks, then again) ROUNDS times, so that a change of the machine's load hits all of
 # them. Each run is STEPS steps of loading in two segments; the second (STEPS/2 steps) is timed
-# from the engine's "Loop time" line (wall), and the whole process's CPU time (user + system,
-# both segments and the set-up; for 2 ranks the sum over the ranks) is taken too. The table
-# gives best and median of each; the ratios are medians of the ratios within each round
-# (pairwise). On a loaded machine read the CPU times for one core against one core; the
-# speed-up of a second thread or rank can only be read from wall times, and under load it is a
-# lower bound (the second core is then not free).
+# from the engine's "Loop time" line (wall time of the steps only, the run's set-up excluded, in
+# both engines), and the whole process's CPU time (user + system, both segments, the set-up and
+# reading the packing; for 2 ranks the sum over the ranks) is taken too. The table gives best
+# and median of each; the ratios are medians of the ratios within each round (pairwise), each
+# line saying which time it uses. On a quiet machine read the loop times (the acceptance of
+# issue 20); on a loaded one the CPU times for one core against one core. The speed-up of a
+# second thread or rank can only be read from wall times, and under load it is a lower bound.
 #
-#   bench/scale.sh                                 # ROUNDS=3, STEPS=2000 (1000 timed)
+# STEPS defaults to 4000, 2000 and 1000 at the three default sizes (2000 at others), so that each
+# timed segment is some 10^7 particle-steps or fewer: the default command takes about 6 minutes
+# on a quiet 2-core machine of 2026 (ROUNDS=5: about 10).
+#
+#   bench/scale.sh                                 # ROUNDS=3, all sizes, the four runs
 #   ROUNDS=5 EDGES="0.8e-3 1.6e-3" bench/scale.sh   # other sizes
 #   MCDEM=/path/to/mcdem LIGGGHTS=/path/to/liggghts-mcdem bench/scale.sh
 #   MCDEM_ARGS="--lanes off" bench/scale.sh         # more options to `mcdem run`
@@ -33,7 +38,15 @@ set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
 . "$here/lib.sh"
-steps=${STEPS:-2000}
+# steps EDGE: the run's steps at box edge EDGE (STEPS if set)
+steps_at() {
+    if [ -n "${STEPS:-}" ]; then echo "$STEPS"; return; fi
+    case $1 in
+        0.8e-3) echo 4000 ;;
+        2.6e-3) echo 1000 ;;
+        *) echo 2000 ;;
+    esac
+}
 rounds=${ROUNDS:-3}
 edges=${EDGES:-0.8e-3 1.6e-3 2.6e-3}
 read -r -a margs <<< "${MCDEM_ARGS:-}"
@@ -41,7 +54,6 @@ work=${BENCH_OUT:-${TMPDIR:-/tmp}/mcdem-bench-scale}
 bench_mcdem
 bench_liggghts
 mkdir -p "$work"
-timed=$((steps / 2))
 read -r -a labels <<< "${LABELS:-mcdem-1 liggghts-1 mcdem-2 liggghts-2}"
 # the deck with the sorting interval of mcdem-1-once
 sed 's/^atom_modify map array$/atom_modify map array sort 1000000000 0.0/' "$deckdir/compaction.in" > "$work/once.in"
@@ -66,14 +78,17 @@ one() {
 
 summary=$work/summary.txt
 : > "$summary"
-echo "bench/scale.sh: $timed timed steps of $steps, $rounds alternating rounds; mcdem $(basename "$mcdem") ${MCDEM_ARGS:-}"
+echo "bench/scale.sh: $rounds alternating rounds of ${labels[*]}; mcdem $mcdem ${MCDEM_ARGS:-}"
+start=$SECONDS
 for edge in $edges; do
     dir=$work/edge-$edge
     bench_pack "$dir" "$edge"
+    steps=$(steps_at "$edge")
+    timed=$((steps / 2))
     bench_vars "$dir/dense" "$steps"
     rm -f "$dir/times.txt"
     echo
-    echo "== $atoms spheres (box edge $edge m, solid fraction $fraction, mean coordination $coordination), load average before: $(bench_load)"
+    echo "== $atoms spheres (box edge $edge m, solid fraction $fraction, mean coordination $coordination), $timed timed steps of $steps, load average before: $(bench_load)"
     for r in $(seq "$rounds"); do
         for l in "${labels[@]}"; do one "$dir" "$l" "$r"; done
     done
@@ -117,16 +132,17 @@ for edge in $edges; do
             }
             A = median(a, rounds); B = median(b, rounds); C = median(c, rounds)
             D = median(d, rounds); E = median(e, rounds)
-            printf "LIGGGHTS 1 rank / mcdem 1 thread: %s (loop), %s (CPU of the whole run)\n", show(A), show(B)
-            printf "LIGGGHTS 2 ranks / mcdem 2 threads: %s (loop)\n", show(E)
-            printf "speed-up of the second core (loop, a lower bound under load): mcdem %s, LIGGGHTS %s\n", show(C), show(D)
+            printf "LIGGGHTS 1 rank / mcdem 1 thread: %s (loop time, set-up excluded), %s (CPU time of the whole process)\n", show(A), show(B)
+            printf "LIGGGHTS 2 ranks / mcdem 2 threads: %s (loop time)\n", show(E)
+            printf "speed-up of the second core (loop time; a lower bound under load): mcdem %s, LIGGGHTS %s\n", show(C), show(D)
             printf "%s %.1f %.1f %.3f %.3f %.3f %.3f %.3f\n", n, median(m1, rounds), median(l1, rounds), A, B, C, D, E > "/dev/stderr"
         }' "$dir/times.txt" 2>> "$summary"
 done
 
 echo
-echo "== summary (medians of $rounds rounds; ns per particle-step from the loop time)"
+echo "== summary (medians of $rounds rounds; ns per particle-step and ratios from the loop time, set-up excluded, except the CPU column)"
 printf "%8s %10s %10s %11s %10s %10s %10s %10s\n" "spheres" "mcdem 1t" "LIG 1r" "LIG/mcdem" "(CPU)" "mcdem 2/1" "LIG 2/1" "2r/2t"
-[ -s "$summary" ] || exit 0
+[ -s "$summary" ] || { echo "($((SECONDS - start)) s)"; exit 0; }
 awk '{ printf "%8d %10.1f %10.1f %11.2f %10.2f %10.2f %10.2f %10.2f\n", $1, $2, $3, $4, $5, $6, $7, $8 }' "$summary"
-awk 'NR == 1 { a = $4; b = $5 } END { if (NR > 1) printf "LIGGGHTS/mcdem at %d spheres over that at %d: %.2f (loop), %.2f (CPU)\n", $1, f, $4 / a, $5 / b } NR == 1 { f = $1 }' "$summary"
+awk 'NR == 1 { a = $4; b = $5; f = $1 } NR > 1 { printf "LIGGGHTS/mcdem at %d spheres over that at %d: %.2f (loop time), %.2f (CPU time); the goal is >= 0.90\n", $1, f, $4 / a, $5 / b }' "$summary"
+echo "(bench/scale.sh took $((SECONDS - start)) s)"

@@ -114,19 +114,28 @@ impl Executor<'_> {
         self.record_compaction(s)?;
         let label = format!("{}:{}", s.file, s.line);
         self.progress = Some(Reporter::new(self.st.opts.progress, label, n));
+        // `Loop time` is the steps only, as in LAMMPS and LIGGGHTS; the set-up above (the
+        // neighbour build, the first force evaluation, the first thermo line) is reported apart
+        let setup = clock.elapsed();
+        let loop_clock = Instant::now();
         let result = self.steps(s, r, n);
         if let Some(p) = self.progress.take() {
             p.finish();
         }
         let n = result?;
+        let looped = loop_clock.elapsed();
         let elapsed = clock.elapsed();
         let natoms = self.st.parts().len();
         let builds = self.st.sim.as_ref().map_or(0, |x| x.neighbor_builds()) - builds0;
         if r.post {
             self.say(&format!(
                 "Loop time of {} on 1 procs for {n} steps with {natoms} atoms ({:.1} ns per particle-step)",
-                format_g(elapsed.as_secs_f64(), 6),
-                if n > 0 && natoms > 0 { elapsed.as_secs_f64() * 1e9 / (n as f64 * natoms as f64) } else { 0.0 },
+                format_g(looped.as_secs_f64(), 6),
+                if n > 0 && natoms > 0 { looped.as_secs_f64() * 1e9 / (n as f64 * natoms as f64) } else { 0.0 },
+            ));
+            self.say(&format!(
+                "Setup time of {} (neighbour lists, first forces; not in the loop time)",
+                format_g(setup.as_secs_f64(), 6)
             ));
             if let Some(sim) = self.st.sim.as_ref() {
                 if sim.evaluation().mode == crate::law::EvalMode::Consistent {
