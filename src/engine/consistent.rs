@@ -24,8 +24,8 @@ use crate::law::{ContactHistory, Evaluation, LawError, NormalInput, PairLaw, Tra
 
 use super::domain::Periodicity;
 use super::error::{EngineError, Partner};
-use super::kernel::region_contact;
 use super::laws::LawTable;
+use super::mesh_contact::particle_mesh_contacts;
 use super::neighbor::PairList;
 use super::particles::Particles;
 use super::walls::{MeshState, PlaneState};
@@ -320,14 +320,16 @@ impl Sweeper {
 
     fn collect_meshes(&mut self, scene: &Scene, trace: &[f64]) -> Result<(), EngineError> {
         let p = scene.particles;
+        let (mut found, mut at_seams) = (Vec::new(), Vec::new());
         for (handle, mesh) in scene.meshes.iter().enumerate() {
             for &a in &mesh.active {
                 let i = a as usize;
                 let (xi, ri) = (p.position[i], p.radius[i]);
-                for e in mesh.row_start[i] as usize..mesh.row_start[i + 1] as usize {
-                    let Some(contact) =
-                        region_contact(mesh, &mesh.entries[e], &xi, ri, &scene.periodicity)
-                    else {
+                let per = &scene.periodicity;
+                particle_mesh_contacts(mesh, i, &xi, ri, per, &mut found, &mut at_seams);
+                let rows = mesh.row_start[i] as usize..mesh.row_start[i + 1] as usize;
+                for (e, contact) in rows.zip(found.drain(..)) {
+                    let Some(contact) = contact else {
                         continue;
                     };
                     let ti = p.atom_type[i];

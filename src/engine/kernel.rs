@@ -25,10 +25,11 @@ use crate::law::{
 use super::domain::Periodicity;
 use super::error::{EngineError, Partner};
 use super::laws::LawTable;
-use super::mesh::closest_point_on_triangle;
+use super::mesh_contact::{particle_mesh_contacts, RegionContact};
+use super::seams::Feature;
 use super::simulation::Lanes;
 use super::stress::{StressExtras, EXTRA};
-use super::walls::{MeshEntry, MeshState, PlaneState};
+use super::walls::{MeshState, PlaneState};
 
 /// Read-only state of one force evaluation.
 pub(crate) struct Frame<'a> {
@@ -767,91 +768,8 @@ pub(crate) fn plane_contacts<const MC: bool, const H: bool, const T: bool>(
     Ok(())
 }
 
-/// The contact of a sphere (centre `xi`, radius `ri`) with one flat region of a mesh: the
-/// closest of the region's candidate triangles over all listed periodic images. Over the
-/// region's interior (including exactly over an inner edge or vertex) the normal is the
-/// region's plane normal and the distance the perpendicular one.
-pub(crate) struct RegionContact {
-    /// Unit normal from the wall to the centre.
-    pub(crate) normal: Vector3<f64>,
-    /// δ = R − distance > 0, m (R + distance, up to 2R, behind a one-sided mesh).
-    pub(crate) overlap: f64,
-    /// The triangle of the closest point.
-    pub(crate) triangle: u32,
-}
-
-#[inline(always)]
-pub(crate) fn region_contact(
-    mesh: &MeshState,
-    entry: &MeshEntry,
-    xi: &Vector3<f64>,
-    ri: f64,
-    per: &Periodicity,
-) -> Option<RegionContact> {
-    let nr = mesh.region_normal[entry.region as usize];
-    let origin = mesh.corners[mesh.region_origin[entry.region as usize] as usize][0];
-    let mut best_sq = f64::INFINITY;
-    let mut best = Vector3::zeros();
-    let mut best_h = f64::NAN; // set when the best point is over the region's interior
-    let mut best_tri = 0u32;
-    for cand in &mesh.candidates[entry.first as usize..entry.end as usize] {
-        let s = cand.shift;
-        let q = if s == [0, 0, 0] {
-            *xi
-        } else {
-            xi + Vector3::new(
-                s[0] as f64 * per.length[0],
-                s[1] as f64 * per.length[1],
-                s[2] as f64 * per.length[2],
-            )
-        };
-        let t = cand.triangle as usize;
-        let [a, b, c] = &mesh.corners[t];
-        let (cp, face) = closest_point_on_triangle(&q, a, b, c);
-        let h = nr.dot(&(q - origin));
-        if face || (cp - (q - nr * h)).norm_squared() <= mesh.on_face_tol_sq[t] {
-            if h * h < best_sq {
-                best_sq = h * h;
-                best_h = h;
-                best_tri = cand.triangle;
-            }
-        } else {
-            let d = q - cp;
-            let dsq = d.norm_squared();
-            if dsq < best_sq {
-                best_sq = dsq;
-                best = d;
-                best_h = f64::NAN;
-                best_tri = cand.triangle;
-            }
-        }
-    }
-    if !(best_sq < ri * ri) {
-        return None;
-    }
-    let (normal, overlap) = if best_h.is_nan() {
-        let dist = best_sq.sqrt();
-        let n = best * (1.0 / dist);
-        if mesh.one_sided && n.dot(&nr) < 0.0 {
-            // behind a one-sided mesh: mirrored to its front (module docs of `super::walls`)
-            (-n, ri + dist)
-        } else {
-            (n, ri - dist)
-        }
-    } else if best_h > 0.0 || mesh.one_sided {
-        (nr, ri - best_h)
-    } else {
-        (-nr, ri + best_h)
-    };
-    Some(RegionContact {
-        normal,
-        overlap,
-        triangle: best_tri,
-    })
-}
-
 /// Contacts of one mesh wall: one per particle and flat region (module docs of
-/// [`super::mesh`]).
+/// [`super::mesh`]), except where regions meet ([`super::seams`]).
 pub(crate) fn mesh_contacts<const MC: bool, const H: bool, const T: bool>(
     fr: &Frame,
     handle: usize,
@@ -904,12 +822,15 @@ pub(crate) fn mesh_part<const MC: bool, const H: bool, const T: bool>(
         Some(&i) if !part.active.is_empty() => mesh.row_start[i as usize] as usize,
         _ => 0,
     };
+    let mut found: Vec<Option<RegionContact>> = Vec::new();
+    let mut at_seams: Vec<(u32, Feature)> = Vec::new();
     for a in part.active {
         let i = mesh.active[a] as usize;
         let xi = fr.position[i];
         let ri = fr.radius[i];
-        for e in mesh.row_start[i] as usize..mesh.row_start[i + 1] as usize {
-            let contact = region_contact(mesh, &mesh.entries[e], &xi, ri, &per);
+        let rows = mesh.row_start[i] as usize..mesh.row_start[i + 1] as usize;
+        particle_mesh_contacts(mesh, i, &xi, ri, &per, &mut found, &mut at_seams);
+        for (e, contact) in rows.zip(found.drain(..)) {
             let hist: &mut ContactHistory = if H {
                 &mut part.history[e - base]
             } else {
@@ -920,6 +841,7 @@ pub(crate) fn mesh_part<const MC: bool, const H: bool, const T: bool>(
                 normal,
                 overlap: delta,
                 triangle,
+                ..
             }) = contact
             else {
                 if H {

@@ -8,9 +8,9 @@
 //! the region's plane normal and the distance the perpendicular one, so a sphere on a plate
 //! made of triangles feels exactly the force of the primitive plane at the same height.
 //! LIGGGHTS instead counts per triangle with edge/corner flags and double-counts at some seams
-//! (LIGGGHTS-NOTES.md). Contacts with two *different* regions are two contacts (right for a
-//! concave corner; at a convex edge between regions a sphere touching the edge itself is
-//! counted once per region — meshes with such edges are not what the engine is made for).
+//! of flat meshes. Contacts with two *different* regions are two contacts where the sphere lies
+//! over both faces (a concave corner); where its closest points lie on the seam between regions
+//! (a convex edge, a vertex of a curved surface) the seam counts once (`super::seams`).
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -405,54 +405,66 @@ fn parse_ascii_stl(bytes: &[u8]) -> Result<Vec<[Vector3<f64>; 3]>, EngineError> 
     Ok(triangles)
 }
 
-/// Closest point of triangle (a, b, c) to `p`, and whether it lies inside the face (not on an
-/// edge or a vertex). The Voronoi-region walk of Ericson, *Real-Time Collision Detection*, §5.1.5.
+/// Where on a triangle (corners 0, 1, 2) its closest point lies: inside the face, at a corner,
+/// or on edge k, the edge from corner k to corner (k + 1) % 3.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum TriFeature {
+    /// Inside the face (not on an edge or a corner).
+    Face,
+    /// At corner k.
+    Vertex(u8),
+    /// On edge k (between its end corners).
+    Edge(u8),
+}
+
+/// Closest point of triangle (a, b, c) to `p`, and where on the triangle it lies. The
+/// Voronoi-region walk of Ericson, *Real-Time Collision Detection*, §5.1.5.
 #[inline]
 pub(crate) fn closest_point_on_triangle(
     p: &Vector3<f64>,
     a: &Vector3<f64>,
     b: &Vector3<f64>,
     c: &Vector3<f64>,
-) -> (Vector3<f64>, bool) {
+) -> (Vector3<f64>, TriFeature) {
     let ab = b - a;
     let ac = c - a;
     let ap = p - a;
     let d1 = ab.dot(&ap);
     let d2 = ac.dot(&ap);
     if d1 <= 0.0 && d2 <= 0.0 {
-        return (*a, false);
+        return (*a, TriFeature::Vertex(0));
     }
     let bp = p - b;
     let d3 = ab.dot(&bp);
     let d4 = ac.dot(&bp);
     if d3 >= 0.0 && d4 <= d3 {
-        return (*b, false);
+        return (*b, TriFeature::Vertex(1));
     }
     let vc = d1 * d4 - d3 * d2;
     if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
         let v = d1 / (d1 - d3);
-        return (a + ab * v, false);
+        return (a + ab * v, TriFeature::Edge(0));
     }
     let cp = p - c;
     let d5 = ab.dot(&cp);
     let d6 = ac.dot(&cp);
     if d6 >= 0.0 && d5 <= d6 {
-        return (*c, false);
+        return (*c, TriFeature::Vertex(2));
     }
     let vb = d5 * d2 - d1 * d6;
     if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
         let w = d2 / (d2 - d6);
-        return (a + ac * w, false);
+        return (a + ac * w, TriFeature::Edge(2));
     }
     let va = d3 * d6 - d5 * d4;
     if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
         let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        return (b + (c - b) * w, false);
+        return (b + (c - b) * w, TriFeature::Edge(1));
     }
     let denom = 1.0 / (va + vb + vc);
     let v = vb * denom;
     let w = vc * denom;
-    (a + ab * v + ac * w, true)
+    (a + ab * v + ac * w, TriFeature::Face)
 }
 
 #[cfg(test)]
@@ -464,14 +476,20 @@ mod tests {
         let a = Vector3::new(0.0, 0.0, 0.0);
         let b = Vector3::new(1.0, 0.0, 0.0);
         let c = Vector3::new(0.0, 1.0, 0.0);
-        let (q, face) = closest_point_on_triangle(&Vector3::new(0.2, 0.2, 0.5), &a, &b, &c);
-        assert!(face && (q - Vector3::new(0.2, 0.2, 0.0)).norm() < 1e-15);
-        let (q, face) = closest_point_on_triangle(&Vector3::new(-1.0, -1.0, 0.3), &a, &b, &c);
-        assert!(!face && q == a);
-        let (q, face) = closest_point_on_triangle(&Vector3::new(0.5, -2.0, 0.0), &a, &b, &c);
-        assert!(!face && (q - Vector3::new(0.5, 0.0, 0.0)).norm() < 1e-15);
-        let (q, _) = closest_point_on_triangle(&Vector3::new(1.0, 1.0, 0.0), &a, &b, &c);
-        assert!((q - Vector3::new(0.5, 0.5, 0.0)).norm() < 1e-15);
+        let (q, f) = closest_point_on_triangle(&Vector3::new(0.2, 0.2, 0.5), &a, &b, &c);
+        assert!(f == TriFeature::Face && (q - Vector3::new(0.2, 0.2, 0.0)).norm() < 1e-15);
+        let (q, f) = closest_point_on_triangle(&Vector3::new(-1.0, -1.0, 0.3), &a, &b, &c);
+        assert!(f == TriFeature::Vertex(0) && q == a);
+        let (q, f) = closest_point_on_triangle(&Vector3::new(2.0, -0.5, 0.0), &a, &b, &c);
+        assert!(f == TriFeature::Vertex(1) && q == b);
+        let (q, f) = closest_point_on_triangle(&Vector3::new(-0.5, 2.0, 0.0), &a, &b, &c);
+        assert!(f == TriFeature::Vertex(2) && q == c);
+        let (q, f) = closest_point_on_triangle(&Vector3::new(0.5, -2.0, 0.0), &a, &b, &c);
+        assert!(f == TriFeature::Edge(0) && (q - Vector3::new(0.5, 0.0, 0.0)).norm() < 1e-15);
+        let (q, f) = closest_point_on_triangle(&Vector3::new(1.0, 1.0, 0.0), &a, &b, &c);
+        assert!(f == TriFeature::Edge(1) && (q - Vector3::new(0.5, 0.5, 0.0)).norm() < 1e-15);
+        let (q, f) = closest_point_on_triangle(&Vector3::new(-1.0, 0.5, 0.2), &a, &b, &c);
+        assert!(f == TriFeature::Edge(2) && (q - Vector3::new(0.0, 0.5, 0.0)).norm() < 1e-15);
     }
 
     #[test]

@@ -32,7 +32,8 @@
 //!   enters the relative velocity; the force on a wall is minus the sum of its contact forces.
 //! * A contact exists while δ > 0; its history (δ_max, ξ) is reset when it separates (as the
 //!   LIGGGHTS plugin does with `contact_distance_factor` > 1) and survives neighbour rebuilds.
-//! * Meshes: one contact per sphere and flat region ([`mesh`] module docs).
+//! * Meshes: one contact per sphere and flat region ([`mesh`] module docs), a seam between
+//!   regions counted once (`seams`).
 //! * Stress trace: lagged, T = 0 in the first evaluation ([`stress`] module docs); or, with
 //!   `mc_eval consistent` laws, solved within each force evaluation ([`consistent`]).
 //! * SI units throughout; atom and wall types are 1-based as in LIGGGHTS; groups are bitmasks
@@ -57,9 +58,11 @@ pub mod fixes;
 mod kernel;
 pub mod laws;
 pub mod mesh;
+mod mesh_contact;
 pub mod neighbor;
 pub mod order;
 pub mod particles;
+mod seams;
 pub mod simulation;
 pub mod stress;
 mod team;

@@ -22,6 +22,7 @@ use crate::law::ContactHistory;
 use super::domain::Domain;
 use super::error::EngineError;
 use super::mesh::{closest_point_on_triangle, TriMesh};
+use super::seams::Seams;
 
 /// A primitive plane wall (LIGGGHTS `fix wall/gran … primitive type T xplane|yplane|zplane POS`).
 /// Particles on either side are repelled; one contact history per particle.
@@ -198,6 +199,9 @@ pub(crate) struct MeshState {
     pub(crate) region_origin: Vec<u32>,
     /// (1e-12 × longest edge)², the tolerance for "exactly over an inner edge or vertex".
     pub(crate) on_face_tol_sq: Vec<f64>,
+    /// Where regions meet (None for a mesh of separate flat regions): which of a sphere's
+    /// region contacts count there ([`super::seams`]).
+    pub(crate) seams: Option<Seams>,
     /// One-sided contact (`one_sided on`): a contact whose normal points to the back of the
     /// (flat) mesh is mirrored to its front side, with overlap 2R − δ.
     pub(crate) one_sided: bool,
@@ -260,6 +264,7 @@ impl MeshState {
             })
             .collect();
         let face_force = vec![Vector3::zeros(); corners.len()];
+        let seams = Seams::new(mesh, &region_of);
         Ok(MeshState {
             wall_type,
             group,
@@ -268,6 +273,7 @@ impl MeshState {
             region_normal,
             region_origin,
             on_face_tol_sq,
+            seams,
             one_sided: false,
             velocity: Vector3::zeros(),
             surface_velocity: Vector3::zeros(),

@@ -5,8 +5,8 @@ use nalgebra::Vector3;
 
 use crate::engine::consistent::SweepStats;
 use crate::engine::domain::{Domain, Periodicity};
-use crate::engine::kernel::region_contact;
 use crate::engine::laws::LawTable;
+use crate::engine::mesh_contact::particle_mesh_contacts;
 use crate::engine::neighbor::PairList;
 use crate::engine::stress::GainStats;
 use crate::engine::timestep::{rayleigh_timestep, ContactStability, TimestepReport};
@@ -287,13 +287,15 @@ impl Simulation {
                 any = true;
             }
         }
+        let (mut found, mut at_seams) = (Vec::new(), Vec::new());
         for mesh in &self.meshes {
             for &q in &mesh.active {
                 let i = q as usize;
-                for e in mesh.row_start[i] as usize..mesh.row_start[i + 1] as usize {
-                    let Some(contact) =
-                        region_contact(mesh, &mesh.entries[e], &p.position[i], p.radius[i], &per)
-                    else {
+                let (xi, ri) = (p.position[i], p.radius[i]);
+                particle_mesh_contacts(mesh, i, &xi, ri, &per, &mut found, &mut at_seams);
+                let rows = mesh.row_start[i] as usize..mesh.row_start[i + 1] as usize;
+                for (e, contact) in rows.zip(found.drain(..)) {
+                    let Some(contact) = contact else {
                         continue;
                     };
                     let Some(law) = self.laws.wall(p.atom_type[i], mesh.wall_type) else {

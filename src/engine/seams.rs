@@ -1,0 +1,213 @@
+//! Seams of a mesh: the edges and vertices where two or more flat regions meet, and which of
+//! a sphere's region contacts count there.
+//!
+//! The engine counts one contact per sphere and flat region (module docs of [`super::mesh`]).
+//! Where regions meet at an angle, a sphere near the seam can find its closest point of two or
+//! more regions on the seam itself: at a convex edge, the edge is the closest point of both
+//! regions; near a vertex of a curved surface (a bucket, a drum, a sphere made of triangles)
+//! every triangle around the vertex reports that vertex. Counted per region, the same touch
+//! would push two, three or six times. A region contact whose closest point lies on a seam is
+//! therefore kept only if
+//!
+//! - no region that shares that seam has a face contact with the sphere (the sphere lies over
+//!   that region's face, whose contact is the nearer one: at a convex edge the plane of the
+//!   face is closer than the edge, so the face contact alone is the touch);
+//! - for a vertex: no region around the vertex has an edge contact on an edge ending there
+//!   (that edge's closest point is at least as near as its end);
+//! - no region with a lower number reports the same seam point (one contact for the edge or
+//!   vertex, whichever regions meet there).
+//!
+//! Face contacts always count: a sphere in a concave corner over the faces of two regions
+//! touches both (a die's wall and floor). This is the rule LIGGGHTS reaches with its per-triangle
+//! "active" edges and corners (each seam belongs to one triangle), written here per region and
+//! with the face-first preference; a mesh without seams (a flat plate, two separate plates) is
+//! not affected at all.
+
+use std::collections::HashMap;
+
+use super::mesh::{TriFeature, TriMesh};
+
+/// Where a region contact's closest point lies, in mesh-wide numbers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Feature {
+    /// Over the region's face (including exactly over an inner edge or vertex).
+    Face,
+    /// On mesh edge k (see [`Seams::edge_vertices`]).
+    Edge(u32),
+    /// At mesh vertex k.
+    Vertex(u32),
+}
+
+/// The seams of a mesh (see the module docs).
+#[derive(Clone, Debug)]
+pub(crate) struct Seams {
+    /// Mesh vertex of each triangle's corners.
+    tri_vertex: Vec<[u32; 3]>,
+    /// Mesh edge of each triangle's edges (edge k from corner k to corner (k + 1) % 3).
+    tri_edge: Vec<[u32; 3]>,
+    /// The two vertices of each mesh edge.
+    edge_vertices: Vec<[u32; 2]>,
+    /// The regions that share each edge (sorted, each once).
+    edge_regions: Vec<Vec<u32>>,
+    /// The regions that share each vertex (sorted, each once).
+    vertex_regions: Vec<Vec<u32>>,
+}
+
+impl Seams {
+    /// The seams of `mesh` whose triangles lie in the regions `region_of`; None when no edge
+    /// or vertex is shared by two regions (then every region contact counts).
+    pub(crate) fn new(mesh: &TriMesh, region_of: &[u32]) -> Option<Seams> {
+        let mut vertex_regions: Vec<Vec<u32>> = vec![Vec::new(); mesh.vertices.len()];
+        let mut edge_index: HashMap<[u32; 2], u32> = HashMap::new();
+        let mut edge_vertices: Vec<[u32; 2]> = Vec::new();
+        let mut edge_regions: Vec<Vec<u32>> = Vec::new();
+        let mut tri_edge = Vec::with_capacity(mesh.triangles.len());
+        for (t, tri) in mesh.triangles.iter().enumerate() {
+            let r = region_of[t];
+            let mut edges = [0u32; 3];
+            for k in 0..3 {
+                vertex_regions[tri[k] as usize].push(r);
+                let (a, b) = (tri[k], tri[(k + 1) % 3]);
+                let key = [a.min(b), a.max(b)];
+                let e = *edge_index.entry(key).or_insert_with(|| {
+                    edge_vertices.push(key);
+                    edge_regions.push(Vec::new());
+                    (edge_vertices.len() - 1) as u32
+                });
+                edge_regions[e as usize].push(r);
+                edges[k] = e;
+            }
+            tri_edge.push(edges);
+        }
+        let mut shared = false;
+        for list in vertex_regions.iter_mut().chain(edge_regions.iter_mut()) {
+            list.sort_unstable();
+            list.dedup();
+            shared |= list.len() > 1;
+        }
+        shared.then(|| Seams {
+            tri_vertex: mesh.triangles.clone(),
+            tri_edge,
+            edge_vertices,
+            edge_regions,
+            vertex_regions,
+        })
+    }
+
+    /// The mesh-wide feature of a closest point on triangle `triangle`.
+    pub(crate) fn feature(&self, triangle: u32, at: TriFeature) -> Feature {
+        let t = triangle as usize;
+        match at {
+            TriFeature::Face => Feature::Face,
+            TriFeature::Edge(k) => Feature::Edge(self.tri_edge[t][k as usize]),
+            TriFeature::Vertex(k) => Feature::Vertex(self.tri_vertex[t][k as usize]),
+        }
+    }
+
+    /// Whether contact `k` of one sphere's region contacts `(region, feature)` counts (module
+    /// docs).
+    pub(crate) fn keep(&self, contacts: &[(u32, Feature)], k: usize) -> bool {
+        let (region, feature) = contacts[k];
+        let others = contacts
+            .iter()
+            .enumerate()
+            .filter(|&(j, &(r, _))| j != k && r != region)
+            .map(|(_, c)| *c);
+        match feature {
+            Feature::Face => true,
+            Feature::Edge(e) => {
+                let sharing = &self.edge_regions[e as usize];
+                !others
+                    .filter(|(r, _)| sharing.binary_search(r).is_ok())
+                    .any(|(r, f)| f == Feature::Face || (f == feature && r < region))
+            }
+            Feature::Vertex(v) => {
+                let sharing = &self.vertex_regions[v as usize];
+                !others
+                    .filter(|(r, _)| sharing.binary_search(r).is_ok())
+                    .any(|(r, f)| match f {
+                        Feature::Face => true,
+                        Feature::Edge(e) => self.edge_vertices[e as usize].contains(&v),
+                        Feature::Vertex(w) => w == v && r < region,
+                    })
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Vector3;
+
+    use super::*;
+
+    /// Four triangles of a square pyramid's mantle around the apex (0, 0, 1): four regions
+    /// meeting at the apex, each pair of neighbours at a convex edge.
+    fn pyramid() -> (TriMesh, Vec<u32>) {
+        let apex = Vector3::new(0.0, 0.0, 1.0);
+        let base = [
+            Vector3::new(1.0, -1.0, 0.0),
+            Vector3::new(1.0, 1.0, 0.0),
+            Vector3::new(-1.0, 1.0, 0.0),
+            Vector3::new(-1.0, -1.0, 0.0),
+        ];
+        let corners: Vec<[Vector3<f64>; 3]> =
+            (0..4).map(|k| [base[k], base[(k + 1) % 4], apex]).collect();
+        let mesh = TriMesh::from_corners(&corners);
+        let (region, count) = mesh.flat_regions().unwrap();
+        assert_eq!(count, 4);
+        (mesh, region)
+    }
+
+    #[test]
+    fn a_flat_plate_has_no_seams() {
+        let plate = TriMesh::grid(2, 0.0, [0.0, 0.0], [1.0, 1.0], 3, 3);
+        let (region, _) = plate.flat_regions().unwrap();
+        assert!(Seams::new(&plate, &region).is_none());
+    }
+
+    #[test]
+    fn the_apex_counts_once_and_an_edge_once() {
+        let (mesh, region) = pyramid();
+        let seams = Seams::new(&mesh, &region).unwrap();
+        let apex = mesh.vertices.iter().position(|v| v.z == 1.0).unwrap() as u32;
+        // every region reports the apex: only the lowest-numbered one counts
+        let at_apex: Vec<(u32, Feature)> = (0..4).map(|r| (r, Feature::Vertex(apex))).collect();
+        let kept: Vec<bool> = (0..4).map(|k| seams.keep(&at_apex, k)).collect();
+        assert_eq!(kept, [true, false, false, false]);
+        // regions 0 and 1 share an edge: one contact for it, the apex contacts of the others go
+        let shared = seams.tri_edge[0]
+            .iter()
+            .copied()
+            .find(|e| seams.tri_edge[1].contains(e))
+            .unwrap();
+        let contacts = [
+            (0, Feature::Edge(shared)),
+            (1, Feature::Edge(shared)),
+            (2, Feature::Vertex(apex)),
+            (3, Feature::Vertex(apex)),
+        ];
+        let kept: Vec<bool> = (0..4).map(|k| seams.keep(&contacts, k)).collect();
+        assert_eq!(kept, [true, false, false, false]);
+        // over the face of region 2: its neighbours' seam contacts go, a face contact stays
+        let contacts = [
+            (1, Feature::Edge(seams.tri_edge[1][1])),
+            (2, Feature::Face),
+            (3, Feature::Vertex(apex)),
+            (0, Feature::Face),
+        ];
+        let kept: Vec<bool> = (0..4).map(|k| seams.keep(&contacts, k)).collect();
+        assert_eq!(kept, [false, true, false, true]);
+    }
+
+    #[test]
+    fn a_seam_contact_away_from_the_other_regions_counts() {
+        let (mesh, region) = pyramid();
+        let seams = Seams::new(&mesh, &region).unwrap();
+        // a base corner of region 0 is not shared with region 2 (opposite face): both count
+        let corner = seams.tri_vertex[0][0];
+        assert!(!seams.vertex_regions[corner as usize].contains(&2));
+        let contacts = [(0, Feature::Vertex(corner)), (2, Feature::Face)];
+        assert!(seams.keep(&contacts, 0) && seams.keep(&contacts, 1));
+    }
+}

@@ -1,0 +1,123 @@
+//! Contacts where a mesh's flat regions meet (src/engine/seams.rs): a sphere touching a convex
+//! edge or vertex feels one contact, however many regions meet there; over a face, that face's
+//! contact alone; in a concave valley, one contact per face it touches. Checked against the
+//! Hertz force of the overlap δ = R − distance, which a single contact must give exactly.
+//! Before the seam rule a sphere on a pyramid's apex felt four contacts and one on a roof's
+//! ridge two (the LIGGGHTS example movingMeshGran's bucket pushed its first particle three
+//! times as hard as in LIGGGHTS).
+
+mod engine_support;
+
+use engine_support::*;
+use mcdem::engine::{TriMesh, GROUP_ALL};
+use nalgebra::Vector3;
+
+/// Elastic Hertz force of one sphere–wall contact with overlap δ (wall law of `hertz_laws`).
+fn hertz(delta: f64) -> f64 {
+    let (p, w) = (particle_material(), wall_material());
+    let e_star = 1.0
+        / ((1.0 - p.poissons_ratio.powi(2)) / p.youngs_modulus
+            + (1.0 - w.poissons_ratio.powi(2)) / w.youngs_modulus);
+    4.0 / 3.0 * e_star * (R * delta).sqrt() * delta
+}
+
+/// The force on a resting sphere at `x` from `mesh`, and the mesh's contact count.
+fn touch(mesh: &TriMesh, x: Vector3<f64>) -> (Vector3<f64>, usize) {
+    let mut sim = simulation(
+        domain([-1e-3; 3], [1e-3; 3], [false; 3]),
+        hertz_laws(0.5, 0.5, 0.5, 0.5),
+        1e-8,
+        1e-5,
+    );
+    let h = sim.add_mesh(mesh, 2, GROUP_ALL).unwrap();
+    sim.add_particle(&sphere(1, R, [x.x, x.y, x.z], [0.0; 3]))
+        .unwrap();
+    sim.setup().unwrap();
+    let f = sim.particles.force[0];
+    assert!((sim.mesh_force(h) + f).norm() <= 1e-12 * f.norm().max(1.0));
+    (f, sim.mesh_contact_count(h))
+}
+
+fn assert_force(f: Vector3<f64>, want: Vector3<f64>, what: &str) {
+    assert!(
+        (f - want).norm() <= 1e-9 * want.norm(),
+        "{what}: {f:?} against {want:?}"
+    );
+}
+
+/// A square pyramid's mantle, apex (0, 0, `h`) over the base square of half side `s`: four
+/// regions meeting at the apex, neighbours at convex edges.
+fn pyramid(s: f64, h: f64) -> TriMesh {
+    let apex = Vector3::new(0.0, 0.0, h);
+    let base = [[s, -s], [s, s], [-s, s], [-s, -s]].map(|[x, y]| Vector3::new(x, y, 0.0));
+    let corners: Vec<[Vector3<f64>; 3]> =
+        (0..4).map(|k| [base[k], base[(k + 1) % 4], apex]).collect();
+    TriMesh::from_corners(&corners)
+}
+
+/// Two rectangles meeting along the y axis at height 0, sloping down (`fold` < 0: a roof,
+/// convex from above) or up (`fold` > 0: a valley) by `fold` per unit of |x|.
+fn fold(half: f64, fold: f64) -> TriMesh {
+    let p = |x: f64, y: f64| Vector3::new(x, y, fold * x.abs());
+    let (l, r) = (-half, half);
+    TriMesh::from_corners(&[
+        [p(l, l), p(0.0, l), p(0.0, r)],
+        [p(l, l), p(0.0, r), p(l, r)],
+        [p(0.0, l), p(r, l), p(r, r)],
+        [p(0.0, l), p(r, r), p(0.0, r)],
+    ])
+}
+
+#[test]
+fn a_sphere_on_a_pyramid_apex_feels_one_contact() {
+    let delta = 0.2 * R;
+    let (f, n) = touch(
+        &pyramid(5e-4, 5e-4),
+        Vector3::new(0.0, 0.0, 5e-4 + R - delta),
+    );
+    assert_eq!(n, 1, "contacts at the apex");
+    assert_force(f, Vector3::new(0.0, 0.0, hertz(delta)), "apex");
+}
+
+#[test]
+fn a_sphere_on_a_ridge_feels_one_contact() {
+    let delta = 0.1 * R;
+    // over the ridge, outside both faces' prisms (slopes of 1: the faces bend away by 45°)
+    let (f, n) = touch(&fold(5e-4, -1.0), Vector3::new(0.0, 1e-5, R - delta));
+    assert_eq!(n, 1, "contacts on the ridge");
+    assert_force(f, Vector3::new(0.0, 0.0, hertz(delta)), "ridge");
+}
+
+#[test]
+fn over_a_face_near_a_ridge_only_the_face_counts() {
+    // a gentle roof (slope 0.05): a centre over the right face, 0.3 R from the ridge, whose
+    // left face's closest point is the ridge (also within reach)
+    let slope = 0.05f64;
+    let mesh = fold(5e-4, -slope);
+    let n_right = Vector3::new(slope, 0.0, 1.0).normalize();
+    let foot = Vector3::new(0.3 * R, 0.0, -slope * 0.3 * R);
+    let delta = 0.15 * R;
+    let x = foot + n_right * (R - delta);
+    assert!(
+        x.norm() < R,
+        "the ridge point is within reach of the sphere"
+    );
+    let (f, n) = touch(&mesh, x);
+    assert_eq!(n, 1, "contacts over the face");
+    assert_force(f, n_right * hertz(delta), "face near the ridge");
+}
+
+#[test]
+fn in_a_valley_both_faces_count() {
+    // a valley of slope 1 (a right angle): a centre on the axis touches both faces
+    let delta = 0.1 * R;
+    let d = R - delta;
+    let (f, n) = touch(&fold(5e-4, 1.0), Vector3::new(0.0, 0.0, d * 2f64.sqrt()));
+    assert_eq!(n, 2, "contacts in the valley");
+    // the two normals (∓1, 0, 1)/√2 add up along z
+    assert_force(
+        f,
+        Vector3::new(0.0, 0.0, 2.0 * hertz(delta) / 2f64.sqrt()),
+        "valley",
+    );
+}
