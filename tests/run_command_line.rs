@@ -9,22 +9,23 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// A one-type deck in the closed cube of half-edge `h` (m): the box, the `regions` (lines 6 on),
-/// the Hertz materials of both decks, then `body`.
+/// the Hertz materials of both decks, Δt = 1e-7 s, then `body`.
 fn cube_deck(h: &str, regions: &str, body: &str) -> String {
     format!(
         "units si\natom_style granular\nboundary f f f
-region box block -{h} {h} -{h} {h} -{h} {h} units box\ncreate_box 1 box\n{regions}{}{body}",
+region box block -{h} {h} -{h} {h} -{h} {h} units box\ncreate_box 1 box\n{regions}{}timestep 1e-7
+{body}",
         hertz_materials!("5e6", "0.3", "0.5", "0.5")
     )
 }
 
 /// Two spheres, one left of x = 0; the `echo` and `log` commands.
 fn deck() -> String {
-    cube_deck(
-        "5e-4",
-        "region left block INF 0 EDGE EDGE INF INF units box\n",
-        "\
-timestep 1e-7
+    let left = "region left block INF 0 EDGE EDGE INF INF units box\n";
+    cube_deck("5e-4", left, TWO_SPHERES)
+}
+
+const TWO_SPHERES: &str = "\
 create_atoms 1 single -2e-4 0 0 units box
 create_atoms 1 single 2e-4 0 0 units box
 set atom * diameter 1e-4 density 2500
@@ -33,9 +34,7 @@ variable n equal count(lefties)
 print \"left: ${n} of ${m}\"
 echo none
 print \"after echo none\"
-",
-    )
-}
+";
 
 fn dir(name: &str) -> PathBuf {
     let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
@@ -136,11 +135,10 @@ fn region_bounds_refused_as_liggghts_refuses_them() {
 
 /// Three free spheres; `temp` before and after `compute_modify thermo_temp extra/dof 0`.
 fn temp_deck() -> String {
-    cube_deck(
-        "5e-3",
-        "",
-        "\
-timestep 1e-7
+    cube_deck("5e-3", "", THREE_FREE_SPHERES)
+}
+
+const THREE_FREE_SPHERES: &str = "\
 create_atoms 1 single -2e-3 0 0 units box
 create_atoms 1 single 2e-3 0 0 units box
 create_atoms 1 single 0 2e-3 0 units box
@@ -155,9 +153,7 @@ thermo 10
 run 10
 compute_modify thermo_temp extra/dof 0
 run 10
-",
-    )
-}
+";
 
 #[test]
 fn temp_keyword_and_thermo_temp_as_liggghts() {

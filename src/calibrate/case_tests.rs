@@ -211,6 +211,17 @@ fn errors_name_the_file_the_key_and_the_allowed_values() {
     assert!(e.contains("at least one parameter"), "{e}");
 }
 
+/// A case fitting β to one curve target: the table `csv` written as `name` in the scratch folder
+/// `tag`, the target's `keys` (columns, branch, factor); the folder and the case text.
+fn curve_case(tag: &str, name: &str, csv: &str, keys: &str) -> (std::path::PathBuf, String) {
+    let (dir, file) = crate::deck::scratch_file(tag, name, csv);
+    let text = format!(
+        "deck = \"d.in\"\n[[parameter]]\nname = \"beta\"\nlower = 0\nupper = 3\n[[target]]\nkind = \"curve\"\nfile = \"{}\"\n{keys}mapping = \"strain_current\"\ny = \"sigma_top\"\n",
+        file.display()
+    );
+    (dir, text)
+}
+
 /// The curve of the case's first target (a curve target).
 fn first_curve(c: &Case) -> &Curve {
     let TargetKind::Curve { curve, .. } = &c.targets[0].kind else {
@@ -221,15 +232,9 @@ fn first_curve(c: &Case) -> &Curve {
 
 #[test]
 fn curve_targets_read_their_file_branch_factor_range_and_noise() {
-    let (dir, file) = crate::deck::scratch_file(
-        "case",
-        "target.csv",
-        "eps,s_MPa\n0,0\n0.1,1\n0.2,3\n0.3,6\n0.25,2\n",
-    );
-    let text = format!(
-        "deck = \"d.in\"\n[[parameter]]\nname = \"beta\"\nlower = 0\nupper = 3\n[[target]]\nkind = \"curve\"\nfile = \"{}\"\nx_column = \"eps\"\ny_column = \"s_MPa\"\ny_factor = 1e6\nmapping = \"strain_current\"\ny = \"sigma_top\"\n",
-        file.display()
-    );
+    let csv = "eps,s_MPa\n0,0\n0.1,1\n0.2,3\n0.3,6\n0.25,2\n";
+    let keys = "x_column = \"eps\"\ny_column = \"s_MPa\"\ny_factor = 1e6\n";
+    let (dir, text) = curve_case("case", "target.csv", csv, keys);
     let c = parse(&text).unwrap();
     assert_eq!(c.method(), Method::Brent);
     let curve = first_curve(&c);
@@ -268,15 +273,9 @@ fn seeded_noise_is_standard_normal() {
 
 #[test]
 fn unloading_branches_and_ensembles() {
-    let (dir, file) = crate::deck::scratch_file(
-        "case-unl",
-        "full.csv",
-        "eps,s\n0,0\n0.2,3\n0.3,6\n0.28,2\n0.27,0\n",
-    );
-    let text = format!(
-        "deck = \"d.in\"\n[[parameter]]\nname = \"beta\"\nlower = 0\nupper = 3\n[[target]]\nkind = \"curve\"\nfile = \"{}\"\nx_column = \"eps\"\ny_column = \"s\"\nbranch = \"unloading\"\nmapping = \"strain_current\"\ny = \"sigma_top\"\n",
-        file.display()
-    );
+    let csv = "eps,s\n0,0\n0.2,3\n0.3,6\n0.28,2\n0.27,0\n";
+    let keys = "x_column = \"eps\"\ny_column = \"s\"\nbranch = \"unloading\"\n";
+    let (dir, text) = curve_case("case-unl", "full.csv", csv, keys);
     let c = parse(&text).unwrap();
     let curve = first_curve(&c);
     assert_eq!(curve.x, [0.3, 0.28, 0.27], "from the largest x on");

@@ -34,6 +34,18 @@ fn volume6(v0: &[f64; 3], v1: &[f64; 3], v2: &[f64; 3], v3: &[f64; 3]) -> f64 {
     cp[0] * c[0] + cp[1] * c[1] + cp[2] * c[2]
 }
 
+/// The next of `words` as a number; else the error `bad(missing)`.
+fn next_number<'a, T: std::str::FromStr>(
+    words: &mut impl Iterator<Item = &'a str>,
+    missing: &str,
+    bad: &dyn Fn(&str) -> String,
+) -> Result<T, String> {
+    words
+        .next()
+        .and_then(|x| x.parse().ok())
+        .ok_or_else(|| bad(missing))
+}
+
 impl TetRegion {
     /// Read `path`, scale every coordinate by `scale`, then shift by `shift`.
     pub fn read(path: &Path, scale: f64, shift: [f64; 3]) -> Result<TetRegion, String> {
@@ -47,18 +59,16 @@ impl TetRegion {
         while let Some(w) = words.next() {
             match w {
                 "POINTS" => {
-                    let n: usize = words
-                        .next()
-                        .and_then(|x| x.parse().ok())
-                        .ok_or_else(|| bad("POINTS without a count"))?;
+                    let n: usize = next_number(&mut words, "POINTS without a count", &bad)?;
                     words.next();
                     for _ in 0..n {
                         let mut p = [0.0; 3];
                         for c in &mut p {
-                            let x: f64 =
-                                words.next().and_then(|x| x.parse().ok()).ok_or_else(|| {
-                                    bad("a point coordinate is missing or not a number")
-                                })?;
+                            let x: f64 = next_number(
+                                &mut words,
+                                "a point coordinate is missing or not a number",
+                                &bad,
+                            )?;
                             *c = x * scale;
                         }
                         for k in 0..3 {
@@ -68,40 +78,26 @@ impl TetRegion {
                     }
                 }
                 "CELLS" => {
-                    let n: usize = words
-                        .next()
-                        .and_then(|x| x.parse().ok())
-                        .ok_or_else(|| bad("CELLS without a count"))?;
+                    let n: usize = next_number(&mut words, "CELLS without a count", &bad)?;
                     words.next();
                     for _ in 0..n {
-                        let k: usize = words
-                            .next()
-                            .and_then(|x| x.parse().ok())
-                            .ok_or_else(|| bad("a cell's point count is missing"))?;
+                        let k: usize =
+                            next_number(&mut words, "a cell's point count is missing", &bad)?;
                         let mut c = Vec::with_capacity(k);
                         for _ in 0..k {
-                            c.push(
-                                words
-                                    .next()
-                                    .and_then(|x| x.parse().ok())
-                                    .ok_or_else(|| bad("a cell's point index is missing"))?,
-                            );
+                            c.push(next_number(
+                                &mut words,
+                                "a cell's point index is missing",
+                                &bad,
+                            )?);
                         }
                         cells.push(c);
                     }
                 }
                 "CELL_TYPES" => {
-                    let n: usize = words
-                        .next()
-                        .and_then(|x| x.parse().ok())
-                        .ok_or_else(|| bad("CELL_TYPES without a count"))?;
+                    let n: usize = next_number(&mut words, "CELL_TYPES without a count", &bad)?;
                     for _ in 0..n {
-                        types.push(
-                            words
-                                .next()
-                                .and_then(|x| x.parse().ok())
-                                .ok_or_else(|| bad("a cell type is missing"))?,
-                        );
+                        types.push(next_number(&mut words, "a cell type is missing", &bad)?);
                     }
                 }
                 _ => {}

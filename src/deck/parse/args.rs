@@ -72,6 +72,14 @@ impl<'a> Args<'a> {
             self.f64(&format!("{what} (z)"))?,
         ])
     }
+    /// Three numbers not all 0 (an axis or a direction); all 0 is the error `zero`.
+    pub(super) fn direction(&mut self, what: &str, zero: &str) -> Result<[f64; 3], String> {
+        let v = self.vec3(what)?;
+        if v == [0.0; 3] {
+            return Err(zero.into());
+        }
+        Ok(v)
+    }
     pub(super) fn u64(&mut self, what: &str) -> Result<u64, String> {
         let w = self.word(what)?;
         parse_count(w).ok_or_else(|| format!("{what}: expected a non-negative integer, got '{w}'"))

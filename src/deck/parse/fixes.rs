@@ -24,10 +24,7 @@ pub(super) fn fix_move(a: &mut Args) -> Result<FixStyle, String> {
         }
         "rotate" => {
             let point = a.vec3("the rotation point")?;
-            let axis = a.vec3("the rotation axis")?;
-            if axis == [0.0; 3] {
-                return Err("the rotation axis must not be 0 0 0".into());
-            }
+            let axis = a.direction("the rotation axis", "the rotation axis must not be 0 0 0")?;
             let period = a.positive("the rotation period (s)")?;
             FixStyle::MoveRotate {
                 point,
@@ -176,10 +173,10 @@ pub(super) fn fix(a: &mut Args) -> Result<Command, String> {
             a.expect("the gravity style (vector)", "vector", |w| {
                 format!("gravity style '{w}' is not supported (supported: vector)")
             })?;
-            let direction = a.vec3("the gravity direction")?;
-            if direction == [0.0; 3] {
-                return Err("the gravity direction must not be 0 0 0".into());
-            }
+            let direction = a.direction(
+                "the gravity direction",
+                "the gravity direction must not be 0 0 0",
+            )?;
             FixStyle::Gravity {
                 magnitude,
                 direction,
@@ -503,10 +500,8 @@ pub(super) fn mesh_surface(a: &mut Args, stress: bool) -> Result<FixStyle, Strin
                 a.expect("'axis'", "axis", |w| {
                     format!("rotate: expected 'axis ax ay az angle deg', got '{w}'")
                 })?;
-                let axis = a.vec3("the rotation axis")?;
-                if axis == [0.0; 3] {
-                    return Err("rotate: the axis must not be 0 0 0".into());
-                }
+                let axis =
+                    a.direction("the rotation axis", "rotate: the axis must not be 0 0 0")?;
                 a.expect("'angle'", "angle", |w| {
                     format!("rotate: expected 'angle deg', got '{w}'")
                 })?;
@@ -573,10 +568,10 @@ pub(super) fn move_mesh(a: &mut Args) -> Result<FixStyle, String> {
             a.keyword("move/mesh rotate keyword", &["origin"])?;
             let origin = a.vec3("the rotation origin (m)")?;
             a.keyword("move/mesh rotate keyword", &["axis"])?;
-            let axis = a.vec3("the rotation axis")?;
-            if axis == [0.0; 3] {
-                return Err("move/mesh rotate: the axis must not be 0 0 0".into());
-            }
+            let axis = a.direction(
+                "the rotation axis",
+                "move/mesh rotate: the axis must not be 0 0 0",
+            )?;
             a.keyword("move/mesh rotate keyword", &["period"])?;
             let period = a.positive("the rotation period (s)")?;
             MeshMotion::Rotate {
