@@ -62,36 +62,44 @@ pub enum InsertVelocity {
     Gaussian([f64; 3], [f64; 3]),
 }
 
-/// `fix ID group insert/pack seed S distributiontemplate D insert_every once|N region R
-/// volumefraction_region VF|particles_in_region N|mass_in_region M [keywords]`.
+/// What `insert/pack` and `insert/stream` read alike: the seed, the distribution and the
+/// general keywords.
 #[derive(Clone, Debug, PartialEq)]
-pub struct InsertPack {
+pub struct InsertCommon {
     /// `seed S`.
     pub seed: u64,
     /// `distributiontemplate D`: the `particledistribution/discrete` fix.
     pub distribution: String,
     /// `maxattempt MA` (default 50): at most MA·n positions are tried for n particles.
     pub maxattempt: u64,
-    /// `insert_every N`; `None` for `once`.
-    pub insert_every: Option<u64>,
     /// `start TS`: the first insertion step (default: the step after the fix is defined).
     pub start: Option<u64>,
     /// `overlapcheck yes|no` (default yes).
     pub overlapcheck: bool,
-    /// `all_in yes|no` (default no): the whole sphere inside the region, not only its centre.
-    pub all_in: bool,
     /// `vel ...` (default constant 0 0 0).
     pub velocity: InsertVelocity,
     /// `omega constant wx wy wz` (default 0 0 0), rad/s.
     pub omega: [f64; 3],
+    /// `verbose yes|no` (default yes): a line per insertion.
+    pub verbose: bool,
+}
+
+/// `fix ID group insert/pack seed S distributiontemplate D insert_every once|N region R
+/// volumefraction_region VF|particles_in_region N|mass_in_region M [keywords]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InsertPack {
+    /// The keywords insert/pack and insert/stream share.
+    pub common: InsertCommon,
+    /// `insert_every N`; `None` for `once`.
+    pub insert_every: Option<u64>,
+    /// `all_in yes|no` (default no): the whole sphere inside the region, not only its centre.
+    pub all_in: bool,
     /// `region R`: the insertion region (static).
     pub region: String,
     /// The one target of the three.
     pub target: PackTarget,
     /// `ntry_mc N` (default 100000, ≥ 1000): Monte-Carlo points for the region volume.
     pub ntry_mc: u64,
-    /// `verbose yes|no` (default yes): a line per insertion.
-    pub verbose: bool,
 }
 
 /// How many particles `insert/stream` inserts in all.
@@ -118,12 +126,9 @@ pub enum StreamRate {
 /// particlerate R|massrate R insertion_face MESH extrude_length L|insert_every N [keywords]`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct InsertStream {
-    /// `seed S`.
-    pub seed: u64,
-    /// `distributiontemplate D`.
-    pub distribution: String,
-    /// `maxattempt MA` (default 50).
-    pub maxattempt: u64,
+    /// The keywords insert/pack and insert/stream share (the component of `vel` along the
+    /// face normal must not be 0).
+    pub common: InsertCommon,
     /// `nparticles` or `mass`.
     pub total: StreamTotal,
     /// `particlerate` or `massrate`.
@@ -132,16 +137,6 @@ pub struct InsertStream {
     pub insert_every: Option<u64>,
     /// `extrude_length L`, m (exclusive with `insert_every`).
     pub extrude_length: Option<f64>,
-    /// `start TS`: the first insertion step (default: the step after the fix is defined).
-    pub start: Option<u64>,
-    /// `overlapcheck yes|no` (default yes).
-    pub overlapcheck: bool,
-    /// `vel ...` (default constant 0 0 0; its component along the face normal must not be 0).
-    pub velocity: InsertVelocity,
-    /// `omega constant wx wy wz`, rad/s.
-    pub omega: [f64; 3],
     /// `insertion_face MESH`: a planar `fix mesh/surface`.
     pub face: String,
-    /// `verbose yes|no` (default yes).
-    pub verbose: bool,
 }

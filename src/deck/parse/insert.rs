@@ -119,34 +119,53 @@ fn seed_and_distribution(a: &mut Args) -> Result<(u64, String), String> {
 }
 
 /// The keywords of [`general_keyword`].
-const GENERAL_KEYWORDS: [&str; 5] = [
+const GENERAL_KEYWORDS: [&str; 8] = [
     "verbose",
     "maxattempt",
+    "start",
+    "overlapcheck",
     "random_distribute",
     "compress_tags",
+    "vel",
     "omega",
 ];
 
-/// The keywords insert/pack and insert/stream read alike (`w` already read): verbose,
-/// maxattempt, random_distribute, compress_tags and omega; the ones neither supports are
-/// refused, any other is unknown to the `style` (the message lists these and its `keywords`).
+/// The seed and distribution of insert/pack and insert/stream, read, with the defaults of the
+/// other keywords they share.
+fn insert_common(a: &mut Args) -> Result<InsertCommon, String> {
+    let (seed, distribution) = seed_and_distribution(a)?;
+    Ok(InsertCommon {
+        seed,
+        distribution,
+        maxattempt: 50,
+        start: None,
+        overlapcheck: true,
+        velocity: InsertVelocity::Constant([0.0; 3]),
+        omega: [0.0; 3],
+        verbose: true,
+    })
+}
+
+/// The keywords insert/pack and insert/stream read alike (`w` already read) into `c`; the ones
+/// neither supports are refused, any other is unknown to the `style` (the message lists these
+/// and its `keywords`).
 fn general_keyword(
     a: &mut Args,
     style: &str,
     w: &str,
     keywords: &[&str],
-    verbose: &mut bool,
-    maxattempt: &mut u64,
-    omega: &mut [f64; 3],
+    c: &mut InsertCommon,
 ) -> Result<(), String> {
     match w {
-        "verbose" => *verbose = a.yes_no("verbose (yes or no)")?,
+        "verbose" => c.verbose = a.yes_no("verbose (yes or no)")?,
         "maxattempt" => {
-            *maxattempt = a.u64("maxattempt")?;
-            if *maxattempt == 0 {
+            c.maxattempt = a.u64("maxattempt")?;
+            if c.maxattempt == 0 {
                 return Err("maxattempt must be a positive integer".into());
             }
         }
+        "start" => c.start = Some(a.u64("start (a time step)")?),
+        "overlapcheck" => c.overlapcheck = a.yes_no("overlapcheck (yes or no)")?,
         // one process: exact and uncorrelated give the same statistics (LIGGGHTS docs)
         "random_distribute" => {
             a.keyword("random_distribute", &["exact", "uncorrelated"])?;
@@ -156,9 +175,10 @@ fn general_keyword(
                 return Err("compress_tags yes is not supported (mcdem never reuses IDs)".into());
             }
         }
+        "vel" => c.velocity = insert_velocity(a)?,
         "omega" => {
             a.keyword("the omega style", &["constant"])?;
-            *omega = a.vec3("the angular velocity (rad/s)")?;
+            c.omega = a.vec3("the angular velocity (rad/s)")?;
         }
         "orientation" | "set_property" | "duration" | "extrude_length" => {
             return Err(format!("{style} keyword '{w}' is not supported"))
@@ -173,30 +193,19 @@ fn general_keyword(
 
 /// `insert/pack seed S distributiontemplate D [general keywords] [pack keywords]`.
 pub(super) fn insert_pack(a: &mut Args) -> Result<FixStyle, String> {
-    let (seed, distribution) = seed_and_distribution(a)?;
     let mut p = InsertPack {
-        seed,
-        distribution,
-        maxattempt: 50,
+        common: insert_common(a)?,
         insert_every: None,
-        start: None,
-        overlapcheck: true,
         all_in: false,
-        velocity: InsertVelocity::Constant([0.0; 3]),
-        omega: [0.0; 3],
         region: String::new(),
         target: PackTarget::Particles(0),
         ntry_mc: 100_000,
-        verbose: true,
     };
     let mut every = false;
     let mut targets = 0;
     const KEYWORDS: &[&str] = &[
         "insert_every",
-        "start",
-        "overlapcheck",
         "all_in",
-        "vel",
         "region",
         "volumefraction_region",
         "particles_in_region",
@@ -225,13 +234,10 @@ pub(super) fn insert_pack(a: &mut Args) -> Result<FixStyle, String> {
                     }
                 }
             }
-            "start" => p.start = Some(a.u64("start (a time step)")?),
-            "overlapcheck" => p.overlapcheck = a.yes_no("overlapcheck (yes or no)")?,
             "all_in" => p.all_in = a.yes_no("all_in (yes or no)")?,
             "check_dist_from_subdomain_border" => {
                 a.yes_no("check_dist_from_subdomain_border (yes or no)")?;
             }
-            "vel" => p.velocity = insert_velocity(a)?,
             "region" => p.region = a.id("the region ID")?,
             "volumefraction_region" => {
                 let v = a.f64("volumefraction_region")?;
@@ -259,15 +265,7 @@ pub(super) fn insert_pack(a: &mut Args) -> Result<FixStyle, String> {
                     return Err("ntry_mc must be > 1000".into());
                 }
             }
-            _ => general_keyword(
-                a,
-                "insert/pack",
-                w,
-                KEYWORDS,
-                &mut p.verbose,
-                &mut p.maxattempt,
-                &mut p.omega,
-            )?,
+            _ => general_keyword(a, "insert/pack", w, KEYWORDS, &mut p.common)?,
         }
     }
     if p.region.is_empty() {
@@ -303,21 +301,13 @@ fn insert_velocity(a: &mut Args) -> Result<InsertVelocity, String> {
 }
 
 pub(super) fn insert_stream(a: &mut Args) -> Result<FixStyle, String> {
-    let (seed, distribution) = seed_and_distribution(a)?;
     let mut p = InsertStream {
-        seed,
-        distribution,
-        maxattempt: 50,
+        common: insert_common(a)?,
         total: StreamTotal::Unlimited,
         rate: StreamRate::Particles(0.0),
         insert_every: None,
         extrude_length: None,
-        start: None,
-        overlapcheck: true,
-        velocity: InsertVelocity::Constant([0.0; 3]),
-        omega: [0.0; 3],
         face: String::new(),
-        verbose: true,
     };
     let (mut totals, mut rates) = (0, 0);
     const KEYWORDS: &[&str] = &[
@@ -326,10 +316,7 @@ pub(super) fn insert_stream(a: &mut Args) -> Result<FixStyle, String> {
         "particlerate",
         "massrate",
         "insert_every",
-        "start",
-        "overlapcheck",
         "all_in",
-        "vel",
         "insertion_face",
         "extrude_length",
         "parallel",
@@ -363,8 +350,6 @@ pub(super) fn insert_stream(a: &mut Args) -> Result<FixStyle, String> {
                 }
                 p.insert_every = Some(n);
             }
-            "start" => p.start = Some(a.u64("start (a time step)")?),
-            "overlapcheck" => p.overlapcheck = a.yes_no("overlapcheck (yes or no)")?,
             "all_in" => {
                 if a.yes_no("all_in (yes or no)")? {
                     return Err("all_in yes is not supported for insert/stream (LIGGGHTS needs a fix mesh/surface/planar face for it)".into());
@@ -373,18 +358,9 @@ pub(super) fn insert_stream(a: &mut Args) -> Result<FixStyle, String> {
             "parallel" => {
                 a.yes_no("parallel (yes or no)")?;
             }
-            "vel" => p.velocity = insert_velocity(a)?,
             "insertion_face" => p.face = a.id("the insertion face (a fix mesh/surface ID)")?,
             "extrude_length" => p.extrude_length = Some(a.positive("extrude_length (m)")?),
-            _ => general_keyword(
-                a,
-                "insert/stream",
-                w,
-                KEYWORDS,
-                &mut p.verbose,
-                &mut p.maxattempt,
-                &mut p.omega,
-            )?,
+            _ => general_keyword(a, "insert/stream", w, KEYWORDS, &mut p.common)?,
         }
     }
     if p.face.is_empty() {
@@ -450,9 +426,9 @@ mod tests {
         assert!(e("fix pdd1 all particledistribution/discrete 3 2 a 0.3 a 0.7").contains("twice"));
         match fix("fix ins nve_group insert/pack seed 32452843 distributiontemplate pdd1 maxattempt 100 insert_every 3000 overlapcheck yes all_in yes vel constant 0.0 0.0 -0.2 region bc particles_in_region 250 ntry_mc 10000") {
         FixStyle::InsertPack(p) => {
-            assert_eq!((p.seed, p.maxattempt, p.insert_every, p.ntry_mc), (32452843, 100, Some(3000), 10000));
-            assert!(p.overlapcheck && p.all_in);
-            assert_eq!(p.velocity, InsertVelocity::Constant([0.0, 0.0, -0.2]));
+            assert_eq!((p.common.seed, p.common.maxattempt, p.insert_every, p.ntry_mc), (32452843, 100, Some(3000), 10000));
+            assert!(p.common.overlapcheck && p.all_in);
+            assert_eq!(p.common.velocity, InsertVelocity::Constant([0.0, 0.0, -0.2]));
             assert_eq!((p.region.as_str(), p.target), ("bc", PackTarget::Particles(250)));
         }
         f => panic!("{f:?}"),

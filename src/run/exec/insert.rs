@@ -191,12 +191,12 @@ impl State {
                 }))
             }
             FixStyle::InsertPack(p) => {
-                match self.fill(&p.distribution) {
+                match self.fill(&p.common.distribution) {
                     Some(Fill::Distribution(_)) => {}
                     _ => {
                         return Err(format!(
                             "no fix particledistribution/discrete '{}' (distributiontemplate)",
-                            p.distribution
+                            p.common.distribution
                         ))
                     }
                 }
@@ -219,7 +219,7 @@ impl State {
                         return Err(format!("insertion region '{}' extends outside the simulation box and a fixed boundary is used (LIGGGHTS refuses it; use non-fixed boundaries)", region.id));
                     }
                 }
-                let mut rng = seeded(p.seed);
+                let mut rng = seeded(p.common.seed);
                 let region_volume = if !outside && !region.outside {
                     region.shape_volume()
                 } else {
@@ -244,7 +244,7 @@ impl State {
                     spec: p.clone(),
                     region,
                     mask,
-                    first: p.start.unwrap_or(step + 1).max(step + 1),
+                    first: p.common.start.unwrap_or(step + 1).max(step + 1),
                     region_volume,
                     rng,
                     inserted: 0,
@@ -411,10 +411,15 @@ impl State {
             .fixes
             .iter()
             .position(|f| {
-                f.id == spec.distribution
+                f.id == spec.common.distribution
                     && matches!(&f.kind, FixKind::Fill(x) if matches!(&**x, Fill::Distribution(_)))
             })
-            .ok_or_else(|| format!("the distribution '{}' was removed", spec.distribution))?;
+            .ok_or_else(|| {
+                format!(
+                    "the distribution '{}' was removed",
+                    spec.common.distribution
+                )
+            })?;
         let FixKind::Fill(dk) = &mut self.fixes[dist_k].kind else {
             unreachable!()
         };
@@ -441,7 +446,7 @@ impl State {
             p.radius.iter().cloned().fold(0.0, f64::max)
         };
         let mut grid = SphereGrid::new(b.lo.into(), b.hi.into(), r_new.max(r_old), periodic);
-        if spec.overlapcheck {
+        if spec.common.overlapcheck {
             let p = self.parts();
             let reach = r_new + r_old;
             for i in 0..p.len() {
@@ -453,7 +458,7 @@ impl State {
                 }
             }
         }
-        let max_tries = wanted.saturating_mul(spec.maxattempt);
+        let max_tries = wanted.saturating_mul(spec.common.maxattempt);
         let mut tries = 0u64;
         let mut placed: Vec<(Vector3<f64>, &Draw)> = Vec::with_capacity(draws.len());
         let rng = &mut pack.rng;
@@ -484,10 +489,10 @@ impl State {
                 if (0..3).any(|k| x[k] - b.lo[k] < r || b.hi[k] - x[k] < r) {
                     continue;
                 }
-                if spec.overlapcheck && grid.overlaps(&x, r) {
+                if spec.common.overlapcheck && grid.overlaps(&x, r) {
                     continue;
                 }
-                if spec.overlapcheck {
+                if spec.common.overlapcheck {
                     grid.insert(x, r);
                 }
                 placed.push((x, d));
@@ -501,7 +506,7 @@ impl State {
         for (next_id, (x, d)) in (first_id..).zip(placed) {
             let m = crate::engine::sphere_mass(d.radius, d.density);
             let jitter = |rng: &mut ChaCha8Rng| -> [f64; 3] {
-                match spec.velocity {
+                match spec.common.velocity {
                     InsertVelocity::Constant(v) => v,
                     InsertVelocity::Uniform(v, a) => {
                         std::array::from_fn(|k| v[k] + a[k] * (2.0 * rng.gen::<f64>() - 1.0))
@@ -521,7 +526,7 @@ impl State {
                     mass: m,
                     position: x,
                     velocity: Vector3::from(v),
-                    omega: Vector3::from(spec.omega),
+                    omega: Vector3::from(spec.common.omega),
                 },
                 d.density,
             )?;
@@ -533,10 +538,10 @@ impl State {
         if (n_placed as u64) < wanted {
             lines.push(format!(
                 "WARNING: Particle insertion: Less insertions than requested ({n_placed} of {wanted}; fix insert/pack {id}, maxattempt {})",
-                spec.maxattempt
+                spec.common.maxattempt
             ));
         }
-        if spec.verbose {
+        if spec.common.verbose {
             lines.push(format!(
                 "INFO: Particle insertion {id}: inserted {n_placed} particle templates (mass {}) at step {step}\n - a total of {} particle templates (mass {}) inserted so far.",
                 printf_e(mass), pack.inserted, printf_e(pack.mass)

@@ -87,12 +87,12 @@ fn mean_velocity(v: &InsertVelocity) -> [f64; 3] {
 impl State {
     /// The state of a new `insert/stream` fix.
     pub(super) fn stream_kind(&self, p: &InsertStream, mask: u32) -> Result<Fill, String> {
-        let dist = match self.fill(&p.distribution) {
+        let dist = match self.fill(&p.common.distribution) {
             Some(Fill::Distribution(d)) => d,
             _ => {
                 return Err(format!(
                     "no fix particledistribution/discrete '{}' (distributiontemplate)",
-                    p.distribution
+                    p.common.distribution
                 ))
             }
         };
@@ -130,7 +130,7 @@ impl State {
                 p.face
             ));
         }
-        let v = Vector3::from(mean_velocity(&p.velocity));
+        let v = Vector3::from(mean_velocity(&p.common.velocity));
         if v.dot(&n) < 0.0 {
             n = -n;
         }
@@ -146,7 +146,7 @@ impl State {
         let r_max = dist.max_radius();
         let (every, extrude) = match (p.insert_every, p.extrude_length) {
             (None, Some(l)) => {
-                if l < 3.0 * r_max && p.overlapcheck {
+                if l < 3.0 * r_max && p.common.overlapcheck {
                     return Err(format!(
                         "'extrude_length' is too small ({l:e} m; at least 3 times the largest radius, {:e} m)",
                         3.0 * r_max
@@ -187,7 +187,7 @@ impl State {
         Ok(Fill::Stream(Box::new(StreamState {
             spec: p.clone(),
             mask,
-            first: p.start.unwrap_or(step + 1).max(step + 1),
+            first: p.common.start.unwrap_or(step + 1).max(step + 1),
             every,
             extrude,
             normal: n,
@@ -198,7 +198,7 @@ impl State {
             per_insert: rate * every as f64 * dt,
             total,
             waiting: Vec::new(),
-            rng: seeded(p.seed),
+            rng: seeded(p.common.seed),
             inserted: 0,
             mass: 0.0,
         })))
@@ -224,7 +224,7 @@ impl State {
         if due && remaining > 0 {
             let u: f64 = st.rng.gen();
             let wanted = ((st.per_insert + u).floor() as u64).min(remaining);
-            let dist_id = st.spec.distribution.clone();
+            let dist_id = st.spec.common.distribution.clone();
             let mask = st.mask;
             let dist_k = self
                 .fixes
@@ -255,10 +255,10 @@ impl State {
                 lines.push(format!(
                     "WARNING: Particle insertion: Less insertions than requested ({} of {wanted}; fix insert/stream {id}, maxattempt {})",
                     placed.len(),
-                    st.spec.maxattempt
+                    st.spec.common.maxattempt
                 ));
             }
-            if st.spec.verbose {
+            if st.spec.common.verbose {
                 lines.push(format!(
                     "INFO: Particle insertion {id}: inserted {} particle templates (mass {}) at step {next}\n - a total of {} particle templates (mass {}) inserted so far.",
                     placed.len(),
@@ -331,7 +331,7 @@ impl State {
         };
         let spec = st.spec.clone();
         let mut grid = SphereGrid::new(b.lo.into(), b.hi.into(), r_new.max(r_old), periodic);
-        if spec.overlapcheck {
+        if spec.common.overlapcheck {
             let reach = st.extrude + 3.0 * r_new.max(r_old);
             let p = match &self.sim {
                 Some(s) => &s.particles,
@@ -349,7 +349,7 @@ impl State {
             }
         }
         let total_area = *st.cumulative.last().unwrap_or(&0.0);
-        let max_tries = (draws.len() as u64).saturating_mul(spec.maxattempt);
+        let max_tries = (draws.len() as u64).saturating_mul(spec.common.maxattempt);
         let mut tries = 0u64;
         let mut out = Vec::with_capacity(draws.len());
         let vn = st.v_normal.norm();
@@ -371,7 +371,7 @@ impl State {
                 }
                 let on_face = p0 + (p1 - p0) * s1 + (p2 - p0) * s2;
                 let u: f64 = st.rng.gen();
-                let depth = if spec.overlapcheck {
+                let depth = if spec.common.overlapcheck {
                     u * st.extrude + r
                 } else {
                     u * (st.extrude - 2.0 * r) + r
@@ -381,7 +381,7 @@ impl State {
                 if !inside {
                     continue;
                 }
-                if spec.overlapcheck {
+                if spec.common.overlapcheck {
                     if (0..3).any(|d| !periodic[d] && (x[d] - b.lo[d] < r || b.hi[d] - x[d] < r)) {
                         continue;
                     }
@@ -390,7 +390,7 @@ impl State {
                     }
                     grid.insert(x, r);
                 }
-                let v = match spec.velocity {
+                let v = match spec.common.velocity {
                     InsertVelocity::Constant(v) => v,
                     InsertVelocity::Uniform(v, a) => {
                         std::array::from_fn(|k| v[k] + a[k] * (2.0 * st.rng.gen::<f64>() - 1.0))
@@ -410,7 +410,7 @@ impl State {
                         mass: crate::engine::sphere_mass(r, d.density),
                         position: x,
                         velocity: Vector3::from(v),
-                        omega: Vector3::from(spec.omega),
+                        omega: Vector3::from(spec.common.omega),
                     },
                     density: d.density,
                     origin: x,
