@@ -143,6 +143,7 @@ echo
 echo "== summary (medians of $rounds rounds; ns per particle-step and ratios from the loop time, set-up excluded, except the CPU column)"
 printf "%8s %10s %10s %11s %10s %10s %10s %10s\n" "spheres" "mcdem 1t" "LIG 1r" "LIG/mcdem" "(CPU)" "mcdem 2/1" "LIG 2/1" "2r/2t"
 [ -s "$summary" ] || { echo "($((SECONDS - start)) s)"; exit 0; }
-awk '{ printf "%8d %10.1f %10.1f %11.2f %10.2f %10.2f %10.2f %10.2f\n", $1, $2, $3, $4, $5, $6, $7, $8 }' "$summary"
+awk 'function f(x, w) { return x > 0 ? sprintf("%" w ".2f", x) : sprintf("%" w "s", "-") }
+    { printf "%8d %10.1f %10.1f %s %s %s %s %s\n", $1, $2, $3, f($4, 11), f($5, 10), f($6, 10), f($7, 10), f($8, 10) }' "$summary"
 awk 'NR == 1 { a = $4; b = $5; f = $1 } NR > 1 { printf "LIGGGHTS/mcdem at %d spheres over that at %d: %.2f (loop time), %.2f (CPU time); the goal is >= 0.90\n", $1, f, $4 / a, $5 / b }' "$summary"
 echo "(bench/scale.sh took $((SECONDS - start)) s)"
