@@ -15,8 +15,10 @@ use crate::run::{run_deck, Progress, RunOptions};
 pub struct RunArgs {
     /// LIGGGHTS input deck
     pub deck: PathBuf,
-    /// Threads for the contact loop (results agree with 1 thread to round-off)
-    #[arg(long, default_value_t = 1)]
+    /// Threads for the contact loop and the integration (results agree with 1 thread to
+    /// round-off), or auto: two (at most the cores) from 1000 particles at the first run, one
+    /// below (where a second thread does not pay)
+    #[arg(long, default_value = "1", value_parser = parse_threads)]
     pub threads: usize,
     /// Evaluate particle contacts eight at a time (vector instructions; the results are the
     /// same bit for bit): auto (AVX2 when the processor has it), avx2, portable, or off
@@ -47,6 +49,19 @@ pub struct RunArgs {
 
 /// Most threads `--threads` accepts (each is an operating-system thread and a force buffer).
 pub const MAX_THREADS: usize = 256;
+
+/// `--threads`: a count from 1 to [`MAX_THREADS`], or `auto` (0: [`RunOptions::threads`]).
+fn parse_threads(text: &str) -> Result<usize, String> {
+    if text == "auto" {
+        return Ok(0);
+    }
+    match text.parse::<usize>() {
+        Ok(n) if (1..=MAX_THREADS).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "'{text}': a number of threads from 1 to {MAX_THREADS}, or auto"
+        )),
+    }
+}
 
 /// LIGGGHTS' command-line switches, as `mcdem run` reads them after the deck.
 #[derive(Debug, Default, PartialEq)]
@@ -172,7 +187,7 @@ pub fn run(args: &RunArgs) -> Result<(), String> {
             "off" => Progress::Off,
             _ => Progress::Auto,
         },
-        threads: args.threads.max(1),
+        threads: args.threads,
         lanes: match args.lanes.as_str() {
             "avx2" => LaneChoice::Avx2,
             "portable" => LaneChoice::Portable,
@@ -199,6 +214,16 @@ pub fn run(args: &RunArgs) -> Result<(), String> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn threads_take_a_count_or_auto() {
+        assert_eq!(super::parse_threads("auto"), Ok(0));
+        assert_eq!(super::parse_threads("2"), Ok(2));
+        for bad in ["0", "x", "257", "-1"] {
+            let e = super::parse_threads(bad).unwrap_err();
+            assert!(e.contains("or auto"), "{e}");
+        }
+    }
+
     use super::*;
 
     fn strings(s: &[&str]) -> Vec<String> {

@@ -170,55 +170,105 @@ pub enum Fix {
     WallReflect(WallReflect),
 }
 
-/// Half kick of particle `i`'s velocity: v += ½dt·f/m (`dtf` = ½dt).
-#[inline(always)]
-fn kick_velocity(p: &mut Particles, i: usize, dtf: f64) {
-    let dtfm = dtf / p.mass[i];
-    let v = &mut p.velocity[i];
-    let f = &p.force[i];
-    v.x += dtfm * f.x;
-    v.y += dtfm * f.y;
-    v.z += dtfm * f.z;
+/// The arrays `nve/sphere` reads and writes, for one share of the particles (all of them, or
+/// one thread's contiguous range): index 0 is the share's first particle.
+pub(crate) struct NveShare<'a> {
+    group: &'a [u32],
+    radius: &'a [f64],
+    mass: &'a [f64],
+    force: &'a [Vector3<f64>],
+    torque: &'a [Vector3<f64>],
+    position: &'a mut [Vector3<f64>],
+    velocity: &'a mut [Vector3<f64>],
+    omega: &'a mut [Vector3<f64>],
 }
 
-/// Half kick of particle `i`'s angular velocity: ω += ½dt·τ/(0.4·m·R²)
-/// (`dtfrotate` = ½dt/0.4).
-#[inline(always)]
-fn kick_omega(p: &mut Particles, i: usize, dtfrotate: f64) {
-    let r = p.radius[i];
-    let dtirotate = dtfrotate / (r * r * p.mass[i]);
-    let w = &mut p.omega[i];
-    let t = &p.torque[i];
-    w.x += dtirotate * t.x;
-    w.y += dtirotate * t.y;
-    w.z += dtirotate * t.z;
-}
+impl<'a> NveShare<'a> {
+    /// The shares `bounds[k]..bounds[k + 1]` (`bounds` ascending from 0 to the particle count).
+    pub(crate) fn split(p: &'a mut Particles, bounds: &[usize]) -> Vec<NveShare<'a>> {
+        let Particles {
+            group,
+            radius,
+            mass,
+            force,
+            torque,
+            position,
+            velocity,
+            omega,
+            ..
+        } = p;
+        let (mut x, mut v, mut w): (&mut [_], &mut [_], &mut [_]) = (position, velocity, omega);
+        let mut shares = Vec::with_capacity(bounds.len().saturating_sub(1));
+        for k in 0..bounds.len().saturating_sub(1) {
+            let (a, b) = (bounds[k], bounds[k + 1]);
+            let (x0, x1) = std::mem::take(&mut x).split_at_mut(b - a);
+            let (v0, v1) = std::mem::take(&mut v).split_at_mut(b - a);
+            let (w0, w1) = std::mem::take(&mut w).split_at_mut(b - a);
+            (x, v, w) = (x1, v1, w1);
+            shares.push(NveShare {
+                group: &group[a..b],
+                radius: &radius[a..b],
+                mass: &mass[a..b],
+                force: &force[a..b],
+                torque: &torque[a..b],
+                position: x0,
+                velocity: v0,
+                omega: w0,
+            });
+        }
+        shares
+    }
 
-/// First half of `nve/sphere`: v += ½dt·f/m, x += dt·v, ω += ½dt·τ/(0.4·m·R²).
-pub(crate) fn nve_initial(p: &mut Particles, group: u32, dt: f64) {
-    let dtf = 0.5 * dt;
-    let dtfrotate = dtf / SPHERE_INERTIA;
-    for i in 0..p.len() {
-        if p.group[i] & group != 0 {
-            kick_velocity(p, i, dtf);
-            let v = p.velocity[i];
-            let x = &mut p.position[i];
-            x.x += dt * v.x;
-            x.y += dt * v.y;
-            x.z += dt * v.z;
-            kick_omega(p, i, dtfrotate);
+    /// Half kick of particle `i`'s velocity: v += ½dt·f/m (`dtf` = ½dt).
+    #[inline(always)]
+    fn kick_velocity(&mut self, i: usize, dtf: f64) {
+        let dtfm = dtf / self.mass[i];
+        let v = &mut self.velocity[i];
+        let f = &self.force[i];
+        v.x += dtfm * f.x;
+        v.y += dtfm * f.y;
+        v.z += dtfm * f.z;
+    }
+
+    /// Half kick of particle `i`'s angular velocity: ω += ½dt·τ/(0.4·m·R²)
+    /// (`dtfrotate` = ½dt/0.4).
+    #[inline(always)]
+    fn kick_omega(&mut self, i: usize, dtfrotate: f64) {
+        let r = self.radius[i];
+        let dtirotate = dtfrotate / (r * r * self.mass[i]);
+        let w = &mut self.omega[i];
+        let t = &self.torque[i];
+        w.x += dtirotate * t.x;
+        w.y += dtirotate * t.y;
+        w.z += dtirotate * t.z;
+    }
+
+    /// First half of `nve/sphere` on the share: v += ½dt·f/m, x += dt·v, ω += ½dt·τ/(0.4·m·R²).
+    pub(crate) fn initial(&mut self, group: u32, dt: f64) {
+        let dtf = 0.5 * dt;
+        let dtfrotate = dtf / SPHERE_INERTIA;
+        for i in 0..self.position.len() {
+            if self.group[i] & group != 0 {
+                self.kick_velocity(i, dtf);
+                let v = self.velocity[i];
+                let x = &mut self.position[i];
+                x.x += dt * v.x;
+                x.y += dt * v.y;
+                x.z += dt * v.z;
+                self.kick_omega(i, dtfrotate);
+            }
         }
     }
-}
 
-/// Second half of `nve/sphere`: v += ½dt·f/m, ω += ½dt·τ/(0.4·m·R²).
-pub(crate) fn nve_final(p: &mut Particles, group: u32, dt: f64) {
-    let dtf = 0.5 * dt;
-    let dtfrotate = dtf / SPHERE_INERTIA;
-    for i in 0..p.len() {
-        if p.group[i] & group != 0 {
-            kick_velocity(p, i, dtf);
-            kick_omega(p, i, dtfrotate);
+    /// Second half of `nve/sphere` on the share: v += ½dt·f/m, ω += ½dt·τ/(0.4·m·R²).
+    pub(crate) fn finish(&mut self, group: u32, dt: f64) {
+        let dtf = 0.5 * dt;
+        let dtfrotate = dtf / SPHERE_INERTIA;
+        for i in 0..self.position.len() {
+            if self.group[i] & group != 0 {
+                self.kick_velocity(i, dtf);
+                self.kick_omega(i, dtfrotate);
+            }
         }
     }
 }

@@ -81,6 +81,7 @@ pub use neighbor::NeighborSettings;
 pub use particles::{sphere_mass, ParticleSpec, Particles, GROUP_ALL};
 pub use simulation::{
     KernelConfig, LaneChoice, Lanes, PairContact, PassProfile, Simulation, SortSettings,
+    THREADS_MIN_PARTICLES,
 };
 pub use stress::{GainStats, StressExtras, GAIN_LIMIT};
 pub use timestep::{rayleigh_timestep, AdaptiveTimestep, ContactStability, TimestepReport};

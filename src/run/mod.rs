@@ -59,7 +59,8 @@ pub enum Progress {
 pub struct RunOptions {
     /// How to report the progress of the run (`--progress auto|bar|plain|off`).
     pub progress: Progress,
-    /// Threads for the pair loop (1: none).
+    /// Threads for the pair loop and the integration (1: none; 0: auto, chosen at the first
+    /// run from the particle count, [`crate::engine::THREADS_MIN_PARTICLES`]).
     pub threads: usize,
     /// Whether the pair loop may evaluate eight contacts at a time (same results, faster).
     pub lanes: crate::engine::LaneChoice,

@@ -2,7 +2,8 @@
 //! and the fixes, and advances them in LIGGGHTS' order (module docs of [`super`]).
 //!
 //! This file holds the types and the building of the scene; `stepping` the set-up and the steps,
-//! `queries` what the scene tells, `pass` the force evaluation (kernel instances, threads).
+//! `queries` what the scene tells, `pass` the force evaluation (kernel instances, threads),
+//! `shares` the integration on the team's threads.
 
 use std::fmt;
 
@@ -26,6 +27,7 @@ use super::walls::{CylinderWall, MeshHandle, MeshState, PlaneHandle, PlaneState,
 mod cohesion;
 mod pass;
 mod queries;
+mod shares;
 mod sort;
 mod stepping;
 
@@ -151,6 +153,11 @@ pub struct PairContact {
 
 type PassFn = fn(&mut Simulation, bool) -> Result<(), EngineError>;
 
+/// Fewer particles than this and a second thread does not pay on a two-core machine
+/// (bench/README.md "Threads": 0.87–0.94× below 800 spheres, 1.38× at 1463); `mcdem run
+/// --threads auto` takes one thread below it.
+pub const THREADS_MIN_PARTICLES: usize = 1000;
+
 /// One thread's private accumulators.
 #[derive(Clone, Debug, Default)]
 struct ThreadBuffer {
@@ -199,6 +206,9 @@ pub struct Simulation {
     lane_choice: LaneChoice,
     team: Option<Team>,
     buffers: Vec<ThreadBuffer>,
+    /// The particle shares of the team's members: the last force evaluation's row split
+    /// (`pass::part_bounds`), so that a thread integrates the particles whose rows it evaluates.
+    shares: Vec<usize>,
     config: KernelConfig,
     pass: PassFn,
     prepared: bool,
@@ -263,6 +273,7 @@ impl Simulation {
             lane_choice: LaneChoice::Auto,
             team: None,
             buffers: Vec::new(),
+            shares: Vec::new(),
             config: KernelConfig::default(),
             pass: select_pass(KernelConfig::default()),
             prepared: false,

@@ -122,6 +122,7 @@ pub(super) fn force_pass<const MC: bool, const H: bool, const T: bool, const G: 
                 &mut sums,
                 team,
                 &mut sim.buffers,
+                &mut sim.shares,
                 &mut reduction,
             )?;
             true
@@ -223,11 +224,13 @@ pub(super) fn parallel_force<const MC: bool, const H: bool, const T: bool>(
     main: &mut Sums,
     team: &Team,
     buffers: &mut Vec<ThreadBuffer>,
+    shares: &mut Vec<usize>,
     reduction: &mut Duration,
 ) -> Result<(), EngineError> {
     let threads = team.members();
     let n = fr.position.len();
     let bounds = part_bounds(pairs, meshes, n, threads);
+    shares.clone_from(&bounds);
     buffers.resize_with(threads - 1, ThreadBuffer::default);
     for b in buffers.iter_mut() {
         b.force.resize(n, Vector3::zeros());

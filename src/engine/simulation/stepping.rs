@@ -4,13 +4,12 @@
 
 use crate::engine::error::EngineError;
 use crate::engine::fixes::{
-    move_linear_final, move_linear_initial, move_rotate_initial, nve_final, nve_initial,
-    wall_reflect, Fix,
+    move_linear_final, move_linear_initial, move_rotate_initial, wall_reflect, Fix,
 };
 use crate::engine::stress::StressExtras;
 use crate::law::{ContactConstants, Evaluation, PairLaw, PressureMode, VolumeMode};
 
-use super::{has_avx2, select_pass, KernelConfig, LaneChoice, Lanes, Simulation};
+use super::{has_avx2, select_pass, shares, KernelConfig, LaneChoice, Lanes, Simulation};
 
 impl Simulation {
     /// Validate the scene, choose the kernel, rebuild the neighbour lists and evaluate the
@@ -78,7 +77,14 @@ impl Simulation {
         }
         for fix in self.fixes.iter_mut().flatten() {
             match fix {
-                Fix::NveSphere { group } => nve_initial(&mut self.particles, *group, dt),
+                Fix::NveSphere { group } => shares::nve(
+                    self.team.as_ref(),
+                    &self.shares,
+                    &mut self.particles,
+                    *group,
+                    dt,
+                    true,
+                ),
                 Fix::MoveLinear(m) => {
                     move_linear_initial(&mut self.particles, m, self.step, dt, &self.domain)
                 }
@@ -130,7 +136,14 @@ impl Simulation {
         self.add_cohesion();
         for fix in self.fixes.iter().flatten() {
             match fix {
-                Fix::NveSphere { group } => nve_final(&mut self.particles, *group, dt),
+                Fix::NveSphere { group } => shares::nve(
+                    self.team.as_ref(),
+                    &self.shares,
+                    &mut self.particles,
+                    *group,
+                    dt,
+                    false,
+                ),
                 Fix::MoveLinear(m) => move_linear_final(&mut self.particles, m, dt),
                 Fix::MoveRotate(_)
                 | Fix::MoveMesh { .. }

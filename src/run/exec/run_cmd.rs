@@ -6,6 +6,7 @@ use std::time::Instant;
 use crate::deck::command::*;
 use crate::deck::format::format_g;
 use crate::deck::DeckError;
+use crate::engine::THREADS_MIN_PARTICLES;
 
 use crate::run::output;
 use crate::run::progress::Reporter;
@@ -18,6 +19,7 @@ impl Executor<'_> {
         let clock = Instant::now();
         if self.st.sim.is_none() {
             self.st.build().map_err(|m| self.st.property_error(s, m))?;
+            self.choose_threads().map_err(|m| err(s, m))?;
             self.open_compaction().map_err(|m| err(s, m))?;
         } else {
             self.st
@@ -347,6 +349,43 @@ impl Executor<'_> {
                 }
             }
         }
+        Ok(())
+    }
+}
+
+impl Executor<'_> {
+    /// `--threads auto` at the first run: two threads (at most the cores) from
+    /// [`THREADS_MIN_PARTICLES`] particles, else one; either choice, and a count above one on a
+    /// smaller deck, is said in a note.
+    fn choose_threads(&mut self) -> Result<(), String> {
+        let Some(sim) = self.st.sim.as_mut() else {
+            return Ok(());
+        };
+        let n = sim.particles.len();
+        let asked = self.st.opts.threads;
+        let text = if asked == 0 {
+            let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+            let threads = if n >= THREADS_MIN_PARTICLES {
+                cores.min(2)
+            } else {
+                1
+            };
+            sim.set_threads(threads).map_err(|e| e.to_string())?;
+            if n >= THREADS_MIN_PARTICLES {
+                format!("--threads auto: {threads} threads for {n} particles")
+            } else {
+                format!(
+                    "--threads auto: 1 thread for {n} particles (below {THREADS_MIN_PARTICLES} a second thread does not pay on two cores)"
+                )
+            }
+        } else if asked > 1 && n < THREADS_MIN_PARTICLES {
+            format!(
+                "--threads {asked} on {n} particles: below {THREADS_MIN_PARTICLES} a second thread may not pay (--threads auto would take 1)"
+            )
+        } else {
+            return Ok(());
+        };
+        self.note("threads", &text);
         Ok(())
     }
 }
