@@ -432,6 +432,43 @@ mod tests {
 
     /// A quarter turn about the z axis through (1, 1, 0): x, v and ω of the rigid rotation;
     /// a particle on the axis only spins.
+    /// `nve/sphere` on shares (as the team's threads run it) gives the same bits as on all
+    /// particles at once.
+    #[test]
+    fn nve_on_shares_equals_nve_on_all() {
+        let mut p = Particles::default();
+        for k in 0..10u64 {
+            let x = k as f64;
+            p.push(&ParticleSpec::new(
+                k + 1,
+                1,
+                0.1 + 0.01 * x,
+                1.0 + x,
+                Vector3::new(x, 0.5 * x, 1.0),
+            ))
+            .unwrap();
+            p.velocity[k as usize] = Vector3::new(0.3 * x, -0.1, 0.7);
+            p.force[k as usize] = Vector3::new(1.0 / (1.0 + x), x, -2.0);
+            p.torque[k as usize] = Vector3::new(0.1, 0.2 * x, 0.3);
+        }
+        let mut q = p.clone();
+        for first in [true, false] {
+            for (particles, bounds) in [(&mut p, vec![0, 10]), (&mut q, vec![0, 3, 3, 10])] {
+                for mut share in NveShare::split(particles, &bounds) {
+                    if first {
+                        share.initial(GROUP_ALL, 1e-3);
+                    } else {
+                        share.finish(GROUP_ALL, 1e-3);
+                    }
+                }
+            }
+        }
+        assert_eq!(p.position, q.position);
+        assert_eq!(p.velocity, q.velocity);
+        assert_eq!(p.omega, q.omega);
+        assert_ne!(p.omega[3], Vector3::zeros());
+    }
+
     #[test]
     fn move_rotate_is_a_rigid_rotation() {
         let domain = Domain::new(

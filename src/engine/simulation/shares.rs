@@ -18,8 +18,15 @@ pub(super) fn share_bounds(shares: &[usize], n: usize, members: usize) -> Vec<us
     (0..=members).map(|k| n * k / members).collect()
 }
 
+/// From this many particles `nve/sphere` runs on the team. Below, a team round (a chance for
+/// the caller to wait for a worker the scheduler has not run) costs more than half the
+/// integration: on the 0.8 mm RVE (698 spheres, load 7) two threads took 0.78× of one thread's
+/// speed end to end with it on the team, 0.89× without.
+const PARALLEL_INTEGRATION: usize = 4096;
+
 /// `nve/sphere` (the first half when `first`, else the second) on the team's threads, each
-/// its share, or on this thread without a team.
+/// its share, or on this thread without a team or with fewer than [`PARALLEL_INTEGRATION`]
+/// particles.
 pub(super) fn nve(
     team: Option<&Team>,
     shares: &[usize],
@@ -29,6 +36,7 @@ pub(super) fn nve(
     first: bool,
 ) {
     let n = p.len();
+    let team = team.filter(|_| n >= PARALLEL_INTEGRATION);
     let bounds = match team {
         Some(team) => share_bounds(shares, n, team.members()),
         None => vec![0, n],
