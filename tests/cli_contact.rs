@@ -94,6 +94,31 @@ fn bad_arguments_fail_clearly_and_write_nothing() {
     // Unknown flag: clap's usage error.
     let out = mcdem().args(["contact", "--bogus"]).output().unwrap();
     assert!(!out.status.success());
+    // An option value the law's table does not have: clap names the flag and the table's
+    // values.
+    let out = mcdem()
+        .args(["contact", "--material"])
+        .arg(&material)
+        .args([
+            "--radius",
+            "1e-4",
+            "--path",
+            "0,1e-6",
+            "--reset",
+            "sometimes",
+            "--out",
+        ])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        err.contains("--reset")
+            && err.contains("self_consistent")
+            && err.contains("liggghts_linear_bug"),
+        "{err}"
+    );
     // Negative radius.
     let out = mcdem()
         .args(["contact", "--material"])

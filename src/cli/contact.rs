@@ -7,9 +7,9 @@ use std::path::PathBuf;
 use clap::Args;
 use nalgebra::Vector3;
 
+use crate::law::table::{Setting, K2_MODE, OVERLAP_EXPONENT, RESET};
 use crate::law::{
-    normal::plastic_overlap, Branch, ContactHistory, ContactInput, Exponent, K2Mode, Options,
-    PairKind, PairLaw, ResetMode,
+    normal::plastic_overlap, Branch, ContactHistory, ContactInput, Options, PairKind, PairLaw,
 };
 use crate::material::MaterialSet;
 use crate::output::AtomicFile;
@@ -53,18 +53,29 @@ pub struct ContactArgs {
     /// Override the material's multicontactPrefactor β (≥ 0)
     #[arg(long)]
     pub beta: Option<f64>,
-    /// Overlap exponent: 3/2 (paper) or 1 (LIGGGHTS luding; needs LoadingStiffness)
-    #[arg(long, default_value = "3/2", value_parser = ["3/2", "1.5", "1"])]
+    /// Overlap exponent (the deck's overlap_exponent): 3/2 (paper) or 1 (LIGGGHTS luding;
+    /// needs LoadingStiffness)
+    #[arg(long, default_value = OVERLAP_EXPONENT.default, value_parser = names(OVERLAP_EXPONENT))]
     pub exponent: String,
-    /// Unloading stiffness mode
-    #[arg(long, default_value = "growing", value_parser = ["growing", "constant"])]
+    /// Unloading stiffness mode (the deck's k2_mode)
+    #[arg(long, default_value = K2_MODE.default, value_parser = names(K2_MODE))]
     pub k2_mode: String,
-    /// Adhesive-branch reset of δ_max
-    #[arg(long, default_value = "liggghts", value_parser = ["liggghts", "self_consistent", "liggghts_linear_bug"])]
+    /// Adhesive-branch reset of δ_max (the deck's reset)
+    #[arg(long, default_value = RESET.default, value_parser = names(RESET))]
     pub reset: String,
     /// Also draw the loop (force against overlap) to this .png or .svg file
     #[arg(long)]
     pub plot: Option<PathBuf>,
+}
+
+/// The names a setting of the law's table takes, for clap.
+fn names(row: &Setting) -> clap::builder::PossibleValuesParser {
+    let choices = row.choices().unwrap_or_default();
+    clap::builder::PossibleValuesParser::new(
+        choices
+            .iter()
+            .map(|c| clap::builder::PossibleValue::new(c.name).help(c.meaning)),
+    )
 }
 
 /// Largest number of steps one run may take (guards against a tiny --increment).
@@ -134,24 +145,14 @@ pub fn run(args: &ContactArgs) -> Result<(), String> {
             args.increment
         ));
     }
-    let options = Options {
-        exponent: if args.exponent == "1" {
-            Exponent::Linear
-        } else {
-            Exponent::ThreeHalves
-        },
-        k2_mode: if args.k2_mode == "constant" {
-            K2Mode::Constant
-        } else {
-            K2Mode::Growing
-        },
-        reset: match args.reset.as_str() {
-            "self_consistent" => ResetMode::SelfConsistent,
-            "liggghts_linear_bug" => ResetMode::LiggghtsLinearBug,
-            _ => ResetMode::Liggghts,
-        },
-        ..Options::default()
-    };
+    let mut options = Options::default();
+    for (row, value) in [
+        (OVERLAP_EXPONENT, &args.exponent),
+        (K2_MODE, &args.k2_mode),
+        (RESET, &args.reset),
+    ] {
+        row.apply(&mut options, value).map_err(|e| e.to_string())?;
+    }
     let set = MaterialSet::load(&args.material, options.exponent).map_err(|e| e.to_string())?;
     let (other, mut coefficients, kind) = if args.wall {
         (set.wall, set.wall_pair, PairKind::Wall)

@@ -13,6 +13,7 @@
 
 use super::pair::{PairKind, PairLaw};
 use super::params::{Exponent, Material, Options, PairCoefficients, ParamError};
+use super::table::{Need, CHARACTERISTIC_VELOCITY, OVERLAP_EXPONENT, PAIR_PARAMS};
 
 /// Hooke's k, N/m, for E* (Pa), √R* (m^½), m* (kg) and the characteristic velocity v_c (m/s).
 #[inline]
@@ -40,52 +41,28 @@ impl PairLaw {
         kind: PairKind,
         characteristic_velocity: f64,
     ) -> Result<PairLaw, ParamError> {
-        let bad = |name, value, allowed| ParamError {
-            name,
-            value,
-            allowed,
-        };
-        if !(characteristic_velocity > 0.0 && characteristic_velocity.is_finite()) {
-            return Err(bad(
-                "characteristicVelocity",
-                characteristic_velocity,
-                "> 0 m/s (model hooke)",
-            ));
-        }
+        CHARACTERISTIC_VELOCITY.check(characteristic_velocity)?;
         if options.exponent != Exponent::Linear {
-            return Err(bad("overlap_exponent", 1.5, "1 (model hooke is linear)"));
+            return Err(ParamError {
+                name: OVERLAP_EXPONENT.name,
+                value: 1.5,
+                allowed: "1 (model hooke is linear)".into(),
+            });
         }
+        // Model hooke reads the coefficients of model hertz only: the others keep the
+        // defaults of the table (k comes from characteristicVelocity, not LoadingStiffness).
         let c = coefficients;
-        let fixed = [
-            (
-                "UnloadingStiffness",
-                c.unloading_stiffness,
-                1.0,
-                "1 (model hooke is elastic)",
-            ),
-            (
-                "coefficientAdhesionStiffness",
-                c.adhesion_stiffness,
-                0.0,
-                "0 (model hooke)",
-            ),
-            ("pullOffForce", c.pull_off_force, 0.0, "0 (model hooke)"),
-            (
-                "multicontactPrefactor",
-                c.multicontact_prefactor,
-                0.0,
-                "0 (model hooke)",
-            ),
-            (
-                "LoadingStiffness",
-                c.loading_stiffness,
-                0.0,
-                "0 (model hooke derives k from characteristicVelocity)",
-            ),
-        ];
-        for (name, value, want, allowed) in fixed {
-            if value != want {
-                return Err(bad(name, value, allowed));
+        for p in PAIR_PARAMS
+            .iter()
+            .filter(|p| matches!(p.need, Need::Mcdem | Need::Optional | Need::LinearExponent))
+        {
+            let (value, default) = ((p.get)(c), p.default.unwrap_or(0.0));
+            if value != default {
+                return Err(ParamError {
+                    name: p.name,
+                    value,
+                    allowed: format!("{default} (model hooke does not use {})", p.symbol).into(),
+                });
             }
         }
         // The linear exponent's check wants a positive LoadingStiffness: pass one, keep 0.

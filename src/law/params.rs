@@ -3,6 +3,7 @@
 //! Names follow LIGGGHTS' global properties (`youngsModulus`, `coefficientRestitution`, …) so that
 //! a material file, a LIGGGHTS deck and an error message all use the same words.
 
+use std::borrow::Cow;
 use std::fmt;
 
 /// Overlap exponent n of the hysteretic law (docs/model.md §4).
@@ -229,78 +230,18 @@ impl Options {
 }
 
 impl Options {
-    /// One line naming every option, printed by every run so that a curve can be traced to its law.
+    /// One line naming every option (`field=value`, the law's table
+    /// [`super::table::SETTINGS`]), printed by every run so that a curve can be traced to its
+    /// law.
     pub fn describe(&self) -> String {
-        format!(
-            "exponent={} k2_mode={} reset={} pressure={} mc_wall={} cdt_force={} tangential={} rolling={} tangential_damping={} limit_force={} torsion_torque={} clamp_pressure={} mc_area={} mc_combine={} mc_volume={}",
-            match self.exponent {
-                Exponent::ThreeHalves => "3/2",
-                Exponent::Linear => "1",
-            },
-            match self.k2_mode {
-                K2Mode::Growing => "growing",
-                K2Mode::Constant => "constant",
-            },
-            match self.reset {
-                ResetMode::Liggghts => "liggghts",
-                ResetMode::SelfConsistent => "self_consistent",
-                ResetMode::LiggghtsLinearBug => "liggghts_linear_bug",
-            },
-            match self.pressure {
-                PressureMode::Trace => "trace",
-                PressureMode::Lateral => "lateral",
-            },
-            match self.mc_wall {
-                WallMode::Off => "off",
-                WallMode::Mirror => "mirror",
-            },
-            match self.cdt_force {
-                CdtForce::ElasticActual => "elastic_actual",
-                CdtForce::LiggghtsVirgin => "liggghts_virgin",
-            },
-            match self.tangential {
-                Tangential::History => "history",
-                Tangential::NoHistory => "no_history",
-                Tangential::Off => "off",
-            },
-            match self.rolling {
-                Rolling::Off => "off",
-                Rolling::Cdt => "cdt",
-                Rolling::Epsd2 => "epsd2",
-            },
-            on_off(self.tangential_damping),
-            on_off(self.limit_force),
-            on_off(self.torsion_torque),
-            on_off(self.clamp_pressure),
-            match self.mc_area {
-                AreaMode::Hertz => "hertz",
-                AreaMode::Lens => "lens",
-            },
-            match self.mc_combine {
-                CombineMode::Sum => "sum",
-                CombineMode::Average => "average",
-            },
-            self.mc_volume.name(),
-        )
+        super::table::describe_options(self)
     }
 }
 
 impl VolumeMode {
     /// The deck's name of the mode (`mc_volume NAME`).
     pub fn name(self) -> &'static str {
-        match self {
-            VolumeMode::Sphere => "sphere",
-            VolumeMode::Lens => "lens",
-            VolumeMode::Local => "local",
-        }
-    }
-}
-
-fn on_off(b: bool) -> &'static str {
-    if b {
-        "on"
-    } else {
-        "off"
+        super::table::MC_VOLUME.name_of(self as u8)
     }
 }
 
@@ -361,7 +302,7 @@ pub struct ParamError {
     /// The offending value.
     pub value: f64,
     /// The allowed range, in words.
-    pub allowed: &'static str,
+    pub allowed: Cow<'static, str>,
 }
 
 impl fmt::Display for ParamError {

@@ -17,6 +17,7 @@ use super::stress::{branch_length, trace_contribution};
 
 /// Which traces the multi-contact term of a step uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
 pub enum EvalMode {
     /// The previous step's traces (docs/model.md Eq. 23; the default).
     Lagged,
@@ -60,34 +61,38 @@ impl Evaluation {
     /// Check every parameter and the combination with the law's options; the error names the
     /// parameter by its deck name.
     pub fn validate(&self, options: &Options) -> Result<(), ParamError> {
+        use super::table::{MC_FLOOR, MC_RELAX, MC_SWEEPS, MC_TOL};
         let (lo, hi) = Self::TOLERANCE_RANGE;
-        check("mc_tol", self.tolerance, "[1e-15, 1e-3]", |v| {
-            (lo..=hi).contains(&v)
-        })?;
-        check(
-            "mc_sweeps",
-            self.max_sweeps as f64,
-            "an integer in 1..=1000",
-            |v| v >= 1.0 && v <= Self::MAX_SWEEPS_LIMIT as f64,
-        )?;
-        check("mc_relax", self.relaxation, "(0, 2)", |v| {
-            v > 0.0 && v < 2.0
-        })?;
-        check("mc_floor", self.trace_floor, ">= 0 Pa", |v| v >= 0.0)?;
+        let sweeps = self.max_sweeps as f64;
+        let (t, r, f) = (self.tolerance, self.relaxation, self.trace_floor);
+        for (row, value, ok) in [
+            (MC_TOL, t, (lo..=hi).contains(&t)),
+            (
+                MC_SWEEPS,
+                sweeps,
+                (1.0..=Self::MAX_SWEEPS_LIMIT as f64).contains(&sweeps),
+            ),
+            (MC_RELAX, r, r > 0.0 && r < 2.0),
+            (MC_FLOOR, f, f >= 0.0),
+        ] {
+            check(row.name, value, row.allowed(), |_| ok)?;
+        }
         if self.mode == EvalMode::Consistent && options.pressure == PressureMode::Lateral {
             return Err(ParamError {
-                name: "mc_eval",
+                name: super::table::MC_EVAL.name,
                 value: f64::NAN,
                 allowed: "lagged with the lateral pressure (the consistent sweeps solve for the \
-                          scalar traces of the trace variant only)",
+                          scalar traces of the trace variant only)"
+                    .into(),
             });
         }
         if self.mode == EvalMode::Consistent && options.mc_volume != VolumeMode::Sphere {
             return Err(ParamError {
-                name: "mc_eval",
+                name: super::table::MC_EVAL.name,
                 value: f64::NAN,
                 allowed: "lagged with mc_volume lens|local (the consistent sweeps solve with the \
-                          sphere volume only)",
+                          sphere volume only)"
+                    .into(),
             });
         }
         Ok(())
@@ -95,10 +100,7 @@ impl Evaluation {
 
     /// The deck words of the mode.
     pub fn mode_name(&self) -> &'static str {
-        match self.mode {
-            EvalMode::Lagged => "lagged",
-            EvalMode::Consistent => "consistent",
-        }
+        super::table::MC_EVAL.name_of(self.mode as u8)
     }
 
     /// For the run's law line: `mc_eval=lagged`, or the mode with its sweep parameters.
@@ -133,17 +135,14 @@ impl Default for Evaluation {
 
 impl fmt::Display for EvalMode {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            EvalMode::Lagged => "lagged",
-            EvalMode::Consistent => "consistent",
-        })
+        f.write_str(super::table::MC_EVAL.name_of(*self as u8))
     }
 }
 
 fn check(
     name: &'static str,
     value: f64,
-    allowed: &'static str,
+    allowed: String,
     ok: impl Fn(f64) -> bool,
 ) -> Result<(), ParamError> {
     if value.is_finite() && ok(value) {
@@ -152,7 +151,7 @@ fn check(
         Err(ParamError {
             name,
             value,
-            allowed,
+            allowed: allowed.into(),
         })
     }
 }

@@ -8,45 +8,19 @@ use crate::deck::command::{
     GranularModel, NormalModel, PropertyValue, RollingModel, TangentialModel,
 };
 use crate::engine::LawTable;
-use crate::law::table::{Need, MATERIAL_PARAMS, PAIR_PARAMS, YOUNGS_MODULUS};
+use crate::law::table::{
+    setting, settings_of, Need, Value, CHARACTERISTIC_VELOCITY, MATERIAL_PARAMS, MODEL_HERTZ,
+    MODEL_HOOKE, MODEL_MCDEM, ONE_SIDED, PAIR_PARAMS, ROLLING, TANGENTIAL, YOUNGS_MODULUS,
+};
 use crate::law::{
-    AreaMode, CdtForce, CombineMode, EvalMode, Evaluation, Exponent, K2Mode, Material, Options,
-    PairCoefficients, PairKind, PairLaw, PressureMode, ResetMode, Rolling, Tangential, VolumeMode,
-    WallMode,
+    Evaluation, Exponent, Material, Options, PairCoefficients, PairKind, PairLaw, Rolling,
+    Tangential, WallMode,
 };
 
 /// LIGGGHTS' Young's modulus limits without `soft_particles yes` / `hard_particles yes`, Pa.
 pub const SOFT_LIMIT: f64 = 5e6;
 /// See [`SOFT_LIMIT`].
 pub const HARD_LIMIT: f64 = 1e9;
-
-/// Model settings accepted by `model mcdem` (the plugin's list).
-pub const MCDEM_SETTINGS: &[&str] = &[
-    "overlap_exponent",
-    "k2_mode",
-    "reset",
-    "mc_wall",
-    "mc_area",
-    "mc_combine",
-    "mc_eval",
-    "mc_tol",
-    "mc_sweeps",
-    "mc_relax",
-    "mc_floor",
-    "mc_volume",
-    "pressure",
-    "cdt_force",
-    "tangential_damping",
-    "limitForce",
-    "clamp_pressure",
-    "torsionTorque",
-    "one_sided",
-];
-/// Model settings accepted by `model hertz`.
-pub const HERTZ_SETTINGS: &[&str] = &["tangential_damping", "limitForce", "torsionTorque"];
-/// Model settings accepted by `model hooke` (LIGGGHTS' `viscous`, `ktToKnUser` and the heating
-/// and energy switches are not supported).
-pub const HOOKE_SETTINGS: &[&str] = &["tangential_damping", "limitForce", "torsionTorque"];
 
 /// The global properties defined so far, by name.
 #[derive(Clone, Debug, Default)]
@@ -153,126 +127,81 @@ impl Properties {
     }
 }
 
-/// The law options of a model chain (`wall` selects the settings that apply to walls).
+/// The law options of a model chain: its tangential and rolling models and its settings, each
+/// looked up in the law's table ([`crate::law::table::SETTINGS`]), which says the models that
+/// accept it and the values it takes.
 pub fn options(model: &GranularModel) -> Result<Options, String> {
-    let mut o = Options {
-        tangential: match model.tangential {
-            TangentialModel::History => Tangential::History,
-            TangentialModel::NoHistory => Tangential::NoHistory,
-            TangentialModel::Off => Tangential::Off,
-        },
-        rolling: match model.rolling {
-            RollingModel::Cdt => Rolling::Cdt,
-            RollingModel::Epsd2 => Rolling::Epsd2,
-            RollingModel::Off => Rolling::Off,
-        },
-        ..Options::default()
-    };
-    let (name, allowed) = match model.normal {
-        NormalModel::Mcdem => ("mcdem", MCDEM_SETTINGS),
-        NormalModel::Hertz => ("hertz", HERTZ_SETTINGS),
-        NormalModel::Hooke => ("hooke", HOOKE_SETTINGS),
-    };
+    let mut o = Options::default();
+    let chain = [
+        (TANGENTIAL, tangential_name(model.tangential)),
+        (ROLLING, rolling_name(model.rolling)),
+    ];
+    for (row, value) in chain {
+        row.apply(&mut o, value).map_err(|e| e.to_string())?;
+    }
+    let (name, bit) = model_name(model.normal);
     if model.normal == NormalModel::Hooke {
         o.exponent = Exponent::Linear;
     }
     for (key, value) in &model.settings {
-        if !allowed.contains(&key.as_str()) {
-            return Err(format!(
+        let row = settings_of(bit).find(|s| s.name == key).ok_or_else(|| {
+            let names: Vec<&str> = settings_of(bit).map(|s| s.name).collect();
+            format!(
                 "'{key}' is not a setting of model {name} (supported: {})",
-                allowed.join(" ")
-            ));
-        }
-        let choice = |choices: &[&str]| -> Result<usize, String> {
-            choices.iter().position(|c| c == value).ok_or_else(|| {
-                format!(
-                    "{key} '{value}': the value must be one of {}",
-                    choices.join("|")
-                )
-            })
-        };
-        let on_off = || -> Result<bool, String> {
-            match value.as_str() {
-                "on" | "yes" => Ok(true),
-                "off" | "no" => Ok(false),
-                _ => Err(format!("{key} '{value}': the value must be on or off")),
-            }
-        };
-        match key.as_str() {
-            "overlap_exponent" => {
-                o.exponent = match choice(&["1.5", "3/2", "1"])? {
-                    2 => Exponent::Linear,
-                    _ => Exponent::ThreeHalves,
-                }
-            }
-            "k2_mode" => {
-                o.k2_mode = [K2Mode::Growing, K2Mode::Constant][choice(&["growing", "constant"])?]
-            }
-            "reset" => {
-                o.reset = [
-                    ResetMode::Liggghts,
-                    ResetMode::SelfConsistent,
-                    ResetMode::LiggghtsLinearBug,
-                ][choice(&["liggghts", "self_consistent", "liggghts_linear_bug"])?]
-            }
-            "mc_wall" => o.mc_wall = [WallMode::Off, WallMode::Mirror][choice(&["off", "mirror"])?],
-            "mc_area" => o.mc_area = [AreaMode::Hertz, AreaMode::Lens][choice(&["hertz", "lens"])?],
-            "mc_combine" => {
-                o.mc_combine =
-                    [CombineMode::Sum, CombineMode::Average][choice(&["sum", "average"])?]
-            }
-            "mc_volume" => {
-                o.mc_volume = [VolumeMode::Sphere, VolumeMode::Lens, VolumeMode::Local]
-                    [choice(&["sphere", "lens", "local"])?]
-            }
-            "pressure" => {
-                o.pressure =
-                    [PressureMode::Trace, PressureMode::Lateral][choice(&["trace", "lateral"])?]
-            }
-            "cdt_force" => {
-                o.cdt_force = [CdtForce::ElasticActual, CdtForce::LiggghtsVirgin]
-                    [choice(&["elastic_actual", "liggghts_virgin"])?]
-            }
-            "tangential_damping" => o.tangential_damping = on_off()?,
-            "limitForce" => o.limit_force = on_off()?,
-            "clamp_pressure" => o.clamp_pressure = on_off()?,
-            // the time evaluation and its sweeps: [`evaluation`]
-            "mc_eval" | "mc_tol" | "mc_sweeps" | "mc_relax" | "mc_floor" => {}
-            // the wall's geometry, not the law: [`one_sided`]
-            "one_sided" => {
-                on_off()?;
-            }
-            _ => {
-                // torsionTorque (shared with rolling_friction cdt)
-                o.torsion_torque = on_off()?;
-            }
-        }
+                names.join(" ")
+            )
+        })?;
+        row.apply(&mut o, value).map_err(|e| e.to_string())?;
     }
     Ok(o)
+}
+
+/// The deck's name and the table's bit of a normal model.
+fn model_name(normal: NormalModel) -> (&'static str, u8) {
+    match normal {
+        NormalModel::Mcdem => ("mcdem", MODEL_MCDEM),
+        NormalModel::Hertz => ("hertz", MODEL_HERTZ),
+        NormalModel::Hooke => ("hooke", MODEL_HOOKE),
+    }
+}
+
+/// The table's value of the chain's tangential model (the deck's words are the table's: the
+/// parser's enum carries the choice).
+fn tangential_name(t: TangentialModel) -> &'static str {
+    TANGENTIAL.name_of(match t {
+        TangentialModel::History => Tangential::History,
+        TangentialModel::NoHistory => Tangential::NoHistory,
+        TangentialModel::Off => Tangential::Off,
+    } as u8)
+}
+
+/// The table's value of the chain's rolling model.
+fn rolling_name(r: RollingModel) -> &'static str {
+    ROLLING.name_of(match r {
+        RollingModel::Cdt => Rolling::Cdt,
+        RollingModel::Epsd2 => Rolling::Epsd2,
+        RollingModel::Off => Rolling::Off,
+    } as u8)
 }
 
 /// Setting `one_sided on|off` of a mesh wall's model chain (default off): the contact of a
 /// flat mesh is mirrored to its front side when a centre is behind it (docs/compaction.md
 /// "One-sided plates"). Geometry of the wall, not part of the law: [`same_law`] ignores it.
 pub fn one_sided(model: &GranularModel) -> Result<bool, String> {
-    let mut on = false;
+    let mut on = ONE_SIDED.parse(ONE_SIDED.default);
     for (key, value) in &model.settings {
-        if key == "one_sided" {
-            on = match value.as_str() {
-                "on" | "yes" => true,
-                "off" | "no" => false,
-                _ => return Err(format!("one_sided '{value}': the value must be on or off")),
-            };
+        if key == ONE_SIDED.name {
+            on = ONE_SIDED.parse(value);
         }
     }
-    Ok(on)
+    Ok(on.map_err(|e| e.to_string())? == Value::Code(1))
 }
 
 /// The two chains give the same law: equal but for the wall-geometry setting `one_sided`.
 pub fn same_law(a: &GranularModel, b: &GranularModel) -> bool {
     let strip = |m: &GranularModel| {
         let mut m = m.clone();
-        m.settings.retain(|(k, _)| k != "one_sided");
+        m.settings.retain(|(k, _)| k != ONE_SIDED.name);
         m
     };
     strip(a) == strip(b)
@@ -284,37 +213,9 @@ pub fn same_law(a: &GranularModel, b: &GranularModel) -> bool {
 pub fn evaluation(model: &GranularModel) -> Result<Evaluation, String> {
     let mut e = Evaluation::default();
     for (key, value) in &model.settings {
-        let number = || -> Result<f64, String> {
-            value
-                .parse::<f64>()
-                .map_err(|_| format!("{key} '{value}': the value must be a number"))
-        };
-        match key.as_str() {
-            "mc_eval" => {
-                e.mode = match value.as_str() {
-                    "lagged" => EvalMode::Lagged,
-                    "consistent" => EvalMode::Consistent,
-                    _ => {
-                        return Err(format!(
-                            "mc_eval '{value}': the value must be one of lagged|consistent"
-                        ))
-                    }
-                }
-            }
-            "mc_tol" => e.tolerance = number()?,
-            "mc_sweeps" => {
-                let v = number()?;
-                if !(v >= 1.0 && v <= Evaluation::MAX_SWEEPS_LIMIT as f64 && v.fract() == 0.0) {
-                    return Err(format!(
-                        "mc_sweeps '{value}': the value must be an integer in 1..={}",
-                        Evaluation::MAX_SWEEPS_LIMIT
-                    ));
-                }
-                e.max_sweeps = v as u32;
-            }
-            "mc_relax" => e.relaxation = number()?,
-            "mc_floor" => e.trace_floor = number()?,
-            _ => {}
+        if let Some(row) = setting(key) {
+            row.apply_evaluation(&mut e, value)
+                .map_err(|e| e.to_string())?;
         }
     }
     e.validate(&options(model)?).map_err(|p| p.to_string())?;
@@ -413,7 +314,7 @@ pub fn pair_law(
     let c = coefficients(props, model, &o, a, b, ntypes)?;
     let ev = evaluation(model)?;
     let law = if model.normal == NormalModel::Hooke {
-        let v = props.scalar("characteristicVelocity", "model hooke")?;
+        let v = props.scalar(CHARACTERISTIC_VELOCITY.name, "model hooke")?;
         PairLaw::hooke(&ma, &mb, &c, &o, kind, v)
     } else {
         PairLaw::new(&ma, &mb, &c, &o, kind)
@@ -482,6 +383,7 @@ pub fn law_table(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::law::K2Mode;
 
     fn model(normal: NormalModel, settings: &[(&str, &str)]) -> GranularModel {
         GranularModel {
