@@ -299,4 +299,78 @@ int mcdem_cpp_stability(double overlap, double delta_max, double trace_i, double
     return mcdem_stability_check(*ratio, 0.1, dt, 500, 3, 8, buffer, len);
 }
 
+// The law's table through the ABI, as the LIGGGHTS plugin uses it: every setting's default
+// passes mcdem_setting_check; the options k2_mode constant and limitForce on set by name give
+// the enum values and the law's option line (into buffer). Returns the number of settings, or
+// -1 when a check fails.
+int mcdem_cpp_settings(char *buffer, size_t len) {
+    const int n = mcdem_setting_count();
+    char message[256];
+    for (int k = 0; k < n; ++k) {
+        mcdem_setting_info info;
+        if (mcdem_setting_describe(k, &info) != MCDEM_OK) return -1;
+        if (mcdem_setting_check(info.name, info.default_value, message, sizeof message) != MCDEM_OK)
+            return -1;
+    }
+    mcdem_setting_info past;
+    if (mcdem_setting_describe(n, &past) != MCDEM_ERR_INVALID_PARAMETER) return -1;
+    mcdem_options o;
+    mcdem_options_default(&o);
+    if (mcdem_option_set(&o, "k2_mode", "constant", message, sizeof message) != MCDEM_OK ||
+        mcdem_option_set(&o, "limitForce", "on", message, sizeof message) != MCDEM_OK)
+        return -1;
+    if (o.k2_mode != MCDEM_K2_CONSTANT || o.limit_force != 1) return -1;
+    if (mcdem_options_describe(&o, buffer, len) != MCDEM_OK) return -1;
+    return n;
+}
+
+// A value the setting `name` does not take: the status of mcdem_option_set, its message in
+// buffer; the options are left as they were (-1 if not).
+int mcdem_cpp_option_error(const char *name, const char *value, char *buffer, size_t len) {
+    mcdem_options o, before;
+    mcdem_options_default(&o);
+    before = o;
+    const int status = mcdem_option_set(&o, name, value, buffer, len);
+    return std::memcmp(&o, &before, sizeof o) == 0 ? status : -1;
+}
+
+// The paper's pair (beta 1.3) with every parameter set by its name from the table's list:
+// the defaults where the table has one, else the paper's value; returns mcdem_law_new's
+// status (message in buffer), the number of parameters in *count.
+int mcdem_cpp_parameters_by_name(int *count, char *buffer, size_t len) {
+    const mcdem_pair_coefficients want = paper(0.352, 1.3);
+    mcdem_material m;
+    mcdem_pair_coefficients c;
+    std::memset(&m, 0, sizeof m);
+    std::memset(&c, 0, sizeof c);
+    *count = mcdem_parameter_count();
+    const mcdem_material p = particle();
+    for (int k = 0; k < *count; ++k) {
+        mcdem_parameter_info info;
+        if (mcdem_parameter_describe(k, &info) != MCDEM_OK) return -1;
+        double value = info.has_default ? info.default_value : 0.0;
+        const std::string name(info.name);
+        if (name == "youngsModulus") value = p.youngs_modulus;
+        if (name == "poissonsRatio") value = p.poissons_ratio;
+        if (name == "coefficientRestitution") value = want.coefficient_restitution;
+        if (name == "coefficientFriction") value = want.coefficient_friction;
+        if (name == "UnloadingStiffness") value = want.unloading_stiffness;
+        if (name == "coefficientAdhesionStiffness") value = want.adhesion_stiffness;
+        if (name == "coefficientPlasticityDepth") value = want.plasticity_depth;
+        if (name == "multicontactPrefactor") value = want.multicontact_prefactor;
+        const int status = mcdem_parameter_set(&m, &c, info.name, value, buffer, len);
+        if (status != MCDEM_OK) return status;
+    }
+    if (c.unloading_stiffness != 120.0 || c.multicontact_prefactor != 1.3 ||
+        m.youngs_modulus != p.youngs_modulus)
+        return -1;
+    mcdem_options o;
+    mcdem_options_default(&o);
+    mcdem_law *law = nullptr;
+    const int status = mcdem_law_new(&m, &m, &c, &o, 0, &law, buffer, len);
+    mcdem_law_free(law);
+    if (status != MCDEM_OK) return status;
+    return mcdem_parameter_set(&m, &c, "youngModulus", 1.0, buffer, len);
+}
+
 }  // extern "C"

@@ -24,7 +24,7 @@ extern "C" {
 #endif
 
 /** Version of this ABI; bump when a struct layout or a function signature changes. */
-#define MCDEM_ABI_VERSION 7
+#define MCDEM_ABI_VERSION 8
 
 /** Number of doubles of per-contact history (mcdem_history viewed as a flat array). */
 #define MCDEM_HISTORY_LEN 7
@@ -447,6 +447,116 @@ mcdem_status mcdem_stress_volume(int32_t mode, double radius, const double sums[
  *  trace contribution `stress` (mcdem_normal_output stress_i or stress_j) and the contact's
  *  unit normal. */
 void mcdem_stress_tensor_contribution(double stress, const double normal[3], double out[6]);
+
+
+/* ---------------------------------------------------------------------------------------------
+ * The law's table of parameters and settings (src/law/table.rs): a client names nothing itself.
+ * It lists them (mcdem_parameter_describe, mcdem_setting_describe), sets parameters and options
+ * by their names (mcdem_parameter_set, mcdem_option_set) and checks a deck's value
+ * (mcdem_setting_check); the messages are mcdem run's. The strings of the descriptions are
+ * static (NUL-terminated, valid for the life of the program).
+ * ------------------------------------------------------------------------------------------- */
+
+/** When a deck must give a pair parameter (mcdem_parameter_info.need). */
+typedef enum mcdem_need {
+    /** Always. */
+    MCDEM_NEED_ALWAYS = 0,
+    /** With a tangential model, or the mcdem normal model. */
+    MCDEM_NEED_FRICTION = 1,
+    /** With a rolling model. */
+    MCDEM_NEED_ROLLING = 2,
+    /** With the mcdem normal model. */
+    MCDEM_NEED_MCDEM = 3,
+    /** Never: the default stands where it is not given (the mcdem normal model reads it). */
+    MCDEM_NEED_OPTIONAL = 4,
+    /** With the linear overlap exponent (and then only). */
+    MCDEM_NEED_LINEAR_EXPONENT = 5
+} mcdem_need;
+
+/** One parameter of the law (a LIGGGHTS global property). */
+typedef struct mcdem_parameter_info {
+    const char *name;        /**< the property's name, e.g. "UnloadingStiffness" */
+    const char *symbol;      /**< its symbol in docs/model.md, e.g. "k2/k1" */
+    const char *unit;        /**< SI unit ("1" for a ratio) */
+    const char *allowed;     /**< the allowed range in words, as the messages say it */
+    const char *description; /**< what it is */
+    double default_value;    /**< the value where it is not given (has_default = 1) */
+    int32_t has_default;     /**< 1 if default_value applies, 0: required */
+    int32_t need;            /**< mcdem_need (pair parameters) */
+    int32_t per_type;        /**< 1: per atom type (mcdem_material); 0: per type pair */
+} mcdem_parameter_info;
+
+/** Number of parameters: the per-type ones first, then the per-type-pair ones. */
+int32_t mcdem_parameter_count(void);
+
+/** Describe parameter `index` (0 .. mcdem_parameter_count() - 1) into `info`;
+ *  MCDEM_ERR_INVALID_PARAMETER for another index. */
+mcdem_status mcdem_parameter_describe(int32_t index, mcdem_parameter_info *info);
+
+/** Set the parameter `name` to `value` in `material` (a per-type parameter) or in
+ *  `coefficients` (a per-type-pair one; the other pointer may be NULL). The range is checked by
+ *  mcdem_law_new; an unknown name is MCDEM_ERR_INVALID_PARAMETER with a message. */
+mcdem_status mcdem_parameter_set(mcdem_material *material, mcdem_pair_coefficients *coefficients,
+                                 const char *name, double value, char *message,
+                                 size_t message_len);
+
+/** What a setting's value may be (mcdem_setting_info.kind). */
+typedef enum mcdem_setting_kind {
+    /** One of a list of names. */
+    MCDEM_SETTING_CHOICE = 0,
+    /** A switch: on|off (or yes|no), LIGGGHTS' on/off settings. */
+    MCDEM_SETTING_ON_OFF = 1,
+    /** A number. */
+    MCDEM_SETTING_NUMBER = 2
+} mcdem_setting_kind;
+
+/** The normal models of mcdem_setting_info.models (bits). */
+#define MCDEM_MODEL_MCDEM 1
+#define MCDEM_MODEL_HERTZ 2
+#define MCDEM_MODEL_HOOKE 4
+
+/** One setting of a model chain (`KEYWORD VALUE` after the model keywords of pair_style gran or
+ *  fix wall/gran): an option of the law, the multi-contact evaluation or the wall's geometry. */
+typedef struct mcdem_setting_info {
+    const char *name;          /**< the deck's keyword, e.g. "k2_mode" */
+    const char *field;         /**< the name in the law's option line (a field of mcdem_options) */
+    const char *values;        /**< the allowed values in words: "one of a|b", "on or off", a range */
+    const char *default_value; /**< the default, as a deck writes it */
+    const char *description;   /**< what it is */
+    int32_t kind;              /**< mcdem_setting_kind */
+    int32_t models;            /**< the normal models that accept it (MCDEM_MODEL_* bits) */
+    int32_t by_model;          /**< 1: given by the chain's own keyword (tangential, rolling_friction) */
+    int32_t plugin;            /**< 1: the LIGGGHTS plugin implements it; 0: mcdem run only */
+    int32_t option;            /**< 1: a field of mcdem_options, set by mcdem_option_set */
+} mcdem_setting_info;
+
+/** Number of settings. */
+int32_t mcdem_setting_count(void);
+
+/** Describe setting `index` (0 .. mcdem_setting_count() - 1) into `info`;
+ *  MCDEM_ERR_INVALID_PARAMETER for another index. */
+mcdem_status mcdem_setting_describe(int32_t index, mcdem_setting_info *info);
+
+/** The name the law writes for the value `code` of the choice or on/off setting `index` (static;
+ *  NULL if there is none). The options' rows come first, in the order of the fields of
+ *  mcdem_options: the row of a field is offsetof(mcdem_options, field) / sizeof(int32_t). */
+const char *mcdem_setting_value_name(int32_t index, int32_t code);
+
+/** Check the deck's `value` of the setting `name`: MCDEM_OK, or MCDEM_ERR_INVALID_PARAMETER with
+ *  the message naming the setting and what it takes (e.g. "k2_mode 'x': the value must be one of
+ *  growing|constant"), also for a name that is no setting. */
+mcdem_status mcdem_setting_check(const char *name, const char *value, char *message,
+                                 size_t message_len);
+
+/** Set the option `name` of `options` from the deck's `value`, checked as mcdem_setting_check;
+ *  a setting that is not a field of mcdem_options is checked only. */
+mcdem_status mcdem_option_set(mcdem_options *options, const char *name, const char *value,
+                              char *message, size_t message_len);
+
+/** The law's option line of `options` ("exponent=3/2 k2_mode=growing ...", as mcdem run prints
+ *  it), NUL-terminated and truncated to `text_len` bytes; an invalid code is reported as
+ *  mcdem_law_new reports it. */
+mcdem_status mcdem_options_describe(const mcdem_options *options, char *text, size_t text_len);
 
 #ifdef __cplusplus
 }

@@ -128,7 +128,7 @@ fn plugin_refuses_consistent_and_accepts_lagged() {
             );
         } else {
             assert!(out.status.success(), "{text}");
-            assert!(text.contains("mc_eval lagged"), "{text}");
+            assert!(text.contains("mc_eval=lagged"), "{text}");
         }
     }
 }

@@ -84,6 +84,11 @@ fn files(dir: &Path, ext: &[&str], out: &mut Vec<PathBuf>) {
 /// The code lines of a file: without comments (`//` to the end of the line, `/* … */` and
 /// `*`-continued comment lines) and, in Rust, without the `#[cfg(test)]` module at its end.
 fn code_lines(path: &Path) -> Vec<(usize, String)> {
+    code_lines_keeping(path, false)
+}
+
+/// [`code_lines`], the string literals kept when `strings`.
+fn code_lines_keeping(path: &Path, strings: bool) -> Vec<(usize, String)> {
     let text = std::fs::read_to_string(path).unwrap();
     let rust = path.extension().is_some_and(|e| e == "rs");
     let mut out = Vec::new();
@@ -115,7 +120,11 @@ fn code_lines(path: &Path) -> Vec<(usize, String)> {
             l.truncate(c);
         }
         // string literals are messages, not formulas
-        let code: String = l.split('"').step_by(2).collect::<Vec<_>>().join("\"\"");
+        let code: String = if strings {
+            l
+        } else {
+            l.split('"').step_by(2).collect::<Vec<_>>().join("\"\"")
+        };
         if !code.trim().is_empty() {
             out.push((k + 1, code));
         }
@@ -161,6 +170,91 @@ fn the_plugin_calls_the_law_and_writes_none_of_its_formulas() {
         found.is_empty(),
         "formulas in the LIGGGHTS plugin (call the law through cpp/mcdem.h):\n{}",
         found.join("\n")
+    );
+}
+
+/// The names of the law's table that only the table may spell: the settings' keywords and
+/// their distinctive values (those with an underscore: `self_consistent`, …), the parameters'
+/// names, and any two values of one setting side by side (a table of choices). Left out: the
+/// model chain's own keywords (`tangential history`, `rolling_friction cdt`: LIGGGHTS' words,
+/// parsed by src/deck and by LIGGGHTS) and the wall-geometry setting `one_sided`, which the
+/// deck runner and the plugin implement themselves; in the plugin also youngsModulus and
+/// poissonsRatio, which LIGGGHTS' property registry takes with its own creator functions.
+fn table_names(plugin: bool) -> (Vec<String>, Vec<Vec<String>>) {
+    use mcdem::law::table::{Given, Target, MATERIAL_PARAMS, PAIR_PARAMS, SETTINGS};
+    let mut names = Vec::new();
+    let mut groups = Vec::new();
+    for s in SETTINGS.iter() {
+        if s.given == Given::Model || matches!(s.target, Target::Geometry) {
+            continue;
+        }
+        names.push(s.name.to_string());
+        let values: Vec<String> = s
+            .choices()
+            .unwrap_or_default()
+            .iter()
+            .map(|c| c.name.to_string())
+            .collect();
+        names.extend(values.iter().filter(|v| v.contains('_')).cloned());
+        if !matches!(s.values, mcdem::law::table::Values::OnOff) {
+            groups.push(values);
+        }
+    }
+    names.extend(PAIR_PARAMS.iter().map(|p| p.name.to_string()));
+    if !plugin {
+        names.extend(MATERIAL_PARAMS.iter().map(|p| p.name.to_string()));
+    }
+    (names, groups)
+}
+
+/// `file:line: name` for every name of the table spelt as a string literal under `dirs`.
+fn name_findings(dirs: &[&str], ext: &[&str], plugin: bool) -> Vec<String> {
+    let (names, groups) = table_names(plugin);
+    let mut paths = Vec::new();
+    for d in dirs {
+        files(&root().join(d), ext, &mut paths);
+    }
+    paths.sort();
+    let mut found = Vec::new();
+    for p in &paths {
+        let name = p.strip_prefix(root()).unwrap().display().to_string();
+        for (n, line) in code_lines_keeping(p, true) {
+            let quoted = |w: &String| line.contains(&format!("\"{w}\""));
+            for w in names.iter().filter(|w| quoted(w)) {
+                found.push(format!("{name}:{n}: \"{w}\" in {}", line.trim()));
+            }
+            for g in &groups {
+                if g.iter().filter(|w| quoted(w)).count() >= 2 {
+                    found.push(format!(
+                        "{name}:{n}: values of one setting in {}",
+                        line.trim()
+                    ));
+                }
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn the_parameter_and_option_names_live_in_the_law_s_table_only() {
+    let mut found = name_findings(&["src/run", "src/cli"], &["rs"], false);
+    found.extend(name_findings(&["liggghts-plugin/src"], &["h", "cpp"], true));
+    assert!(
+        found.is_empty(),
+        "names of the law's table outside src/law/table.rs (look them up in the table, or in \
+         the plugin through mcdem_setting_describe / mcdem_parameter_describe):\n{}",
+        found.join("\n")
+    );
+    // the scanner finds them where they are
+    let law = name_findings(&["src/law"], &["rs"], false);
+    assert!(
+        law.iter().any(|f| f.contains("\"self_consistent\"")),
+        "{law:?}"
+    );
+    assert!(
+        law.iter().any(|f| f.contains("\"UnloadingStiffness\"")),
+        "{law:?}"
     );
 }
 

@@ -69,6 +69,14 @@ extern "C" {
         buffer: *mut c_char,
         len: usize,
     ) -> i32;
+    pub fn mcdem_cpp_settings(buffer: *mut c_char, len: usize) -> i32;
+    pub fn mcdem_cpp_option_error(
+        name: *const c_char,
+        value: *const c_char,
+        buffer: *mut c_char,
+        len: usize,
+    ) -> i32;
+    pub fn mcdem_cpp_parameters_by_name(count: *mut i32, buffer: *mut c_char, len: usize) -> i32;
 }
 
 /// A message buffer's text up to its NUL.

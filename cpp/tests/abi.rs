@@ -315,3 +315,52 @@ fn lean_normal_call_equals_the_rust_law_and_keeps_its_constants_current() {
     }
     assert!(f[change] != f[change - 1] && f[change] > 0.0);
 }
+
+/// The law's table seen from C++: every setting listed and its default accepted, options set by
+/// name, the option line of mcdem run.
+#[test]
+fn settings_by_name_through_the_table() {
+    let mut buf = [0u8; 512];
+    let n = unsafe { mcdem_cpp_settings(buf.as_mut_ptr().cast(), buf.len()) };
+    assert_eq!(n as usize, mcdem::law::table::SETTINGS.len());
+    let o = Options {
+        k2_mode: mcdem::law::K2Mode::Constant,
+        limit_force: true,
+        ..Options::default()
+    };
+    assert_eq!(message(&buf), o.describe());
+}
+
+/// A bad value or name: MCDEM_ERR_INVALID_PARAMETER, the message naming the setting and what it
+/// takes, the options untouched.
+#[test]
+fn a_bad_setting_names_the_key_and_the_values() {
+    for (name, value, want) in [
+        (c"reset", c"sometimes", "reset 'sometimes': the value must be one of liggghts|self_consistent|liggghts_linear_bug"),
+        (c"limitForce", c"maybe", "limitForce 'maybe': the value must be on or off"),
+        (c"k2mode", c"constant", "'k2mode' is not a setting of the mcdem law (settings: overlap_exponent k2_mode"),
+    ] {
+        let mut buf = [0u8; 512];
+        let status = unsafe {
+            mcdem_cpp_option_error(name.as_ptr(), value.as_ptr(), buf.as_mut_ptr().cast(), buf.len())
+        };
+        assert_eq!(status, 1, "MCDEM_ERR_INVALID_PARAMETER");
+        assert!(message(&buf).starts_with(want), "{}", message(&buf));
+    }
+}
+
+/// Every parameter set by its name from the list gives a valid law; an unknown name is refused
+/// with the list.
+#[test]
+fn parameters_by_name_through_the_table() {
+    let (mut count, mut buf) = (0, [0u8; 512]);
+    let status =
+        unsafe { mcdem_cpp_parameters_by_name(&mut count, buf.as_mut_ptr().cast(), buf.len()) };
+    assert_eq!(count, 11);
+    assert_eq!(status, 1, "{}", message(&buf));
+    assert!(
+        message(&buf).starts_with("'youngModulus' is not a parameter of the mcdem law (parameters: youngsModulus poissonsRatio coefficientRestitution"),
+        "{}",
+        message(&buf)
+    );
+}

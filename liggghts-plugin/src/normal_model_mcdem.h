@@ -49,33 +49,27 @@
  *     forward-communicated); [8..13] their accumulator sum l Fn_el n (x) n. Rotated with [1]
  *     above, by the same rules.
  *
- * Material parameters: fix property/global youngsModulus, poissonsRatio (peratomtype);
- * coefficientRestitution, coefficientFriction, coefficientRollingFriction (rolling cdt or epsd2 only),
- * UnloadingStiffness (k2/k1), coefficientAdhesionStiffness (kc/k1), coefficientPlasticityDepth
- * (phi_f), multicontactPrefactor (beta), pullOffForce (F0, optional, default 0),
- * LoadingStiffness (k1, N/m, overlap_exponent 1 only) — all peratomtypepair.
- *
- * Model settings (after the model keywords on pair_style gran / fix wall/gran):
- *   overlap_exponent 1.5|3/2|1                        (default 1.5)
- *   k2_mode growing|constant                          (default growing)
- *   reset liggghts|self_consistent|liggghts_linear_bug (default liggghts)
- *   mc_wall off|mirror                                (default off; wall contacts only)
- *   mc_area hertz|lens                                (default hertz: A = pi R* delta)
- *   mc_combine sum|average                            (default sum: P = (T_i + T_j)/3)
- *   mc_volume sphere|lens|local                       (default sphere: V_i = 4/3 pi R^3)
- *   pressure trace|lateral                            (default trace: Eq. 20; lateral Eq. 24)
- *   mc_eval lagged|consistent                         (default lagged; consistent, the in-step
- *                                                     sweeps of docs/model.md 11.3, is refused:
- *                                                     only mcdem run implements it so far)
- *   cdt_force elastic_actual|liggghts_virgin          (default elastic_actual)
- *   tangential_damping on|off (default on), limitForce on|off (default off),
- *   clamp_pressure on|off (default off), torsionTorque on|off (default off, shared with cdt and epsd2)
+ * Parameters and settings come from the law's table (src/law/table.rs, listed in
+ * docs/parameters.md) through the C ABI, so that this model names none of them itself:
+ *   - the per-type-pair parameters (fix property/global NAME peratomtypepair N ...), each read
+ *     when the table's `need` says the model needs it (mcdem_parameter_describe) and set by
+ *     name into the law's coefficients (mcdem_parameter_set); youngsModulus and poissonsRatio
+ *     come through LIGGGHTS' property registry, as for LIGGGHTS' own models;
+ *   - the settings after the model keywords on pair_style gran / fix wall/gran
+ *     (mcdem_setting_describe): on/off ones as LIGGGHTS on/off settings (torsionTorque and
+ *     tangential_damping shared with LIGGGHTS' tangential and rolling models), the others
+ *     checked by the law when the deck is read (mcdem_setting_check, the messages of mcdem
+ *     run) and set into mcdem_options by name (mcdem_option_set). A setting the plugin does
+ *     not implement (the consistent evaluation and its sweep parameters) is refused unless it
+ *     keeps its default.
  */
 #ifndef MCDEM_NORMAL_MODEL_MCDEM_H
 #define MCDEM_NORMAL_MODEL_MCDEM_H
 
 #include <algorithm>
 #include <climits>
+#include <cstddef>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -149,19 +143,13 @@ struct SettingsTable {
 template struct ExposeMember<SettingsTable, &Settings::settings>;
 }  // namespace detail
 
-/** One named value of a ChoiceSetting. */
-struct Choice {
-    const char *name;
-    int value;
-};
-
-/** A keyword followed by one of a fixed list of names, e.g. `k2_mode constant`. */
-class ChoiceSetting : public Setting {
+/** A keyword followed by a value that the law's table checks, e.g. `k2_mode constant`. */
+class TableSetting : public Setting {
 public:
-    ChoiceSetting(const std::string &keyword, const Choice *choices, int count, int default_value)
-        : Setting(keyword, 1), choices_(choices, choices + count), value_(default_value) {}
+    TableSetting(const std::string &keyword, const char *default_value, const char *values)
+        : Setting(keyword, 1), value_(default_value), values_(values) {}
 
-    void add_target(int &target) {
+    void add_target(std::string &target) {
         targets_.push_back(&target);
         target = value_;
     }
@@ -169,81 +157,61 @@ public:
     int parseArguments(char **args) {
         if (name != args[0]) return 0;
         if (args[1] == NULL) {
-            error_message = "mcdem: keyword '" + name + "' needs a value: " + alternatives();
+            error_message = "mcdem: keyword '" + name + "' needs a value: " + values_;
             return -1;
         }
-        for (size_t k = 0; k < choices_.size(); ++k) {
-            if (std::strcmp(args[1], choices_[k].name) == 0) {
-                value_ = choices_[k].value;
-                for (size_t t = 0; t < targets_.size(); ++t) *targets_[t] = value_;
-                return 2;
-            }
+        char message[MESSAGE_LEN];
+        if (mcdem_setting_check(name.c_str(), args[1], message, sizeof message) != MCDEM_OK) {
+            error_message = std::string("mcdem: ") + message;
+            return -1;
         }
-        error_message = "mcdem: '" + name + " " + args[1] + "': the value must be one of " +
-                        alternatives();
-        return -1;
+        value_ = args[1];
+        for (size_t t = 0; t < targets_.size(); ++t) *targets_[t] = value_;
+        return 2;
     }
 
-    void print_value(FILE *out) { std::fprintf(out, "%s", name_of(value_)); }
-
-    const char *name_of(int value) const {
-        for (size_t k = 0; k < choices_.size(); ++k)
-            if (choices_[k].value == value) return choices_[k].name;
-        return "?";
-    }
+    void print_value(FILE *out) { std::fprintf(out, "%s", value_.c_str()); }
 
 private:
-    std::string alternatives() const {
-        std::string s;
-        for (size_t k = 0; k < choices_.size(); ++k) s += (k ? "|" : "") + std::string(choices_[k].name);
-        return s;
-    }
-
-    std::vector<Choice> choices_;
-    int value_;
-    std::vector<int *> targets_;
+    std::string value_;
+    std::string values_;
+    std::vector<std::string *> targets_;
 };
 
-/** Adds (or joins) the choice keyword `keyword` in `settings`; `target` receives its value. */
-inline void register_choice(Settings &settings, const char *keyword, int &target,
-                            const Choice *choices, int count, int default_value) {
+/** Adds (or joins) the keyword of setting `info` in `settings`; `target` receives its value. */
+inline void register_table_setting(Settings &settings, const mcdem_setting_info &info,
+                                   std::string &target) {
     std::map<std::string, Setting *> &table = settings.*exposed(detail::SettingsTable());
-    ChoiceSetting *setting = NULL;
-    std::map<std::string, Setting *>::iterator it = table.find(keyword);
+    TableSetting *setting = NULL;
+    std::map<std::string, Setting *>::iterator it = table.find(info.name);
     if (it == table.end()) {
-        setting = new ChoiceSetting(keyword, choices, count, default_value);
-        table[keyword] = setting;  // Settings' destructor deletes it
+        setting = new TableSetting(info.name, info.default_value, info.values);
+        table[info.name] = setting;  // Settings' destructor deletes it
     } else {
-        setting = dynamic_cast<ChoiceSetting *>(it->second);
+        setting = dynamic_cast<TableSetting *>(it->second);
     }
     if (setting) setting->add_target(target);
 }
 
-static const Choice EXPONENT_CHOICES[] = {
-    {"1.5", MCDEM_EXPONENT_THREE_HALVES}, {"3/2", MCDEM_EXPONENT_THREE_HALVES}, {"1", MCDEM_EXPONENT_LINEAR}};
-static const Choice K2_MODE_CHOICES[] = {{"growing", MCDEM_K2_GROWING}, {"constant", MCDEM_K2_CONSTANT}};
-static const Choice RESET_CHOICES[] = {{"liggghts", MCDEM_RESET_LIGGGHTS},
-                                       {"self_consistent", MCDEM_RESET_SELF_CONSISTENT},
-                                       {"liggghts_linear_bug", MCDEM_RESET_LIGGGHTS_LINEAR_BUG}};
-static const Choice MC_WALL_CHOICES[] = {{"off", MCDEM_MC_WALL_OFF}, {"mirror", MCDEM_MC_WALL_MIRROR}};
-static const Choice MC_AREA_CHOICES[] = {{"hertz", MCDEM_AREA_HERTZ}, {"lens", MCDEM_AREA_LENS}};
-static const Choice MC_COMBINE_CHOICES[] = {{"sum", MCDEM_COMBINE_SUM}, {"average", MCDEM_COMBINE_AVERAGE}};
-static const Choice MC_VOLUME_CHOICES[] = {
-    {"sphere", MCDEM_VOLUME_SPHERE}, {"lens", MCDEM_VOLUME_LENS}, {"local", MCDEM_VOLUME_LOCAL}};
-static const Choice PRESSURE_CHOICES[] = {{"trace", MCDEM_PRESSURE_TRACE},
-                                          {"lateral", MCDEM_PRESSURE_LATERAL}};
-/* mc_eval: plugin-local (the C ABI carries no evaluation mode): 0 lagged, 1 consistent. */
-static const int MC_EVAL_LAGGED = 0;
-static const int MC_EVAL_CONSISTENT = 1;
-static const Choice MC_EVAL_CHOICES[] = {{"lagged", MC_EVAL_LAGGED}, {"consistent", MC_EVAL_CONSISTENT}};
-static const Choice CDT_FORCE_CHOICES[] = {{"elastic_actual", MCDEM_CDT_ELASTIC_ACTUAL},
-                                           {"liggghts_virgin", MCDEM_CDT_LIGGGHTS_VIRGIN}};
+/** The table's description of setting `k`. */
+inline mcdem_setting_info setting_info(int k) {
+    mcdem_setting_info info;
+    mcdem_setting_describe(k, &info);
+    return info;
+}
 
-template <size_t N>
-inline const char *choice_name(const Choice (&choices)[N], int value) {
-    for (size_t k = 0; k < N; ++k)
-        if (choices[k].value == value) return choices[k].name;
-    return "?";
+/** Whether this model reads setting `info` from the deck (mcdem's, and not a model keyword). */
+inline bool model_setting(const mcdem_setting_info &info) {
+    return (info.models & MCDEM_MODEL_MCDEM) && !info.by_model;
+}
+
+/** The largest number of settings the model keeps (checked against the table). */
+static const int MAX_SETTINGS = 64;
+
+/** The name of the value `code` of the option `field_offset` (offsetof in mcdem_options). */
+inline const char *option_value_name(size_t field_offset, int code) {
+    const char *name = mcdem_setting_value_name((int)(field_offset / sizeof(int32_t)), code);
+    return name ? name : "?";
 }
 
 /** Finds the mcdemStressTrace fix property/atom, creating it if the deck does not define it. */
@@ -356,22 +324,9 @@ public:
         : NormalModelBase(lmp, hsetup, cmb),
           cmb_(cmb),
           is_wall_(false),
-          exponent_(MCDEM_EXPONENT_THREE_HALVES),
-          k2_mode_(MCDEM_K2_GROWING),
-          reset_(MCDEM_RESET_LIGGGHTS),
-          mc_wall_(MCDEM_MC_WALL_OFF),
-          mc_area_(MCDEM_AREA_HERTZ),
-          mc_combine_(MCDEM_COMBINE_SUM),
-          mc_volume_(MCDEM_VOLUME_SPHERE),
-          pressure_(MCDEM_PRESSURE_TRACE),
-          mc_eval_(mcdem_liggghts::MC_EVAL_LAGGED),
-          cdt_force_(MCDEM_CDT_ELASTIC_ACTUAL),
+          setting_text_(mcdem_setting_count()),
           stress_volume_(MCDEM_VOLUME_SPHERE),
           stress_tensor_(false),
-          tangential_damping_(true),
-          limit_force_(false),
-          clamp_pressure_(false),
-          torsion_torque_(false),
           one_sided_(false),
           tangential_(MCDEM_TANGENTIAL_HISTORY),
           rolling_(MCDEM_ROLLING_OFF),
@@ -393,6 +348,10 @@ public:
         static const char *const names[MCDEM_NORMAL_HISTORY_LEN] = {
             "mcdemDeltaMax", "mcdemRadiusSum", "mcdemRadiusProduct", "mcdemEffectiveRadius",
             "mcdemSqrtEffectiveRadius", "mcdemUnloadingSlope"};
+        if (mcdem_setting_count() > mcdem_liggghts::MAX_SETTINGS)
+            error->all(FLERR, "model mcdem: internal error: the law has more settings than the model keeps");
+        std::fill(setting_flag_, setting_flag_ + mcdem_liggghts::MAX_SETTINGS, false);
+        mcdem_options_default(&options_);
         history_offset_ = hsetup->add_history_value(names[0], "0");
         for (int k = 1; k < MCDEM_NORMAL_HISTORY_LEN; ++k)
             if (hsetup->add_history_value(names[k], "0") != history_offset_ + k)
@@ -403,30 +362,22 @@ public:
 
     void registerSettings(Settings &settings) {
         using namespace mcdem_liggghts;
-        register_choice(settings, "overlap_exponent", exponent_, EXPONENT_CHOICES, 3,
-                        MCDEM_EXPONENT_THREE_HALVES);
-        register_choice(settings, "k2_mode", k2_mode_, K2_MODE_CHOICES, 2, MCDEM_K2_GROWING);
-        register_choice(settings, "reset", reset_, RESET_CHOICES, 3, MCDEM_RESET_LIGGGHTS);
-        register_choice(settings, "mc_wall", mc_wall_, MC_WALL_CHOICES, 2, MCDEM_MC_WALL_OFF);
-        register_choice(settings, "mc_area", mc_area_, MC_AREA_CHOICES, 2, MCDEM_AREA_HERTZ);
-        register_choice(settings, "mc_combine", mc_combine_, MC_COMBINE_CHOICES, 2, MCDEM_COMBINE_SUM);
-        register_choice(settings, "mc_volume", mc_volume_, MC_VOLUME_CHOICES, 3, MCDEM_VOLUME_SPHERE);
-        register_choice(settings, "pressure", pressure_, PRESSURE_CHOICES, 2, MCDEM_PRESSURE_TRACE);
-        register_choice(settings, "mc_eval", mc_eval_, MC_EVAL_CHOICES, 2, MC_EVAL_LAGGED);
-        register_choice(settings, "cdt_force", cdt_force_, CDT_FORCE_CHOICES, 2,
-                        MCDEM_CDT_ELASTIC_ACTUAL);
-        settings.registerOnOff("tangential_damping", tangential_damping_, true);
-        settings.registerOnOff("limitForce", limit_force_, false);
-        settings.registerOnOff("clamp_pressure", clamp_pressure_, false);
-        // the same keyword as LIGGGHTS' rolling_friction cdt and epsd2: both see one value
-        settings.registerOnOff("torsionTorque", torsion_torque_, false);
-        // the wall's geometry, not the law: mirrored contacts behind a flat mesh (see below)
-        settings.registerOnOff("one_sided", one_sided_, false);
+        for (int k = 0; k < mcdem_setting_count(); ++k) {
+            const mcdem_setting_info info = setting_info(k);
+            if (!model_setting(info)) continue;
+            // on/off: LIGGGHTS' own kind, so that a keyword LIGGGHTS' tangential or rolling
+            // model also registers (torsionTorque, tangential_damping) has one value for both
+            if (info.kind == MCDEM_SETTING_ON_OFF)
+                settings.registerOnOff(info.name, setting_flag_[k], std::strcmp(info.default_value, "on") == 0);
+            else
+                register_table_setting(settings, info, setting_text_[k]);
+        }
     }
 
     void postSettings(IContactHistorySetup *, ContactModelBase *cmb) {
         cmb_ = cmb;
         is_wall_ = cmb->is_wall();
+        apply_settings();
         if (one_sided_ && !is_wall_)
             error->all(FLERR, "pair_style gran model mcdem: one_sided is a setting of mesh walls "
                               "(fix wall/gran ... mesh), not of the pair style");
@@ -437,10 +388,10 @@ public:
         if (!is_wall_) {
             mcdem_liggghts::SharedStressSettings &shared = mcdem_liggghts::shared_stress_settings();
             shared.set = true;
-            shared.volume = mc_volume_;
-            shared.tensor = pressure_ == MCDEM_PRESSURE_LATERAL;
+            shared.volume = options_.mc_volume;
+            shared.tensor = options_.pressure == MCDEM_PRESSURE_LATERAL;
         }
-        if (mc_volume_ != MCDEM_VOLUME_SPHERE || pressure_ == MCDEM_PRESSURE_LATERAL)
+        if (options_.mc_volume != MCDEM_VOLUME_SPHERE || options_.pressure == MCDEM_PRESSURE_LATERAL)
             extra_fix_ = mcdem_liggghts::find_extra_fix(modify, caller(), true);
     }
 
@@ -449,10 +400,6 @@ public:
         if (std::strcmp(update->unit_style, "si") != 0)
             error->all(FLERR, "model mcdem: the mcdem law works in SI units; use 'units si'");
         if (force->cg_active()) error->cg(FLERR, "model mcdem");
-        if (mc_eval_ == mcdem_liggghts::MC_EVAL_CONSISTENT)
-            error->all(FLERR, "model mcdem: 'mc_eval consistent' (the in-step multi-contact sweeps of "
-                              "docs/model.md 11.3) is implemented in mcdem run only; the LIGGGHTS plugin "
-                              "evaluates the multi-contact term lagged: use 'mc_eval lagged' (the default)");
 
         registry.registerProperty("youngsModulus", &MODEL_PARAMS::createYoungsModulus, true);
         registry.registerProperty("poissonsRatio", &MODEL_PARAMS::createPoissonsRatio, true);
@@ -470,7 +417,7 @@ public:
             // wall contacts feed S_i; only a mcdem pair style turns S_i into T_i each step
             PairGran *pair = force->pair ? dynamic_cast<PairGran *>(force->pair) : NULL;
             stress_active_ = pair && pair->contact_match("normal", MCDEM_NORMAL_MODEL_NAME);
-            if (!stress_active_ && mc_wall_ == MCDEM_MC_WALL_MIRROR)
+            if (!stress_active_ && options_.mc_wall == MCDEM_MC_WALL_MIRROR)
                 error->all(FLERR, "fix wall/gran model mcdem: 'mc_wall mirror' needs the particle "
                                   "stress of a 'pair_style gran model mcdem'");
         } else {
@@ -480,7 +427,7 @@ public:
         report();
     }
 
-    double stressStrainExponent() { return exponent_ == MCDEM_EXPONENT_LINEAR ? 1.0 : 1.5; }
+    double stressStrainExponent() { return options_.exponent == MCDEM_EXPONENT_LINEAR ? 1.0 : 1.5; }
 
     void surfacesIntersect(SurfacesIntersectData &sidata, ForceData &i_forces, ForceData &j_forces) {
         if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_NORMAL_MODEL;
@@ -505,7 +452,7 @@ public:
         char message[mcdem_liggghts::MESSAGE_LEN];
         double **extra = extra_fix_ ? extra_fix_->array_atom : NULL;
         const mcdem_status status =
-            pressure_ == MCDEM_PRESSURE_LATERAL
+            options_.pressure == MCDEM_PRESSURE_LATERAL
                 ? mcdem_normal_evaluate_tensor(
                       law, sidata.deltan, sidata.radi, wall ? 0.0 : sidata.radj, sidata.meff, 0.0,
                       sidata.vn, trace[i][0], wall ? 0.0 : trace[j][0], sidata.en,
@@ -685,19 +632,20 @@ private:
      *  on the pair style (which keeps the tensors). */
     void resolve_stress_settings() {
         const mcdem_liggghts::SharedStressSettings &shared = mcdem_liggghts::shared_stress_settings();
-        stress_volume_ = mc_volume_;
-        stress_tensor_ = pressure_ == MCDEM_PRESSURE_LATERAL;
+        stress_volume_ = options_.mc_volume;
+        stress_tensor_ = options_.pressure == MCDEM_PRESSURE_LATERAL;
         if (is_wall_ && stress_active_ && shared.set) {
-            if (mc_volume_ != MCDEM_VOLUME_SPHERE && mc_volume_ != shared.volume) {
+            if (options_.mc_volume != MCDEM_VOLUME_SPHERE && options_.mc_volume != shared.volume) {
                 char message[mcdem_liggghts::MESSAGE_LEN];
                 std::snprintf(message, sizeof message,
                               "%s: 'mc_volume %s' differs from the pair style's 'mc_volume %s': the "
                               "stress volume is the pair style's; repeat it or leave it out",
-                              caller(), mcdem_liggghts::choice_name(mcdem_liggghts::MC_VOLUME_CHOICES, mc_volume_),
-                              mcdem_liggghts::choice_name(mcdem_liggghts::MC_VOLUME_CHOICES, shared.volume));
+                              caller(),
+                              mcdem_liggghts::option_value_name(offsetof(mcdem_options, mc_volume), options_.mc_volume),
+                              mcdem_liggghts::option_value_name(offsetof(mcdem_options, mc_volume), shared.volume));
                 error->all(FLERR, message);
             }
-            if (pressure_ == MCDEM_PRESSURE_LATERAL && !shared.tensor)
+            if (options_.pressure == MCDEM_PRESSURE_LATERAL && !shared.tensor)
                 error->all(FLERR, "fix wall/gran model mcdem: 'pressure lateral' needs 'pressure lateral' "
                                   "on the pair style, which keeps the particle stress tensors");
             stress_volume_ = shared.volume;
@@ -902,48 +850,37 @@ private:
         multicontact_ = false;
         ntypes_ = max_type;
         const int n = ntypes_;
-        const bool linear = exponent_ == MCDEM_EXPONENT_LINEAR;
+        const bool linear = options_.exponent == MCDEM_EXPONENT_LINEAR;
         const bool rolling = rolling_ != MCDEM_ROLLING_OFF;  // cdt or epsd2
 
-        std::vector<double> restitution, friction, rolling_friction, unloading, adhesion, plasticity,
-            pull_off, prefactor, loading;
-        read_pair_property("coefficientRestitution", "coefficient of restitution e", true, 0.0, restitution);
-        read_pair_property("coefficientFriction", "sliding friction coefficient mu", true, 0.0, friction);
-        if (rolling)
-            read_pair_property("coefficientRollingFriction", "rolling friction coefficient mu_r", true, 0.0,
-                               rolling_friction);
-        else
-            rolling_friction.assign((n + 1) * (n + 1), 0.0);
-        read_pair_property("UnloadingStiffness", "k2/k1", true, 0.0, unloading);
-        read_pair_property("coefficientAdhesionStiffness", "kc/k1", true, 0.0, adhesion);
-        read_pair_property("coefficientPlasticityDepth", "phi_f", true, 0.0, plasticity);
-        read_pair_property("pullOffForce", "F0 in N", false, 0.0, pull_off);
-        read_pair_property("multicontactPrefactor", "multi-contact prefactor beta", true, 0.0, prefactor);
-        if (linear)
-            read_pair_property("LoadingStiffness", "k1 in N/m, needed by overlap_exponent 1", true, 0.0, loading);
-        else
-            loading.assign((n + 1) * (n + 1), 0.0);
+        // the per-type-pair parameters of the law's table, each read when the model needs it
+        const int count = mcdem_parameter_count();
+        std::vector<const char *> names;
+        std::vector<std::vector<double> > values;
+        for (int k = 0; k < count; ++k) {
+            mcdem_parameter_info info;
+            mcdem_parameter_describe(k, &info);
+            if (info.per_type) continue;
+            const double fallback = info.has_default ? info.default_value : 0.0;
+            names.push_back(info.name);
+            values.push_back(std::vector<double>());
+            const bool unused = (info.need == MCDEM_NEED_ROLLING && !rolling) ||
+                                (info.need == MCDEM_NEED_LINEAR_EXPONENT && !linear);
+            if (unused) {
+                values.back().assign((n + 1) * (n + 1), fallback);
+                continue;
+            }
+            const std::string meaning = std::string(info.symbol) + ": " + info.description;
+            read_pair_property(info.name, meaning.c_str(), info.need != MCDEM_NEED_OPTIONAL, fallback,
+                               values.back());
+        }
 
-        mcdem_options options;
-        mcdem_options_default(&options);
-        options.exponent = exponent_;
-        options.k2_mode = k2_mode_;
-        options.reset = reset_;
-        options.pressure = pressure_;
-        options.mc_wall = mc_wall_;
-        options.mc_area = mc_area_;
-        options.mc_combine = mc_combine_;
-        options.mc_volume = mc_volume_;
-        options.cdt_force = cdt_force_;
         // LIGGGHTS' own tangential and rolling models act on what this model writes back;
         // the Rust law computes only the normal part here (kn, kt, gamman, gammat do not
         // depend on these two options).
+        mcdem_options options = options_;
         options.tangential = MCDEM_TANGENTIAL_OFF;
         options.rolling = MCDEM_ROLLING_OFF;
-        options.tangential_damping = tangential_damping_ ? 1 : 0;
-        options.limit_force = limit_force_ ? 1 : 0;
-        options.torsion_torque = torsion_torque_ ? 1 : 0;
-        options.clamp_pressure = clamp_pressure_ ? 1 : 0;
 
         laws_.assign((n + 1) * (n + 1), (mcdem_law *)NULL);
         for (int a = 1; a <= n; ++a) {
@@ -955,17 +892,12 @@ private:
                 material_b.youngs_modulus = youngs_modulus_[b];
                 material_b.poissons_ratio = poissons_ratio_[b];
                 mcdem_pair_coefficients c;
-                c.coefficient_restitution = restitution[k];
-                c.coefficient_friction = friction[k];
-                c.coefficient_rolling_friction = rolling_friction[k];
-                c.unloading_stiffness = unloading[k];
-                c.adhesion_stiffness = adhesion[k];
-                c.plasticity_depth = plasticity[k];
-                c.pull_off_force = pull_off[k];
-                c.multicontact_prefactor = prefactor[k];
-                c.loading_stiffness = loading[k];
+                std::memset(&c, 0, sizeof c);
                 char reason[mcdem_liggghts::MESSAGE_LEN];
                 reason[0] = '\0';
+                for (size_t p = 0; p < names.size(); ++p)
+                    if (mcdem_parameter_set(NULL, &c, names[p], values[p][k], reason, sizeof reason) != MCDEM_OK)
+                        error->all(FLERR, reason);
                 mcdem_law *law = NULL;
                 const mcdem_status status = mcdem_law_new(&material_a, &material_b, &c, &options,
                                                           is_wall_ ? 1 : 0, &law, reason, sizeof reason);
@@ -982,29 +914,68 @@ private:
         }
     }
 
-    /** Prints the options of this model once, so that every run states the law it used. */
+    /** Prints the options of this model once, so that every run states the law it used: the
+     *  law's option line (as mcdem run prints it; the tangential and rolling models LIGGGHTS
+     *  combines with it, the stress volume in force), then the other settings. */
     void report() {
         if (reported_ || comm->me != 0) return;
         reported_ = true;
         using namespace mcdem_liggghts;
-        char line[1024];
-        std::snprintf(line, sizeof line,
-                      "mcdem: %s: overlap_exponent %s, k2_mode %s, reset %s, pressure %s, mc_wall %s, mc_area %s, mc_combine %s, mc_volume %s, mc_eval %s, "
-                      "cdt_force %s, tangential %s, rolling %s, tangential_damping %s, limitForce %s, "
-                      "clamp_pressure %s, torsionTorque %s, particle stress explicit_lagged (fix %s)%s\n",
-                      caller(), choice_name(EXPONENT_CHOICES, exponent_), choice_name(K2_MODE_CHOICES, k2_mode_),
-                      choice_name(RESET_CHOICES, reset_), choice_name(PRESSURE_CHOICES, pressure_),
-                      choice_name(MC_WALL_CHOICES, mc_wall_),
-                      choice_name(MC_AREA_CHOICES, mc_area_), choice_name(MC_COMBINE_CHOICES, mc_combine_),
-                      choice_name(MC_VOLUME_CHOICES, stress_volume_),
-                      choice_name(MC_EVAL_CHOICES, mc_eval_),
-                      choice_name(CDT_FORCE_CHOICES, cdt_force_),
-                      tangential_ == MCDEM_TANGENTIAL_HISTORY ? "history" : "no_history",
-                      rolling_ == MCDEM_ROLLING_CDT ? "cdt" : rolling_ == MCDEM_ROLLING_EPSD2 ? "epsd2" : "off", tangential_damping_ ? "on" : "off",
-                      limit_force_ ? "on" : "off", clamp_pressure_ ? "on" : "off", torsion_torque_ ? "on" : "off",
-                      MCDEM_STRESS_FIX_NAME, one_sided_ ? ", one_sided on" : "");
+        mcdem_options shown = options_;
+        shown.tangential = tangential_;
+        shown.rolling = rolling_;
+        shown.mc_volume = stress_volume_;
+        char law[1024];
+        law[0] = '\0';
+        mcdem_options_describe(&shown, law, sizeof law);
+        std::string others;
+        for (int k = 0; k < mcdem_setting_count(); ++k) {
+            const mcdem_setting_info info = setting_info(k);
+            if (model_setting(info) && !info.option) others += std::string(" ") + info.name + "=" + setting_value(k, info);
+        }
+        char line[2048];
+        std::snprintf(line, sizeof line, "mcdem: %s: %s%s, particle stress explicit_lagged (fix %s)\n", caller(),
+                      law, others.c_str(), MCDEM_STRESS_FIX_NAME);
         if (screen) std::fputs(line, screen);
         if (logfile) std::fputs(line, logfile);
+    }
+
+    /** The deck's value of setting `k` (its default where the deck gives none). */
+    std::string setting_value(int k, const mcdem_setting_info &info) const {
+        if (info.kind == MCDEM_SETTING_ON_OFF) return setting_flag_[k] ? "on" : "off";
+        return setting_text_[k];
+    }
+
+    /** The settings read from the deck into options_ (and one_sided_); a setting the plugin
+     *  does not implement must keep its default. */
+    void apply_settings() {
+        using namespace mcdem_liggghts;
+        mcdem_options_default(&options_);
+        for (int k = 0; k < mcdem_setting_count(); ++k) {
+            const mcdem_setting_info info = setting_info(k);
+            if (!model_setting(info)) continue;
+            const std::string value = setting_value(k, info);
+            char message[2 * MESSAGE_LEN];
+            if (info.option) {
+                if (mcdem_option_set(&options_, info.name, value.c_str(), message, sizeof message) != MCDEM_OK)
+                    error->all(FLERR, message);
+            } else if (!info.plugin) {
+                const bool same = info.kind == MCDEM_SETTING_NUMBER
+                                      ? std::strtod(value.c_str(), NULL) == std::strtod(info.default_value, NULL)
+                                      : value == info.default_value;
+                if (!same) {
+                    std::snprintf(message, sizeof message,
+                                  "%s: '%s %s' (%s) is implemented in mcdem run only; the LIGGGHTS plugin "
+                                  "implements the default: use '%s %s' or leave it out",
+                                  caller(), info.name, value.c_str(), info.description, info.name,
+                                  info.default_value);
+                    error->all(FLERR, message);
+                }
+            } else if (info.kind == MCDEM_SETTING_ON_OFF) {
+                // the one setting of the wall's geometry that the plugin implements itself
+                one_sided_ = setting_flag_[k];
+            }
+        }
     }
 
     /** one_sided on: a contact whose normal en points to the back of the (flat) mesh is mirrored
@@ -1087,12 +1058,12 @@ private:
     bool is_wall_;
     int history_offset_;  // first of the MCDEM_NORMAL_HISTORY_LEN values of mcdem_normal_history
 
-    // settings (mcdem.h enums)
-    int exponent_, k2_mode_, reset_, mc_wall_, mc_area_, mc_combine_, mc_volume_, pressure_, mc_eval_,
-        cdt_force_;
+    // the deck's settings, by their index in the law's table (mcdem_setting_describe)
+    std::vector<std::string> setting_text_;               // choice and number settings
+    bool setting_flag_[mcdem_liggghts::MAX_SETTINGS];     // on/off settings
+    mcdem_options options_;                               // the law's options from them
     int stress_volume_;   // the stress volume in force (the pair style's mc_volume)
     bool stress_tensor_;  // the stress tensors are accumulated (the pair style's pressure lateral)
-    bool tangential_damping_, limit_force_, clamp_pressure_, torsion_torque_;
     bool one_sided_;                                // one_sided on (mesh walls only)
     std::vector<LAMMPS_NS::TriMesh *> flat_meshes_; // meshes checked flat for one_sided
     int tangential_, rolling_;  // the LIGGGHTS sub-models this model is combined with

@@ -23,13 +23,15 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use nalgebra::Vector3;
 
+pub mod table;
+
 use crate::law::multicontact::Stress;
 use crate::law::{
-    AreaMode, CdtForce, CombineMode, ContactHistory, ContactInput, Exponent, K2Mode, Material,
-    NormalInput, Options, PairCoefficients, PairKind, PairLaw, PressureMode, RadiusConstants,
-    ResetMode, Rolling, Tangential, VolumeMode, WallMode,
+    ContactHistory, ContactInput, NormalInput, Options, PairKind, PairLaw, RadiusConstants,
+    VolumeMode,
 };
 use bindings as b;
+pub use table::{coefficients_from_c, material_from_c, options_from_c, options_to_c};
 
 type Status = b::mcdem_status::Type;
 
@@ -74,111 +76,11 @@ fn invalid(text: String) -> (Status, String) {
     (b::mcdem_status::MCDEM_ERR_INVALID_PARAMETER, text)
 }
 
-fn enum_value<T>(name: &str, value: i32, choices: &[T]) -> Result<T, (Status, String)>
-where
-    T: Copy,
-{
-    usize::try_from(value)
-        .ok()
-        .and_then(|i| choices.get(i).copied())
-        .ok_or_else(|| {
-            invalid(format!(
-                "option {name} = {value} is out of range: allowed 0..{}",
-                choices.len() - 1
-            ))
-        })
-}
-
-fn flag(name: &str, value: i32) -> Result<bool, (Status, String)> {
-    match value {
-        0 => Ok(false),
-        1 => Ok(true),
-        v => Err(invalid(format!(
-            "option {name} = {v} is out of range: allowed 0 or 1"
-        ))),
-    }
-}
-
+/// The volume mode of its C code (the row `mc_volume` of the law's table).
 fn volume_mode(value: i32) -> Result<VolumeMode, (Status, String)> {
-    enum_value(
-        "mc_volume",
-        value,
-        &[VolumeMode::Sphere, VolumeMode::Lens, VolumeMode::Local],
-    )
-}
-
-/// Convert C options to the law's options (the enum codes are the indices of these lists).
-pub fn options_from_c(o: &b::mcdem_options) -> Result<Options, (Status, String)> {
-    Ok(Options {
-        exponent: enum_value(
-            "exponent",
-            o.exponent,
-            &[Exponent::ThreeHalves, Exponent::Linear],
-        )?,
-        k2_mode: enum_value("k2_mode", o.k2_mode, &[K2Mode::Growing, K2Mode::Constant])?,
-        reset: enum_value(
-            "reset",
-            o.reset,
-            &[
-                ResetMode::Liggghts,
-                ResetMode::SelfConsistent,
-                ResetMode::LiggghtsLinearBug,
-            ],
-        )?,
-        pressure: enum_value(
-            "pressure",
-            o.pressure,
-            &[PressureMode::Trace, PressureMode::Lateral],
-        )?,
-        mc_wall: enum_value("mc_wall", o.mc_wall, &[WallMode::Off, WallMode::Mirror])?,
-        cdt_force: enum_value(
-            "cdt_force",
-            o.cdt_force,
-            &[CdtForce::ElasticActual, CdtForce::LiggghtsVirgin],
-        )?,
-        tangential: enum_value(
-            "tangential",
-            o.tangential,
-            &[Tangential::History, Tangential::NoHistory, Tangential::Off],
-        )?,
-        rolling: enum_value(
-            "rolling",
-            o.rolling,
-            &[Rolling::Off, Rolling::Cdt, Rolling::Epsd2],
-        )?,
-        tangential_damping: flag("tangential_damping", o.tangential_damping)?,
-        limit_force: flag("limit_force", o.limit_force)?,
-        torsion_torque: flag("torsion_torque", o.torsion_torque)?,
-        clamp_pressure: flag("clamp_pressure", o.clamp_pressure)?,
-        mc_area: enum_value("mc_area", o.mc_area, &[AreaMode::Hertz, AreaMode::Lens])?,
-        mc_combine: enum_value(
-            "mc_combine",
-            o.mc_combine,
-            &[CombineMode::Sum, CombineMode::Average],
-        )?,
-        mc_volume: volume_mode(o.mc_volume)?,
-    })
-}
-
-/// The default options as their C codes.
-pub fn options_to_c(o: &Options) -> b::mcdem_options {
-    b::mcdem_options {
-        exponent: o.exponent as i32,
-        k2_mode: o.k2_mode as i32,
-        reset: o.reset as i32,
-        pressure: o.pressure as i32,
-        mc_wall: o.mc_wall as i32,
-        cdt_force: o.cdt_force as i32,
-        tangential: o.tangential as i32,
-        rolling: o.rolling as i32,
-        tangential_damping: o.tangential_damping as i32,
-        limit_force: o.limit_force as i32,
-        torsion_torque: o.torsion_torque as i32,
-        clamp_pressure: o.clamp_pressure as i32,
-        mc_area: o.mc_area as i32,
-        mc_combine: o.mc_combine as i32,
-        mc_volume: o.mc_volume as i32,
-    }
+    let mut c = options_to_c(&Options::default());
+    c.mc_volume = value;
+    Ok(options_from_c(&c)?.mc_volume)
 }
 
 /// Fill `options` with the defaults of the decisions table.
@@ -224,28 +126,20 @@ pub unsafe extern "C" fn mcdem_law_new(
             return Err(null());
         }
         let options = options_from_c(o)?;
-        let material = |m: &b::mcdem_material| Material {
-            youngs_modulus: m.youngs_modulus,
-            poissons_ratio: m.poissons_ratio,
-        };
-        let coefficients = PairCoefficients {
-            coefficient_restitution: c.coefficient_restitution,
-            coefficient_friction: c.coefficient_friction,
-            coefficient_rolling_friction: c.coefficient_rolling_friction,
-            unloading_stiffness: c.unloading_stiffness,
-            adhesion_stiffness: c.adhesion_stiffness,
-            plasticity_depth: c.plasticity_depth,
-            pull_off_force: c.pull_off_force,
-            multicontact_prefactor: c.multicontact_prefactor,
-            loading_stiffness: c.loading_stiffness,
-        };
+        let coefficients = coefficients_from_c(c);
         let kind = match is_wall {
             0 => PairKind::Particle,
             1 => PairKind::Wall,
             v => return Err(invalid(format!("is_wall = {v}: allowed 0 or 1"))),
         };
-        let law = PairLaw::new(&material(mi), &material(mj), &coefficients, &options, kind)
-            .map_err(|e| invalid(e.to_string()))?;
+        let law = PairLaw::new(
+            &material_from_c(mi),
+            &material_from_c(mj),
+            &coefficients,
+            &options,
+            kind,
+        )
+        .map_err(|e| invalid(e.to_string()))?;
         *out = Box::into_raw(Box::new(law)) as *mut b::mcdem_law;
         Ok(())
     })
