@@ -258,6 +258,23 @@ fn the_parameter_and_option_names_live_in_the_law_s_table_only() {
     );
 }
 
+/// docs/parameters.md is what the table writes.
+#[test]
+fn the_parameter_reference_is_the_table_s() {
+    let path = root().join("docs/parameters.md");
+    let fresh = mcdem::law::table::reference();
+    if std::env::var_os("MCDEM_BLESS").is_some() {
+        std::fs::write(&path, &fresh).unwrap();
+        return;
+    }
+    let committed = std::fs::read_to_string(&path).unwrap_or_default();
+    assert!(
+        committed == fresh,
+        "docs/parameters.md is out of date with src/law/table.rs; regenerate with \
+         `MCDEM_BLESS=1 cargo test --test house`"
+    );
+}
+
 #[test]
 fn the_patterns_find_the_formulas_where_they_are() {
     // Every Rust pattern but the last two (arithmetic of other spellings) matches the law's

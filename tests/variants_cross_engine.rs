@@ -83,8 +83,8 @@ fn liggghts(dir: &Path, launcher: &Path, ranks: usize, volume: &str, pressure: &
     args(&mut cmd, volume, pressure, &dir.join(&name));
     let stdout = check(cmd.output().expect("run liggghts-mcdem"), &name);
     assert!(
-        stdout.contains(&format!("pressure {pressure},"))
-            && stdout.contains(&format!("mc_volume {volume},")),
+        stdout.contains(&format!("pressure={pressure} "))
+            && stdout.contains(&format!("mc_volume={volume} ")),
         "the plugin's law line names the variant:\n{stdout}"
     );
     Table::load(&dir.join(format!("{name}.print.txt"))).unwrap()

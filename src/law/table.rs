@@ -619,6 +619,109 @@ pub fn describe_options(options: &Options) -> String {
         .join(" ")
 }
 
+/// The parameter and settings reference (docs/parameters.md), written from the table.
+pub fn reference() -> String {
+    let mut out = String::from(
+        "# Parameters and settings\n\n\
+         Generated from the law's table (`src/law/table.rs`) by `law::table::reference`; \
+         `tests/house.rs` checks that this file is current (regenerate with \
+         `MCDEM_BLESS=1 cargo test --test house`). The deck reader, the material files, \
+         `mcdem contact`, `mcdem deck-include` and, through the C ABI (`mcdem_parameter_describe`, \
+         `mcdem_setting_describe`, `mcdem_option_set`), the LIGGGHTS plugin read these rows.\n\n\
+         ## Parameters\n\n\
+         Per atom type (`fix ID all property/global NAME peratomtype v1 v2 ...`) or per type pair \
+         (`... peratomtypepair N v11 v12 ...`); the same names in a material file.\n\n\
+         | name | symbol | unit | allowed | default | a deck needs it | description |\n\
+         |---|---|---|---|---|---|---|\n",
+    );
+    let need = |n: Need| match n {
+        Need::Always => "always",
+        Need::Friction => "with a tangential model or model mcdem",
+        Need::Rolling => "with a rolling model",
+        Need::Mcdem => "with model mcdem",
+        Need::Optional => "never (model mcdem reads it)",
+        Need::LinearExponent => "with overlap_exponent 1",
+    };
+    let default = |d: Option<f64>| d.map_or("required".to_string(), |v| v.to_string());
+    let mut row = |name: &str, symbol: &str, unit: &str, allowed: &str, d, n, description: &str| {
+        out += &format!(
+            "| `{name}` | {symbol} | {unit} | {} | {} | {} | {description} |\n",
+            allowed.replace('|', "\\|"),
+            default(d),
+            need(n)
+        );
+    };
+    for p in &MATERIAL_PARAMS {
+        row(
+            p.name,
+            p.symbol,
+            p.unit,
+            p.allowed,
+            p.default,
+            p.need,
+            p.description,
+        );
+    }
+    for p in &PAIR_PARAMS {
+        row(
+            p.name,
+            p.symbol,
+            p.unit,
+            p.allowed,
+            p.default,
+            p.need,
+            p.description,
+        );
+    }
+    let v = &CHARACTERISTIC_VELOCITY;
+    out += &format!(
+        "\nModel hooke also reads the scalar `{}` ({}, {}, {}): {}.\n",
+        v.name, v.symbol, v.unit, v.allowed, v.description
+    );
+    out += "\n## Settings\n\n\
+            After the model keywords of `pair_style gran` or `fix wall/gran` (`KEYWORD VALUE`), \
+            except `tangential` and `rolling_friction`, which are the model chain's own keywords. \
+            The option line every run prints (`exponent=3/2 k2_mode=growing ...`) names the \
+            options by their field.\n\n\
+            | keyword | field | models | default | LIGGGHTS plugin | description |\n\
+            |---|---|---|---|---|---|\n";
+    for s in &SETTINGS {
+        let models: Vec<&str> = [
+            (MODEL_MCDEM, "mcdem"),
+            (MODEL_HERTZ, "hertz"),
+            (MODEL_HOOKE, "hooke"),
+        ]
+        .iter()
+        .filter(|(bit, _)| s.models & bit != 0)
+        .map(|(_, name)| *name)
+        .collect();
+        out += &format!(
+            "| `{}` | `{}` | {} | `{}` | {} | {} |\n",
+            s.name,
+            s.field,
+            models.join(", "),
+            s.default,
+            if s.plugin { "yes" } else { "default only" },
+            s.description
+        );
+    }
+    out += "\n### Values\n\n";
+    for s in &SETTINGS {
+        out += &format!("- `{}`: ", s.name);
+        match s.values {
+            Values::Choice(choices) => {
+                out += "\n";
+                for c in choices {
+                    out += &format!("  - `{}`: {}\n", c.name, c.meaning);
+                }
+            }
+            Values::OnOff => out += "`on` or `off` (`yes`, `no`)\n",
+            Values::Number { allowed, .. } => out += &format!("a number, {allowed}\n"),
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
