@@ -1,6 +1,7 @@
 //! Contacts where a mesh's flat regions meet (src/engine/seams.rs): a sphere touching a convex
-//! edge or vertex feels one contact, however many regions meet there; over a face, that face's
-//! contact alone; in a concave valley, one contact per face it touches. Checked against the
+//! edge or vertex feels one contact, however many regions meet there; over a face next to a
+//! convex edge, that face's contact alone; in a concave valley, one contact per face it touches,
+//! and over a face next to a concave crease the crease's contact too. Checked against the
 //! Hertz force of the overlap δ = R − distance, which a single contact must give exactly.
 //! Before the seam rule a sphere on a pyramid's apex felt four contacts and one on a roof's
 //! ridge two (the LIGGGHTS example movingMeshGran's bucket pushed its first particle three
@@ -120,4 +121,25 @@ fn in_a_valley_both_faces_count() {
         Vector3::new(0.0, 0.0, 2.0 * hertz(delta) / 2f64.sqrt()),
         "valley",
     );
+}
+
+#[test]
+fn over_a_face_near_a_crease_the_crease_counts_too() {
+    // a gentle valley (slope 0.05): a centre over the right face, 0.3 R from the crease; the
+    // left face's closest point is the crease, and the sphere reaches into the left face there
+    let slope = 0.05f64;
+    let mesh = fold(5e-4, slope);
+    let n_right = Vector3::new(-slope, 0.0, 1.0).normalize();
+    let foot = Vector3::new(0.3 * R, 0.0, slope * 0.3 * R);
+    let delta = 0.15 * R;
+    let x = foot + n_right * (R - delta);
+    let to_crease = Vector3::new(x.x, 0.0, x.z);
+    assert!(
+        to_crease.norm() < R,
+        "the crease is within reach of the sphere"
+    );
+    let (f, n) = touch(&mesh, x);
+    assert_eq!(n, 2, "contacts over the face next to the crease");
+    let want = n_right * hertz(delta) + to_crease.normalize() * hertz(R - to_crease.norm());
+    assert_force(f, want, "face next to a crease");
 }

@@ -26,7 +26,7 @@ use super::domain::Periodicity;
 use super::error::{EngineError, Partner};
 use super::laws::LawTable;
 use super::mesh_contact::{particle_mesh_contacts, RegionContact};
-use super::seams::Feature;
+use super::seams::SeamContact;
 use super::simulation::Lanes;
 use super::stress::{StressExtras, EXTRA};
 use super::walls::{MeshState, PlaneState};
@@ -823,7 +823,7 @@ pub(crate) fn mesh_part<const MC: bool, const H: bool, const T: bool>(
         _ => 0,
     };
     let mut found: Vec<Option<RegionContact>> = Vec::new();
-    let mut at_seams: Vec<(u32, Feature)> = Vec::new();
+    let mut at_seams: Vec<SeamContact> = Vec::new();
     for a in part.active {
         let i = mesh.active[a] as usize;
         let xi = fr.position[i];

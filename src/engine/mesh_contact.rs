@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 
 use super::domain::Periodicity;
 use super::mesh::{closest_point_on_triangle, TriFeature};
-use super::seams::Feature;
+use super::seams::{Feature, SeamContact};
 use super::walls::{MeshEntry, MeshState};
 
 /// The contact of a sphere (centre `xi`, radius `ri`) with one flat region of a mesh: the
@@ -112,7 +112,7 @@ pub(crate) fn particle_mesh_contacts(
     ri: f64,
     per: &Periodicity,
     found: &mut Vec<Option<RegionContact>>,
-    at_seams: &mut Vec<(u32, Feature)>,
+    at_seams: &mut Vec<SeamContact>,
 ) {
     let entries = &mesh.entries[mesh.row_start[i] as usize..mesh.row_start[i + 1] as usize];
     found.clear();
@@ -131,14 +131,16 @@ pub(crate) fn particle_mesh_contacts(
         return;
     }
     at_seams.clear();
-    at_seams.extend(
-        found
-            .iter()
-            .zip(entries)
-            .filter_map(|(c, entry)| c.as_ref().map(|c| (entry.region, c.feature))),
-    );
+    at_seams.extend(found.iter().zip(entries).filter_map(|(c, entry)| {
+        c.as_ref().map(|c| SeamContact {
+            region: entry.region,
+            feature: c.feature,
+            triangle: c.triangle,
+            normal: c.normal,
+        })
+    }));
     for (k, c) in found.iter_mut().filter(|c| c.is_some()).enumerate() {
-        if !seams.keep(at_seams, k) {
+        if !seams.keep(at_seams, k, &mesh.corners) {
             *c = None;
         }
     }

@@ -7,23 +7,28 @@
 //! regions; near a vertex of a curved surface (a bucket, a drum, a sphere made of triangles)
 //! every triangle around the vertex reports that vertex. Counted per region, the same touch
 //! would push two, three or six times. A region contact whose closest point lies on a seam is
-//! therefore kept only if
+//! therefore dropped where it repeats a nearer contact across a *convex* seam, i.e. where its
+//! triangle lies behind the other contact's plane as seen from the sphere:
 //!
-//! - no region that shares that seam has a face contact with the sphere (the sphere lies over
-//!   that region's face, whose contact is the nearer one: at a convex edge the plane of the
-//!   face is closer than the edge, so the face contact alone is the touch);
-//! - for a vertex: no region around the vertex has an edge contact on an edge ending there
-//!   (that edge's closest point is at least as near as its end);
-//! - no region with a lower number reports the same seam point (one contact for the edge or
-//!   vertex, whichever regions meet there).
+//! - a region sharing the seam has a face contact (the sphere lies over that face, whose plane
+//!   is nearer than the seam: at a convex edge the face contact alone is the touch);
+//! - for a vertex: a region around it has an edge contact on an edge ending there (that edge's
+//!   closest point is at least as near as its end);
+//! - and whatever the angle, a region with a lower number reports the same seam point (the
+//!   same contact twice: one for the edge or vertex, whichever regions meet there).
+//!
+//! Across a *concave* seam (the sphere in a crease) the seam contact is a second, real
+//! penetration into the other face near the crease, and counts.
 //!
 //! Face contacts always count: a sphere in a concave corner over the faces of two regions
-//! touches both (a die's wall and floor). This is the rule LIGGGHTS reaches with its per-triangle
-//! "active" edges and corners (each seam belongs to one triangle), written here per region and
-//! with the face-first preference; a mesh without seams (a flat plate, two separate plates) is
-//! not affected at all.
+//! touches both (a die's wall and floor). LIGGGHTS reaches a similar count with per-triangle
+//! "active" edges and corners (each seam belongs to one of its triangles, which then counts a
+//! contact there even next to a face contact of the other); a mesh without seams (a flat plate,
+//! two separate plates) is not affected at all.
 
 use std::collections::HashMap;
+
+use nalgebra::Vector3;
 
 use super::mesh::{TriFeature, TriMesh};
 
@@ -36,6 +41,19 @@ pub(crate) enum Feature {
     Edge(u32),
     /// At mesh vertex k.
     Vertex(u32),
+}
+
+/// One region contact of a sphere, as the seam rule sees it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct SeamContact {
+    /// The region.
+    pub(crate) region: u32,
+    /// Where its closest point lies.
+    pub(crate) feature: Feature,
+    /// The triangle of the closest point.
+    pub(crate) triangle: u32,
+    /// Unit normal from the wall to the sphere's centre.
+    pub(crate) normal: Vector3<f64>,
 }
 
 /// The seams of a mesh (see the module docs).
@@ -104,34 +122,46 @@ impl Seams {
         }
     }
 
-    /// Whether contact `k` of one sphere's region contacts `(region, feature)` counts (module
-    /// docs).
-    pub(crate) fn keep(&self, contacts: &[(u32, Feature)], k: usize) -> bool {
-        let (region, feature) = contacts[k];
-        let others = contacts
-            .iter()
-            .enumerate()
-            .filter(|&(j, &(r, _))| j != k && r != region)
-            .map(|(_, c)| *c);
-        match feature {
-            Feature::Face => true,
-            Feature::Edge(e) => {
-                let sharing = &self.edge_regions[e as usize];
-                !others
-                    .filter(|(r, _)| sharing.binary_search(r).is_ok())
-                    .any(|(r, f)| f == Feature::Face || (f == feature && r < region))
-            }
-            Feature::Vertex(v) => {
-                let sharing = &self.vertex_regions[v as usize];
-                !others
-                    .filter(|(r, _)| sharing.binary_search(r).is_ok())
-                    .any(|(r, f)| match f {
-                        Feature::Face => true,
-                        Feature::Edge(e) => self.edge_vertices[e as usize].contains(&v),
-                        Feature::Vertex(w) => w == v && r < region,
-                    })
-            }
-        }
+    /// Whether contact `k` of one sphere's region contacts counts (module docs); `corners`
+    /// are the mesh's current triangle corners.
+    pub(crate) fn keep(
+        &self,
+        contacts: &[SeamContact],
+        k: usize,
+        corners: &[[Vector3<f64>; 3]],
+    ) -> bool {
+        let c = contacts[k];
+        let t = c.triangle as usize;
+        // a vertex of the seam (on the plane or edge of every region sharing it), and whether
+        // c's triangle lies behind the plane through it normal to another contact's normal
+        let seam_vertex = match c.feature {
+            Feature::Face => return true,
+            Feature::Edge(e) => self.edge_vertices[e as usize][0],
+            Feature::Vertex(v) => v,
+        };
+        let Some(corner) = self.tri_vertex[t].iter().position(|&v| v == seam_vertex) else {
+            return true;
+        };
+        let [a, b, d] = &corners[t];
+        let off_seam = (a + b + d) / 3.0 - corners[t][corner];
+        let convex = |other: &SeamContact| off_seam.dot(&other.normal) < 0.0;
+        let sharing = match c.feature {
+            Feature::Edge(e) => &self.edge_regions[e as usize],
+            _ => &self.vertex_regions[seam_vertex as usize],
+        };
+        !contacts.iter().enumerate().any(|(j, other)| {
+            j != k
+                && other.region != c.region
+                && sharing.binary_search(&other.region).is_ok()
+                && match (c.feature, other.feature) {
+                    (mine, theirs) if mine == theirs => other.region < c.region,
+                    (_, Feature::Face) => convex(other),
+                    (Feature::Vertex(v), Feature::Edge(e)) => {
+                        self.edge_vertices[e as usize].contains(&v) && convex(other)
+                    }
+                    _ => false,
+                }
+        })
     }
 }
 
@@ -166,38 +196,80 @@ mod tests {
         assert!(Seams::new(&plate, &region).is_none());
     }
 
+    fn contact(region: u32, feature: Feature, triangle: u32, normal: [f64; 3]) -> SeamContact {
+        SeamContact {
+            region,
+            feature,
+            triangle,
+            normal: Vector3::from(normal).normalize(),
+        }
+    }
+
+    fn kept(seams: &Seams, mesh: &TriMesh, contacts: &[SeamContact]) -> Vec<bool> {
+        let corners = mesh.corners();
+        (0..contacts.len())
+            .map(|k| seams.keep(contacts, k, &corners))
+            .collect()
+    }
+
     #[test]
     fn the_apex_counts_once_and_an_edge_once() {
         let (mesh, region) = pyramid();
         let seams = Seams::new(&mesh, &region).unwrap();
         let apex = mesh.vertices.iter().position(|v| v.z == 1.0).unwrap() as u32;
+        let up = [0.0, 0.0, 1.0];
         // every region reports the apex: only the lowest-numbered one counts
-        let at_apex: Vec<(u32, Feature)> = (0..4).map(|r| (r, Feature::Vertex(apex))).collect();
-        let kept: Vec<bool> = (0..4).map(|k| seams.keep(&at_apex, k)).collect();
-        assert_eq!(kept, [true, false, false, false]);
-        // regions 0 and 1 share an edge: one contact for it, the apex contacts of the others go
+        let at_apex: Vec<SeamContact> = (0..4)
+            .map(|r| contact(r, Feature::Vertex(apex), r, up))
+            .collect();
+        assert_eq!(kept(&seams, &mesh, &at_apex), [true, false, false, false]);
+        // regions 0 and 1 share an edge: one contact for it; the apex contacts of the others
+        // lie behind the edge contact's plane (convex) and go
         let shared = seams.tri_edge[0]
             .iter()
             .copied()
             .find(|e| seams.tri_edge[1].contains(e))
             .unwrap();
+        let over_edge = [1.0, 1.0, 1.0];
         let contacts = [
-            (0, Feature::Edge(shared)),
-            (1, Feature::Edge(shared)),
-            (2, Feature::Vertex(apex)),
-            (3, Feature::Vertex(apex)),
+            contact(0, Feature::Edge(shared), 0, over_edge),
+            contact(1, Feature::Edge(shared), 1, over_edge),
+            contact(2, Feature::Vertex(apex), 2, over_edge),
+            contact(3, Feature::Vertex(apex), 3, over_edge),
         ];
-        let kept: Vec<bool> = (0..4).map(|k| seams.keep(&contacts, k)).collect();
-        assert_eq!(kept, [true, false, false, false]);
-        // over the face of region 2: its neighbours' seam contacts go, a face contact stays
+        assert_eq!(kept(&seams, &mesh, &contacts), [true, false, false, false]);
+        // over the face of region 2 (the face through (-1, 1, 0), (-1, -1, 0) and the apex,
+        // normal (-1, 0, 1)/√2): its neighbours' seam contacts go, a face contact stays
+        let face2 = [-1.0, 0.0, 1.0];
         let contacts = [
-            (1, Feature::Edge(seams.tri_edge[1][1])),
-            (2, Feature::Face),
-            (3, Feature::Vertex(apex)),
-            (0, Feature::Face),
+            contact(1, Feature::Edge(seams.tri_edge[1][1]), 1, face2),
+            contact(2, Feature::Face, 2, face2),
+            contact(3, Feature::Vertex(apex), 3, face2),
+            contact(0, Feature::Face, 0, [1.0, 0.0, 1.0]),
         ];
-        let kept: Vec<bool> = (0..4).map(|k| seams.keep(&contacts, k)).collect();
-        assert_eq!(kept, [false, true, false, true]);
+        assert_eq!(kept(&seams, &mesh, &contacts), [false, true, false, true]);
+    }
+
+    #[test]
+    fn across_a_concave_seam_both_count() {
+        // the pyramid seen from inside (a funnel): a centre under the face of region 1 (the
+        // +y face) whose closest point of region 2 (the -x face) is their common edge — a
+        // second penetration, kept
+        let (mesh, region) = pyramid();
+        let seams = Seams::new(&mesh, &region).unwrap();
+        let shared = seams.tri_edge[1][1];
+        assert!(seams.tri_edge[2].contains(&shared));
+        let contacts = [
+            contact(1, Feature::Face, 1, [0.0, -1.0, -1.0]),
+            contact(2, Feature::Edge(shared), 2, [1.0, -1.0, -1.0]),
+        ];
+        assert_eq!(kept(&seams, &mesh, &contacts), [true, true]);
+        // the same two seen from above (convex): the edge contact goes
+        let contacts = [
+            contact(1, Feature::Face, 1, [0.0, 1.0, 1.0]),
+            contact(2, Feature::Edge(shared), 2, [-1.0, 1.0, 1.0]),
+        ];
+        assert_eq!(kept(&seams, &mesh, &contacts), [true, false]);
     }
 
     #[test]
@@ -207,7 +279,10 @@ mod tests {
         // a base corner of region 0 is not shared with region 2 (opposite face): both count
         let corner = seams.tri_vertex[0][0];
         assert!(!seams.vertex_regions[corner as usize].contains(&2));
-        let contacts = [(0, Feature::Vertex(corner)), (2, Feature::Face)];
-        assert!(seams.keep(&contacts, 0) && seams.keep(&contacts, 1));
+        let contacts = [
+            contact(0, Feature::Vertex(corner), 0, [1.0, -1.0, 0.0]),
+            contact(2, Feature::Face, 2, [-1.0, 0.0, 1.0]),
+        ];
+        assert_eq!(kept(&seams, &mesh, &contacts), [true, true]);
     }
 }
