@@ -83,6 +83,17 @@ fn volume_mode(value: i32) -> Result<VolumeMode, (Status, String)> {
     Ok(options_from_c(&c)?.mc_volume)
 }
 
+/// Run `f` with the volume mode of the C code `mode`: `MCDEM_OK`, or the status of a bad code.
+fn with_volume_mode(mode: i32, f: impl FnOnce(VolumeMode)) -> Status {
+    match volume_mode(mode) {
+        Ok(m) => {
+            f(m);
+            b::mcdem_status::MCDEM_OK
+        }
+        Err((status, _)) => status,
+    }
+}
+
 /// Fill `options` with the defaults of the decisions table.
 ///
 /// # Safety
@@ -704,13 +715,9 @@ pub unsafe extern "C" fn mcdem_volume_terms(
     let Some(out) = (terms as *mut [f64; 2]).as_mut() else {
         return b::mcdem_status::MCDEM_ERR_NULL_POINTER;
     };
-    match volume_mode(mode) {
-        Ok(m) => {
-            *out = crate::law::stress::volume_terms(m, radius_i, radius_j, overlap, is_wall != 0);
-            b::mcdem_status::MCDEM_OK
-        }
-        Err((status, _)) => status,
-    }
+    with_volume_mode(mode, |m| {
+        *out = crate::law::stress::volume_terms(m, radius_i, radius_j, overlap, is_wall != 0);
+    })
 }
 
 /// The stress volume of a particle from its volume sums; see `cpp/mcdem.h`.
@@ -727,13 +734,9 @@ pub unsafe extern "C" fn mcdem_stress_volume(
     let (Some(s), Some(v)) = ((sums as *const [f64; 2]).as_ref(), volume.as_mut()) else {
         return b::mcdem_status::MCDEM_ERR_NULL_POINTER;
     };
-    match volume_mode(mode) {
-        Ok(m) => {
-            *v = crate::law::stress::stress_volume(m, radius, *s);
-            b::mcdem_status::MCDEM_OK
-        }
-        Err((status, _)) => status,
-    }
+    with_volume_mode(mode, |m| {
+        *v = crate::law::stress::stress_volume(m, radius, *s)
+    })
 }
 
 /// One contact's term in V_i·σ_i; see `cpp/mcdem.h`.
