@@ -132,13 +132,19 @@ fn code_lines_keeping(path: &Path, strings: bool) -> Vec<(usize, String)> {
     out
 }
 
-/// `file:line: pattern` for every pattern found in the files under `dirs`.
-fn findings(dirs: &[&str], ext: &[&str], patterns: &[&str]) -> Vec<String> {
+/// The files under `dirs` whose names end in one of `ext`, sorted.
+fn sorted_files(dirs: &[&str], ext: &[&str]) -> Vec<PathBuf> {
     let mut paths = Vec::new();
     for d in dirs {
         files(&root().join(d), ext, &mut paths);
     }
     paths.sort();
+    paths
+}
+
+/// `file:line: pattern` for every pattern found in the files under `dirs`.
+fn findings(dirs: &[&str], ext: &[&str], patterns: &[&str]) -> Vec<String> {
+    let paths = sorted_files(dirs, ext);
     let mut found = Vec::new();
     for p in &paths {
         for (n, line) in code_lines(p) {
@@ -210,11 +216,7 @@ fn table_names(plugin: bool) -> (Vec<String>, Vec<Vec<String>>) {
 /// `file:line: name` for every name of the table spelt as a string literal under `dirs`.
 fn name_findings(dirs: &[&str], ext: &[&str], plugin: bool) -> Vec<String> {
     let (names, groups) = table_names(plugin);
-    let mut paths = Vec::new();
-    for d in dirs {
-        files(&root().join(d), ext, &mut paths);
-    }
-    paths.sort();
+    let paths = sorted_files(dirs, ext);
     let mut found = Vec::new();
     for p in &paths {
         let name = p.strip_prefix(root()).unwrap().display().to_string();

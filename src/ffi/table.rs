@@ -73,33 +73,32 @@ pub fn material_from_c(m: &b::mcdem_material) -> Material {
     }
 }
 
+/// `$ty { field: $c.field, … }` over the pair coefficients' fields, which the law's struct and
+/// the C struct share (the one list of them on this side of the ABI).
+macro_rules! pair_coefficients_as {
+    ($ty:path, $c:expr) => {{
+        let c = $c;
+        $ty {
+            coefficient_restitution: c.coefficient_restitution,
+            coefficient_friction: c.coefficient_friction,
+            coefficient_rolling_friction: c.coefficient_rolling_friction,
+            unloading_stiffness: c.unloading_stiffness,
+            adhesion_stiffness: c.adhesion_stiffness,
+            plasticity_depth: c.plasticity_depth,
+            pull_off_force: c.pull_off_force,
+            multicontact_prefactor: c.multicontact_prefactor,
+            loading_stiffness: c.loading_stiffness,
+        }
+    }};
+}
+
 /// The law's pair coefficients from the C struct (the same fields).
 pub fn coefficients_from_c(c: &b::mcdem_pair_coefficients) -> PairCoefficients {
-    PairCoefficients {
-        coefficient_restitution: c.coefficient_restitution,
-        coefficient_friction: c.coefficient_friction,
-        coefficient_rolling_friction: c.coefficient_rolling_friction,
-        unloading_stiffness: c.unloading_stiffness,
-        adhesion_stiffness: c.adhesion_stiffness,
-        plasticity_depth: c.plasticity_depth,
-        pull_off_force: c.pull_off_force,
-        multicontact_prefactor: c.multicontact_prefactor,
-        loading_stiffness: c.loading_stiffness,
-    }
+    pair_coefficients_as!(PairCoefficients, c)
 }
 
 fn coefficients_to_c(c: &PairCoefficients) -> b::mcdem_pair_coefficients {
-    b::mcdem_pair_coefficients {
-        coefficient_restitution: c.coefficient_restitution,
-        coefficient_friction: c.coefficient_friction,
-        coefficient_rolling_friction: c.coefficient_rolling_friction,
-        unloading_stiffness: c.unloading_stiffness,
-        adhesion_stiffness: c.adhesion_stiffness,
-        plasticity_depth: c.plasticity_depth,
-        pull_off_force: c.pull_off_force,
-        multicontact_prefactor: c.multicontact_prefactor,
-        loading_stiffness: c.loading_stiffness,
-    }
+    pair_coefficients_as!(b::mcdem_pair_coefficients, c)
 }
 
 /// The table's strings, NUL-terminated, made once.
