@@ -220,7 +220,7 @@ sed "s|include \${deckdir}/materials_two_types.in|include $bad/materials_bad.in|
 expect_error bad_value UnloadingStiffness "$bad/bad_value.in"
 sed 's/^pair_style gran model ${model} tangential history$/pair_style gran model mcdem tangential history reset sideways/' \
     "$decks/fcc_affine.in" > "$bad/bad_setting.in"
-expect_error bad_setting "reset sideways" "$bad/bad_setting.in"
+expect_error bad_setting "reset 'sideways'" "$bad/bad_setting.in"
 sed 's/^pair_style gran model ${model} tangential history$/pair_style gran model mcdem tangential history cohesion sjkr/' \
     "$decks/fcc_affine.in" > "$bad/bad_combination.in"
 expect_error unregistered_combination "Unknown normal model" "$bad/bad_combination.in"
