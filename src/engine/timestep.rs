@@ -81,6 +81,19 @@ pub struct AdaptiveTimestep {
 }
 
 impl AdaptiveTimestep {
+    /// The rule for the ceiling `fraction` with the defaults of `fix dt/adapt/mcdem`: margin
+    /// 0.1, growth 0.01, rayleigh 0.2, no bounds.
+    pub fn new(fraction: f64) -> AdaptiveTimestep {
+        AdaptiveTimestep {
+            fraction,
+            margin: 0.1,
+            growth: 0.01,
+            rayleigh: 0.2,
+            min: None,
+            max: None,
+        }
+    }
+
     /// The time step aimed at from the current contacts' 2/ω_max (`contact`, s; None without
     /// contacts), its value at the previous estimate (`previous`) and the smallest Rayleigh
     /// step (`rayleigh`, s): the smallest of F·(1 − margin)·2/ω_max·q, `rayleigh`·Δt_R and
@@ -123,13 +136,11 @@ mod tests {
 
     #[test]
     fn adaptive_target_and_growth() {
+        // the defaults: margin 0.1, growth 0.01
         let a = AdaptiveTimestep {
-            fraction: 0.2,
-            margin: 0.1,
-            growth: 0.01,
             rayleigh: 0.25,
-            min: None,
             max: Some(1e-7),
+            ..AdaptiveTimestep::new(0.2)
         };
         // contact-limited: 0.2 × 0.9 × 1e-8
         let t = a.target(Some(1e-8), None, Some(1e-6)).unwrap();

@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use super::*;
+use crate::engine::AdaptiveTimestep;
 
 /// `fix ID group style ...`
 #[derive(Clone, Debug, PartialEq)]
@@ -406,21 +407,13 @@ pub struct FixPrint {
 /// min, and moves there (up by at most `growth` per step, down at once).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DtAdapt {
-    /// F: C = Δt/(2/ω_max) promised never to exceed it, 0 < F < 1.
-    pub fraction: f64,
     /// Steps between estimates (≥ 1); 0: only at the start of each run (a fixed fraction of
     /// the stable estimate then).
     pub every: u64,
-    /// The aim is F·(1 − margin), 0 ≤ margin < 1 [0.1].
-    pub margin: f64,
-    /// Largest relative increase per step, > 0 [0.01].
-    pub growth: f64,
-    /// Δt at most R × the smallest Rayleigh step, 0 < R ≤ 1 [0.2].
-    pub rayleigh: f64,
-    /// Lower bound of Δt, s.
-    pub min: Option<f64>,
-    /// Upper bound of Δt, s.
-    pub max: Option<f64>,
+    /// `fraction F` (0 < F < 1), `margin` (0 ≤ margin < 1), `growth` (0 < growth ≤ 1),
+    /// `rayleigh R` (0 < R ≤ 1), `min`, `max`: the rule the engine applies, the defaults those
+    /// of [`AdaptiveTimestep::new`].
+    pub rule: AdaptiveTimestep,
 }
 
 /// The comparison of `fix halt`.

@@ -2,6 +2,7 @@
 //! (LAMMPS).
 
 use super::*;
+use crate::engine::AdaptiveTimestep;
 
 /// `value` of the dt/adapt/mcdem keyword `key` if `ok`; else the error naming what is `allowed`.
 fn in_range(key: &str, value: f64, ok: bool, allowed: &str) -> Result<f64, String> {
@@ -15,15 +16,8 @@ fn in_range(key: &str, value: f64, ok: bool, allowed: &str) -> Result<f64, Strin
 /// `fix ID group dt/adapt/mcdem fraction F [every N] [margin M] [growth X] [rayleigh R]
 /// [min T|NULL] [max T|NULL]`.
 pub(super) fn dt_adapt(a: &mut Args) -> Result<FixStyle, String> {
-    let mut d = DtAdapt {
-        fraction: f64::NAN,
-        every: 10,
-        margin: 0.1,
-        growth: 0.01,
-        rayleigh: 0.2,
-        min: None,
-        max: None,
-    };
+    let mut every = 10;
+    let mut d = AdaptiveTimestep::new(f64::NAN);
     let bound = |a: &mut Args, what: &str| -> Result<Option<f64>, String> {
         if a.peek() == Some("NULL") {
             a.i += 1;
@@ -46,7 +40,7 @@ pub(super) fn dt_adapt(a: &mut Args) -> Result<FixStyle, String> {
                 )?;
             }
             "every" => {
-                d.every = a.u64(
+                every = a.u64(
                     "dt/adapt/mcdem every (steps between estimates; 0: at each run's start only)",
                 )?
             }
@@ -94,7 +88,7 @@ pub(super) fn dt_adapt(a: &mut Args) -> Result<FixStyle, String> {
             return Err(format!("dt/adapt/mcdem min {lo} s is above max {hi} s"));
         }
     }
-    Ok(FixStyle::DtAdapt(d))
+    Ok(FixStyle::DtAdapt(DtAdapt { every, rule: d }))
 }
 
 /// `fix ID group halt N v_name OP value [error hard|continue] [message yes|no]`.

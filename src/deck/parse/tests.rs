@@ -1,6 +1,7 @@
 //! Tests of the command parser: one or more per command, the accepted forms and the errors.
 
 use super::*;
+use crate::engine::AdaptiveTimestep;
 
 /// Parse one line, panicking with the parser's message on an error.
 pub(super) fn p(line: &str) -> Command {
@@ -825,25 +826,22 @@ fn dt_adapt_and_halt() {
     assert_eq!(
         fix("fix a all dt/adapt/mcdem fraction 0.15"),
         FixStyle::DtAdapt(DtAdapt {
-            fraction: 0.15,
             every: 10,
-            margin: 0.1,
-            growth: 0.01,
-            rayleigh: 0.2,
-            min: None,
-            max: None,
+            rule: AdaptiveTimestep::new(0.15),
         })
     );
     assert_eq!(
         fix("fix a all dt/adapt/mcdem fraction 0.3 every 0 margin 0 growth 0.5 rayleigh 1 min 1e-10 max NULL"),
         FixStyle::DtAdapt(DtAdapt {
-            fraction: 0.3,
             every: 0,
-            margin: 0.0,
-            growth: 0.5,
-            rayleigh: 1.0,
-            min: Some(1e-10),
-            max: None,
+            rule: AdaptiveTimestep {
+                fraction: 0.3,
+                margin: 0.0,
+                growth: 0.5,
+                rayleigh: 1.0,
+                min: Some(1e-10),
+                max: None,
+            },
         })
     );
     assert!(e("fix a all dt/adapt/mcdem every 5").contains("needs 'fraction F'"));

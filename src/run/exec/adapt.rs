@@ -12,7 +12,7 @@
 use crate::deck::command::*;
 use crate::deck::format::format_g;
 use crate::deck::DeckError;
-use crate::engine::{AdaptiveTimestep, ContactStability};
+use crate::engine::ContactStability;
 
 use super::state::*;
 use super::{err, Executor};
@@ -21,7 +21,6 @@ use super::{err, Executor};
 #[derive(Clone, Debug)]
 pub(crate) struct AdaptState {
     spec: DtAdapt,
-    rule: AdaptiveTimestep,
     /// The Δt aimed at since the last estimate, s.
     target: Option<f64>,
     /// The smallest Rayleigh step of the current run, s.
@@ -53,7 +52,7 @@ struct AdaptStats {
 impl AdaptState {
     /// The lever as the run's header prints it.
     fn describe(&self, id: &str) -> String {
-        let d = &self.spec;
+        let (d, r) = (&self.spec, &self.spec.rule);
         let bound = |b: Option<f64>| b.map_or("none".to_string(), |t| format!("{t:.3e} s"));
         let every = if d.every == 0 {
             "at the start of each run only (a fixed fraction of the stable estimate)".to_string()
@@ -65,12 +64,12 @@ impl AdaptState {
         };
         format!(
             "mcdem fix dt/adapt/mcdem {id}: adaptive time step, C = dt/(2/omega_max) <= {} promised, aimed at {}, estimated {every}; dt up by at most {} % a step (down at once), at most {} x Rayleigh; min {}, max {}",
-            format_g(d.fraction, 6),
-            format_g(d.fraction * (1.0 - d.margin), 6),
-            format_g(100.0 * d.growth, 6),
-            format_g(d.rayleigh, 6),
-            bound(d.min),
-            bound(d.max),
+            format_g(r.fraction, 6),
+            format_g(r.fraction * (1.0 - r.margin), 6),
+            format_g(100.0 * r.growth, 6),
+            format_g(r.rayleigh, 6),
+            bound(r.min),
+            bound(r.max),
         )
     }
 }
@@ -102,14 +101,6 @@ impl Executor<'_> {
         }
         Ok(FixKind::DtAdapt(AdaptState {
             spec: *d,
-            rule: AdaptiveTimestep {
-                fraction: d.fraction,
-                margin: d.margin,
-                growth: d.growth,
-                rayleigh: d.rayleigh,
-                min: d.min,
-                max: d.max,
-            },
             target: None,
             rayleigh: None,
             previous: None,
@@ -139,7 +130,7 @@ impl Executor<'_> {
             unreachable!()
         };
         a.rayleigh = rayleigh;
-        a.target = a.rule.target(contact, None, rayleigh);
+        a.target = a.spec.rule.target(contact, None, rayleigh);
         a.previous = contact;
         a.run = AdaptStats {
             dt_min: f64::INFINITY,
@@ -197,19 +188,19 @@ impl Executor<'_> {
                     r.c_max = ratio;
                     r.c_max_step = sim.current_step();
                 }
-                if ratio > a.spec.fraction {
+                if ratio > a.spec.rule.fraction {
                     r.above += 1;
                 }
             }
             if a.spec.every > 0 {
                 let contact = e.map(|c| c.two_over_omega);
-                a.target = a.rule.target(contact, a.previous, a.rayleigh);
+                a.target = a.spec.rule.target(contact, a.previous, a.rayleigh);
                 a.previous = contact;
             }
         }
         if a.spec.every > 0 {
             if let Some(t) = a.target {
-                let next = a.rule.next(dt, t);
+                let next = a.spec.rule.next(dt, t);
                 if next != dt {
                     sim.adapt_timestep(next)
                         .map_err(|e| err(s, e.to_string()))?;
@@ -242,7 +233,7 @@ impl Executor<'_> {
             format_g(r.c_max, 4),
             r.c_max_step,
             r.estimates,
-            format_g(a.spec.fraction, 6),
+            format_g(a.spec.rule.fraction, 6),
         );
         if r.above > 0 {
             line.push_str(&format!(
