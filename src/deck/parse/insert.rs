@@ -384,7 +384,7 @@ pub(super) fn insert_stream(a: &mut Args) -> Result<FixStyle, String> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::tests::{e, fix};
+    use super::super::tests::{fix, refused};
     use super::super::*;
 
     #[test]
@@ -396,17 +396,11 @@ mod tests {
         }
         f => panic!("{f:?}"),
     }
-        assert!(e(
-        "fix p all particletemplate/sphere 1 density constant 2500 radius gaussian number 1 0.1"
-    )
-    .contains("radius style 'gaussian' is not supported"));
-        assert!(
-            e("fix p all particletemplate/sphere 1 density constant 2500").contains("'radius'")
-        );
-        assert!(
-            e("fix p all particletemplate/sphere 1 radius constant 1e-6 density constant 1")
-                .contains("volume_limit")
-        );
+        refused(&[
+            ("fix p all particletemplate/sphere 1 density constant 2500 radius gaussian number 1 0.1", "radius style 'gaussian' is not supported"),
+            ("fix p all particletemplate/sphere 1 density constant 2500", "'radius'"),
+            ("fix p all particletemplate/sphere 1 radius constant 1e-6 density constant 1", "volume_limit"),
+        ]);
         match fix("fix pdd1 all particledistribution/discrete 32452843 2 pts1 0.3 pts2 0.7") {
             FixStyle::ParticleDistribution(d) => {
                 assert!(d.mass_based);
@@ -421,9 +415,16 @@ mod tests {
             FixStyle::ParticleDistribution(d) => assert!(!d.mass_based),
             f => panic!("{f:?}"),
         }
-        assert!(e("fix pdd1 all particledistribution/discrete 3 2 pts1 0.3")
-            .contains("template ID 2 of 2"));
-        assert!(e("fix pdd1 all particledistribution/discrete 3 2 a 0.3 a 0.7").contains("twice"));
+        refused(&[
+            (
+                "fix pdd1 all particledistribution/discrete 3 2 pts1 0.3",
+                "template ID 2 of 2",
+            ),
+            (
+                "fix pdd1 all particledistribution/discrete 3 2 a 0.3 a 0.7",
+                "twice",
+            ),
+        ]);
         match fix("fix ins nve_group insert/pack seed 32452843 distributiontemplate pdd1 maxattempt 100 insert_every 3000 overlapcheck yes all_in yes vel constant 0.0 0.0 -0.2 region bc particles_in_region 250 ntry_mc 10000") {
         FixStyle::InsertPack(p) => {
             assert_eq!((p.common.seed, p.common.maxattempt, p.insert_every, p.ntry_mc), (32452843, 100, Some(3000), 10000));
@@ -435,19 +436,13 @@ mod tests {
     }
         let base =
             "fix ins all insert/pack seed 5 distributiontemplate pdd1 insert_every once region r";
-        assert!(e(base).contains("exactly one keyword out of"));
-        assert!(e(&format!(
-            "{base} volumefraction_region 0.3 mass_in_region 1"
-        ))
-        .contains("exactly one"));
-        assert!(e(&format!("{base} volumefraction_region 1.3")).contains("(0, 1)"));
-        assert!(e(&format!("{base} particles_in_region 3 ntry_mc 10"))
-            .contains("ntry_mc must be > 1000"));
-        assert!(e(
-        "fix ins all insert/pack seed 5 distributiontemplate pdd1 region r particles_in_region 3"
-    )
-    .contains("insert_every"));
-        assert!(e(&format!("{base} particles_in_region 3 foo 1"))
-            .contains("unknown insert/pack keyword 'foo'"));
+        refused(&[
+            (base, "exactly one keyword out of"),
+            (&format!("{base} volumefraction_region 0.3 mass_in_region 1"), "exactly one"),
+            (&format!("{base} volumefraction_region 1.3"), "(0, 1)"),
+            (&format!("{base} particles_in_region 3 ntry_mc 10"), "ntry_mc must be > 1000"),
+            ("fix ins all insert/pack seed 5 distributiontemplate pdd1 region r particles_in_region 3", "insert_every"),
+            (&format!("{base} particles_in_region 3 foo 1"), "unknown insert/pack keyword 'foo'"),
+        ]);
     }
 }

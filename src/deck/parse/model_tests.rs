@@ -1,7 +1,7 @@
 //! Tests of the granular model chain: `pair_style gran|mcdem` and `fix wall/gran` (LIGGGHTS'
 //! keyword order and errors, the sub-models, the settings).
 
-use super::super::tests::{e, fix, p};
+use super::super::tests::{e, fix, p, refused};
 use super::super::*;
 
 #[test]
@@ -39,37 +39,46 @@ fn pair_style_chain() {
     let g = m("pair_style mcdem rolling_friction epsd2 torsionTorque on");
     assert_eq!(g.rolling, RollingModel::Epsd2);
     // LIGGGHTS' epsd2 keeps its torque in the tangential history.
-    assert!(
-        e("pair_style gran model hertz tangential no_history rolling_friction epsd2")
-            .contains("rolling_friction epsd2 needs 'tangential history'")
-    );
-    assert!(e("pair_style mcdem model mcdem").contains("'model mcdem' is implied"));
-    // LIGGGHTS' errors for the wrong order.
-    assert!(
-        e("pair_style gran tangential history model hertz").contains("'tangential' before 'model'")
-    );
-    assert!(
-        e("pair_style gran model hertz rolling_friction cdt tangential history")
-            .contains("'tangential' is out of order")
-    );
-    assert!(
-        e("pair_style gran model hertz tangential history limitForce on rolling_friction cdt")
-            .contains("'rolling_friction' after the model settings")
-    );
+    refused(&[
+        (
+            "pair_style gran model hertz tangential no_history rolling_friction epsd2",
+            "rolling_friction epsd2 needs 'tangential history'",
+        ),
+        ("pair_style mcdem model mcdem", "'model mcdem' is implied"),
+        // LIGGGHTS' errors for the wrong order.
+        (
+            "pair_style gran tangential history model hertz",
+            "'tangential' before 'model'",
+        ),
+        (
+            "pair_style gran model hertz rolling_friction cdt tangential history",
+            "'tangential' is out of order",
+        ),
+        (
+            "pair_style gran model hertz tangential history limitForce on rolling_friction cdt",
+            "'rolling_friction' after the model settings",
+        ),
+    ]);
     assert_eq!(
         e("pair_style gran model hooke/hysteresis"),
         "pair_style: unknown normal model 'hooke/hysteresis' (supported: hertz hooke mcdem)"
     );
-    assert!(e("pair_style gran model hertz cohesion jkr")
-        .contains("unknown cohesion model 'jkr' (supported: off sjkr)"));
-    assert!(
-        e("fix w all wall/gran model hertz cohesion sjkr primitive type 1 zplane 0")
-            .contains("cohesion sjkr on a wall is not supported")
-    );
-    assert!(e("pair_style gran model hertz limitForce")
-        .contains("missing the value of model setting 'limitForce'"));
-    assert!(e("pair_style gran").contains("missing 'model hertz|hooke|mcdem'"));
-    assert!(e("pair_style lj/cut 2.5").contains("unknown pair style 'lj/cut'"));
+    refused(&[
+        (
+            "pair_style gran model hertz cohesion jkr",
+            "unknown cohesion model 'jkr' (supported: off sjkr)",
+        ),
+        (
+            "fix w all wall/gran model hertz cohesion sjkr primitive type 1 zplane 0",
+            "cohesion sjkr on a wall is not supported",
+        ),
+        (
+            "pair_style gran model hertz limitForce",
+            "missing the value of model setting 'limitForce'",
+        ),
+        ("pair_style gran", "missing 'model hertz|hooke|mcdem'"),
+        ("pair_style lj/cut 2.5", "unknown pair style 'lj/cut'"),
+    ]);
 }
 
 #[test]
@@ -91,15 +100,11 @@ fn wall_gran() {
         s => panic!("{s:?}"),
     }
     // The orders LIGGGHTS refuses.
-    assert!(
-        e("fix w all wall/gran primitive type 1 zplane 0 model hertz")
-            .contains("'primitive' before the model")
-    );
-    assert!(
-        e("fix w all wall/gran model hertz primitive type 1 zplane 0 tangential history")
-            .contains("'tangential' after primitive")
-    );
-    assert!(e("fix w all wall/gran model hertz tangential history limitForce on primitive type 1 zplane 0").contains("unknown keyword 'limitForce'"));
+    refused(&[
+        ("fix w all wall/gran primitive type 1 zplane 0 model hertz", "'primitive' before the model"),
+        ("fix w all wall/gran model hertz primitive type 1 zplane 0 tangential history", "'tangential' after primitive"),
+        ("fix w all wall/gran model hertz tangential history limitForce on primitive type 1 zplane 0", "unknown keyword 'limitForce'"),
+    ]);
     // LIGGGHTS' order of the centre: y z for xcylinder, z x for ycylinder, x y for zcylinder
     match fix(
         "fix c all wall/gran model hertz tangential history primitive type 1 ycylinder 0.05 1 2",
@@ -115,22 +120,13 @@ fn wall_gran() {
         ),
         f => panic!("{f:?}"),
     }
-    assert!(
-        e("fix c all wall/gran model hertz primitive type 1 zcylinder -1 0 0").contains("radius")
-    );
-    assert!(
-        e("fix w all wall/gran model hertz primitive type 1 zcone 1 0 0")
-            .contains("unknown primitive wall 'zcone' (supported: xplane yplane zplane xcylinder ycylinder zcylinder)")
-    );
-    assert!(
-        e("fix w all wall/gran model hertz mesh n_meshes 2 meshes a")
-            .contains("missing mesh ID 2 of 2")
-    );
-    assert!(
-        e("fix w all wall/gran model hertz primitive type 1 zplane 0 shear x 1")
-            .contains("'shear' is not supported")
-    );
-    assert!(e("fix w all wall/gran model hertz").contains("missing the wall"));
+    refused(&[
+        ("fix c all wall/gran model hertz primitive type 1 zcylinder -1 0 0", "radius"),
+        ("fix w all wall/gran model hertz primitive type 1 zcone 1 0 0", "unknown primitive wall 'zcone' (supported: xplane yplane zplane xcylinder ycylinder zcylinder)"),
+        ("fix w all wall/gran model hertz mesh n_meshes 2 meshes a", "missing mesh ID 2 of 2"),
+        ("fix w all wall/gran model hertz primitive type 1 zplane 0 shear x 1", "'shear' is not supported"),
+        ("fix w all wall/gran model hertz", "missing the wall"),
+    ]);
     assert_eq!(
         e("fix w all wall/gran model hertz tangential history primitive type 1 zplane 0 foo"),
         "fix wall/gran: missing the value of model setting 'foo'"

@@ -16,6 +16,13 @@ pub(super) fn e(line: &str) -> String {
         Err(e) => format!("{}: {}", e.command, e.message),
     }
 }
+/// Each line is refused with an error that contains its words.
+pub(super) fn refused(cases: &[(&str, &str)]) {
+    for (line, words) in cases {
+        let m = e(line);
+        assert!(m.contains(words), "{line}: {m}");
+    }
+}
 /// The style of one `fix` line.
 pub(super) fn fix(line: &str) -> FixStyle {
     match p(line) {
@@ -53,8 +60,10 @@ fn simple_setup_commands() {
         p("atom_modify map hash"),
         Command::AtomModify { sort: None }
     );
-    assert!(e("atom_modify sort 1000").contains("sort bin size"));
-    assert!(e("atom_modify first g").contains("unknown atom_modify keyword 'first'"));
+    refused(&[
+        ("atom_modify sort 1000", "sort bin size"),
+        ("atom_modify first g", "unknown atom_modify keyword 'first'"),
+    ]);
     assert_eq!(p("newton off"), Command::Newton(false));
     assert_eq!(p("newton on off"), Command::Newton(true));
     assert_eq!(p("communicate single vel yes"), Command::Communicate);
@@ -87,9 +96,11 @@ fn boundary() {
         p("boundary p fm s"),
         Command::Boundary([[Periodic, Periodic], [Fixed, ShrinkMin], [Shrink, Shrink]])
     );
-    assert!(e("boundary p p q").contains("z boundary 'q'"));
-    assert!(e("boundary pf f f").contains("periodic opposite"));
-    assert!(e("boundary p p").contains("missing the z boundary"));
+    refused(&[
+        ("boundary p p q", "z boundary 'q'"),
+        ("boundary pf f f", "periodic opposite"),
+        ("boundary p p", "missing the z boundary"),
+    ]);
 }
 
 #[test]
@@ -121,9 +132,14 @@ fn region_cylinder() {
     assert!(
         r.contains_sphere(&[-5.0, 1.0, 3.0], 0.49) && !r.contains_sphere(&[-5.0, 1.0, 3.0], 0.51)
     );
-    assert!(e("region c cylinder w 0 0 1 0 1").contains("cylinder axis"));
-    assert!(e("region c cylinder z 0 0 -1 0 1").contains("radius"));
-    assert!(e("region c cylinder z 0 0 1 1 0").contains("hi (0) must be greater than lo (1)"));
+    refused(&[
+        ("region c cylinder w 0 0 1 0 1", "cylinder axis"),
+        ("region c cylinder z 0 0 -1 0 1", "radius"),
+        (
+            "region c cylinder z 0 0 1 1 0",
+            "hi (0) must be greater than lo (1)",
+        ),
+    ]);
 }
 
 #[test]
@@ -159,10 +175,17 @@ fn region_and_box() {
         }
         c => panic!("{c:?}"),
     }
-    assert!(e("region r block -INF 0 0 1 0 1").contains("'-INF' is not a bound"));
-    assert!(e("region r block 0 1 0 1 1 0").contains("zhi (0) must be greater than zlo (1)"));
-    assert!(e("region r sphere 0 0 0 1")
-        .contains("unknown region style 'sphere' (supported: block cylinder mesh/tet)"));
+    refused(&[
+        ("region r block -INF 0 0 1 0 1", "'-INF' is not a bound"),
+        (
+            "region r block 0 1 0 1 1 0",
+            "zhi (0) must be greater than zlo (1)",
+        ),
+        (
+            "region r sphere 0 0 0 1",
+            "unknown region style 'sphere' (supported: block cylinder mesh/tet)",
+        ),
+    ]);
     match p("region r block 0 1 0 1 0 1 units lattice") {
         Command::Region(r) => assert!(r.lattice_units),
         c => panic!("{c:?}"),
@@ -181,14 +204,21 @@ fn region_and_box() {
             scale: 2.743574e-4
         }
     );
-    assert!(
-        e("lattice hcp 1e-3").contains("unknown lattice style 'hcp' (supported: none sc bcc fcc)")
-    );
-    assert!(e("lattice fcc -1e-3").contains("must be > 0"));
-    assert!(
-        e("lattice fcc 1e-3 orient x 1 1 0").contains("lattice keyword 'orient' is not supported")
-    );
-    assert!(e("region r block 0 1 0 a 0 1").contains("yhi: expected a number, got 'a'"));
+    refused(&[
+        (
+            "lattice hcp 1e-3",
+            "unknown lattice style 'hcp' (supported: none sc bcc fcc)",
+        ),
+        ("lattice fcc -1e-3", "must be > 0"),
+        (
+            "lattice fcc 1e-3 orient x 1 1 0",
+            "lattice keyword 'orient' is not supported",
+        ),
+        (
+            "region r block 0 1 0 a 0 1",
+            "yhi: expected a number, got 'a'",
+        ),
+    ]);
     assert_eq!(
         p("create_box 2 box"),
         Command::CreateBox {
@@ -223,10 +253,17 @@ fn create_atoms_and_set() {
             region: Some("r1".into())
         }
     );
-    assert!(e("create_atoms 1 box basis 1 2").contains("keyword 'basis' is not supported"));
-    assert!(e("create_atoms 1 random 10 1 NULL")
-        .contains("unknown create_atoms style 'random' (supported: single box region)"));
-    assert!(e("create_atoms 1 single 0 0").contains("missing the position (z)"));
+    refused(&[
+        (
+            "create_atoms 1 box basis 1 2",
+            "keyword 'basis' is not supported",
+        ),
+        (
+            "create_atoms 1 random 10 1 NULL",
+            "unknown create_atoms style 'random' (supported: single box region)",
+        ),
+        ("create_atoms 1 single 0 0", "missing the position (z)"),
+    ]);
     assert_eq!(
         p("set atom * diameter 2e-4 density 1541.1"),
         Command::Set(Set {
@@ -269,11 +306,13 @@ fn create_atoms_and_set() {
             ..
         })
     ));
-    assert!(e("set atom 1 charge 1").contains("unknown set keyword 'charge'"));
-    assert!(e("set atom 1 diameter 0").contains("diameter (m) must be > 0"));
-    assert!(e("set atom 5*2 diameter 1").contains("empty"));
-    assert!(e("set atom a*b diameter 1").contains("expected N, *, N*, *N or M*N"));
-    assert!(e("set atom 1").contains("nothing to set"));
+    refused(&[
+        ("set atom 1 charge 1", "unknown set keyword 'charge'"),
+        ("set atom 1 diameter 0", "diameter (m) must be > 0"),
+        ("set atom 5*2 diameter 1", "empty"),
+        ("set atom a*b diameter 1", "expected N, *, N*, *N or M*N"),
+        ("set atom 1", "nothing to set"),
+    ]);
 }
 
 #[test]
@@ -335,10 +374,12 @@ fn groups() {
             ..
         })
     ));
-    assert!(e("group c subtract a").contains("at least two"));
-    assert!(e("group a id 1:x").contains("'1:x' is not N, A:B or A:B:C"));
-    assert!(e("group a molecule 1").contains("unknown group style 'molecule'"));
-    assert!(e("group all delete").contains("cannot be redefined"));
+    refused(&[
+        ("group c subtract a", "at least two"),
+        ("group a id 1:x", "'1:x' is not N, A:B or A:B:C"),
+        ("group a molecule 1", "unknown group style 'molecule'"),
+        ("group all delete", "cannot be redefined"),
+    ]);
 }
 
 #[test]
@@ -352,9 +393,14 @@ fn neigh_modify() {
             contact_distance_factor: Some(1.01)
         })
     );
-    assert!(e("neigh_modify exclude type 1 2").contains("unknown neigh_modify keyword 'exclude'"));
-    assert!(e("neigh_modify contact_distance_factor 0.5").contains(">= 1"));
-    assert!(e("neigh_modify delay -1").contains("non-negative integer"));
+    refused(&[
+        (
+            "neigh_modify exclude type 1 2",
+            "unknown neigh_modify keyword 'exclude'",
+        ),
+        ("neigh_modify contact_distance_factor 0.5", ">= 1"),
+        ("neigh_modify delay -1", "non-negative integer"),
+    ]);
 }
 
 #[test]
@@ -401,10 +447,16 @@ fn property_global() {
         e("fix m3 all property/global coefficientRestitution peratomtypepair 2 0.3 0.3 0.3"),
         "fix property/global: coefficientRestitution peratomtypepair 2: expected 4 values (N x N), got 3"
     );
-    assert!(e("fix m all property/global x peratomtype a")
-        .contains("x value: expected a number, got 'a'"));
-    assert!(e("fix m all property/global x peratom 1")
-        .contains("unknown property/global style 'peratom'"));
+    refused(&[
+        (
+            "fix m all property/global x peratomtype a",
+            "x value: expected a number, got 'a'",
+        ),
+        (
+            "fix m all property/global x peratom 1",
+            "unknown property/global style 'peratom'",
+        ),
+    ]);
 }
 
 #[test]
@@ -416,8 +468,13 @@ fn simple_fixes() {
             direction: [0.0, 0.0, -1.0]
         }
     );
-    assert!(e("fix g all gravity 9.81 spherical 0 0").contains("gravity style 'spherical'"));
-    assert!(e("fix g all gravity 9.81 vector 0 0 0").contains("must not be 0 0 0"));
+    refused(&[
+        (
+            "fix g all gravity 9.81 spherical 0 0",
+            "gravity style 'spherical'",
+        ),
+        ("fix g all gravity 9.81 vector 0 0 0", "must not be 0 0 0"),
+    ]);
     assert_eq!(fix("fix i all nve/sphere"), FixStyle::NveSphere);
     assert!(e("fix i all nve/sphere update dipole").contains("not supported"));
     assert_eq!(
@@ -437,10 +494,21 @@ fn simple_fixes() {
             lattice_units: false,
         }
     );
-    assert!(e("fix s p2 move rotate 0 0 0 0 0 0 1").contains("axis must not be 0 0 0"));
-    assert!(e("fix s p2 move rotate 0 0 0 0 0 1 -1").contains("period (s) must be > 0"));
-    assert!(e("fix m p1 move linear 1 0 0 units metres").contains("unknown units 'metres'"));
-    assert!(e("fix m p1 move linear 1 0").contains("missing vz"));
+    refused(&[
+        (
+            "fix s p2 move rotate 0 0 0 0 0 0 1",
+            "axis must not be 0 0 0",
+        ),
+        (
+            "fix s p2 move rotate 0 0 0 0 0 1 -1",
+            "period (s) must be > 0",
+        ),
+        (
+            "fix m p1 move linear 1 0 0 units metres",
+            "unknown units 'metres'",
+        ),
+        ("fix m p1 move linear 1 0", "missing vz"),
+    ]);
     assert!(e("fix m all nvt 1")
         .starts_with("fix nvt: unknown fix style 'nvt' (supported: adapt ave/time"));
     assert!(e("fix m#x all nve/sphere").contains("letters, digits"));
@@ -451,9 +519,16 @@ fn simple_fixes() {
             defaults: vec![0.0, 0.0]
         }
     );
-    assert!(e("fix s all property/atom s scalar yes no no 0 1")
-        .contains("one default value per column"));
-    assert!(e("fix s all property/atom s vector yes no 0").contains("expected yes or no, got '0'"));
+    refused(&[
+        (
+            "fix s all property/atom s scalar yes no no 0 1",
+            "one default value per column",
+        ),
+        (
+            "fix s all property/atom s vector yes no 0",
+            "expected yes or no, got '0'",
+        ),
+    ]);
 }
 
 #[test]
@@ -480,18 +555,25 @@ fn meshes() {
         fix("fix cad all mesh/surface file a.stl type 1"),
         FixStyle::MeshSurface(MeshSurface { stress: false, .. })
     ));
-    assert!(e("fix cad all mesh/surface file a.stl").contains("missing 'type N'"));
-    assert!(e("fix cad all mesh/surface file a.stl type 1 stress on")
-        .contains("unknown mesh/surface keyword 'stress'"));
-    assert!(
-        e("fix cad all mesh/surface/stress file a.stl type 1 wear finnie")
-            .contains("unknown wear 'finnie' (supported: off)")
-    );
-    assert!(e("fix cad all mesh/surface type 1 file a.stl").contains("expected 'file NAME' first"));
-    assert!(
-        e("fix cad all mesh/surface file a.stl type 1 rotate 0 1 0 angle 9")
-            .contains("expected 'axis")
-    );
+    refused(&[
+        ("fix cad all mesh/surface file a.stl", "missing 'type N'"),
+        (
+            "fix cad all mesh/surface file a.stl type 1 stress on",
+            "unknown mesh/surface keyword 'stress'",
+        ),
+        (
+            "fix cad all mesh/surface/stress file a.stl type 1 wear finnie",
+            "unknown wear 'finnie' (supported: off)",
+        ),
+        (
+            "fix cad all mesh/surface type 1 file a.stl",
+            "expected 'file NAME' first",
+        ),
+        (
+            "fix cad all mesh/surface file a.stl type 1 rotate 0 1 0 angle 9",
+            "expected 'axis",
+        ),
+    ]);
     assert_eq!(
         fix("fix mv all move/mesh mesh top linear 0 0 -0.01"),
         FixStyle::MoveMesh {
@@ -517,16 +599,24 @@ fn meshes() {
             }
         }
     );
-    assert!(
-        e("fix mv all move/mesh mesh top rotate origin 0 0 0 axis 0 0 1 period 0")
-            .contains("period (s) must be > 0")
-    );
-    assert!(e("fix mv all move/mesh mesh top rotate axis 0 0 1 period 1").contains("origin"));
-    assert!(
-        e("fix mv all move/mesh mesh top wiggle amplitude 0 0 1 period 1")
-            .contains("unknown move/mesh style 'wiggle'")
-    );
-    assert!(e("fix mv all move/mesh top linear 0 0 1").contains("expected 'mesh MESH-ID'"));
+    refused(&[
+        (
+            "fix mv all move/mesh mesh top rotate origin 0 0 0 axis 0 0 1 period 0",
+            "period (s) must be > 0",
+        ),
+        (
+            "fix mv all move/mesh mesh top rotate axis 0 0 1 period 1",
+            "origin",
+        ),
+        (
+            "fix mv all move/mesh mesh top wiggle amplitude 0 0 1 period 1",
+            "unknown move/mesh style 'wiggle'",
+        ),
+        (
+            "fix mv all move/mesh top linear 0 0 1",
+            "expected 'mesh MESH-ID'",
+        ),
+    ]);
 }
 
 #[test]
@@ -556,16 +646,21 @@ fn ave_time() {
             ..
         })
     ));
-    assert!(e("fix av all ave/time 3 1 10 v_a").contains("multiple of Nevery"));
-    assert!(e("fix av all ave/time 2 6 10 v_a").contains("(Nrepeat-1)*Nevery"));
-    assert!(e("fix av all ave/time 10 1 10 z").contains("'z' is not a value"));
-    assert!(
-        e("fix av all ave/time 10 1 10 v_a mode vector").contains("mode 'vector' is not supported")
-    );
-    assert!(e("fix av all ave/time 10 1 10 v_a file x.txt overwrite")
-        .contains("unknown keyword 'overwrite'"));
-    assert!(e("fix av all ave/time 10 1 10 file x").contains("no values"));
-    assert!(e("fix av all ave/time 10 1 10 v_a[2]").contains("is not a value"));
+    refused(&[
+        ("fix av all ave/time 3 1 10 v_a", "multiple of Nevery"),
+        ("fix av all ave/time 2 6 10 v_a", "(Nrepeat-1)*Nevery"),
+        ("fix av all ave/time 10 1 10 z", "'z' is not a value"),
+        (
+            "fix av all ave/time 10 1 10 v_a mode vector",
+            "mode 'vector' is not supported",
+        ),
+        (
+            "fix av all ave/time 10 1 10 v_a file x.txt overwrite",
+            "unknown keyword 'overwrite'",
+        ),
+        ("fix av all ave/time 10 1 10 file x", "no values"),
+        ("fix av all ave/time 10 1 10 v_a[2]", "is not a value"),
+    ]);
 }
 
 #[test]
@@ -628,8 +723,13 @@ fn computes_and_thermo() {
         c => panic!("{c:?}"),
     }
     assert!(matches!(p("thermo_style one"), Command::ThermoStyle(c) if c.len() == 4));
-    assert!(e("thermo_style custom step press").contains("unknown thermo keyword 'press'"));
-    assert!(e("thermo_style multi").contains("unknown thermo style 'multi'"));
+    refused(&[
+        (
+            "thermo_style custom step press",
+            "unknown thermo keyword 'press'",
+        ),
+        ("thermo_style multi", "unknown thermo style 'multi'"),
+    ]);
     match p("thermo_modify lost ignore norm no format float %20.12g format 3 %g") {
         Command::ThermoModify(t) => {
             assert_eq!(t.lost.as_deref(), Some("ignore"));
@@ -662,9 +762,14 @@ fn dumps() {
         }
         c => panic!("{c:?}"),
     }
-    assert!(e("dump d all custom/vtk 1 p*.vtu id").contains("legacy VTK only"));
-    assert!(e("dump d all custom/vtk 1 p*.vtk xs").contains("unknown custom/vtk column 'xs'"));
-    assert!(e("dump d all custom 1 p.txt").contains("no columns"));
+    refused(&[
+        ("dump d all custom/vtk 1 p*.vtu id", "legacy VTK only"),
+        (
+            "dump d all custom/vtk 1 p*.vtk xs",
+            "unknown custom/vtk column 'xs'",
+        ),
+        ("dump d all custom 1 p.txt", "no columns"),
+    ]);
     match p("dump t all custom 10 post/d.txt id type type ix iy iz") {
         Command::Dump(d) => {
             let DumpStyle::Custom(c) = d.style else {
@@ -696,8 +801,16 @@ fn dumps() {
             ..
         })
     ));
-    assert!(e("dump m all mesh/vtk 20 m*.vtk wear").contains("'wear' is not supported"));
-    assert!(e("dump m all mesh/vtk 20 m*.vtk top stress").contains("fields come first"));
+    refused(&[
+        (
+            "dump m all mesh/vtk 20 m*.vtk wear",
+            "'wear' is not supported",
+        ),
+        (
+            "dump m all mesh/vtk 20 m*.vtk top stress",
+            "fields come first",
+        ),
+    ]);
     assert!(matches!(
         p("dump s all mesh/stl 20 s*.stl"),
         Command::Dump(Dump {
@@ -741,31 +854,33 @@ fn run() {
         }
         c => panic!("{c:?}"),
     }
-    assert!(e("run -5").contains("non-negative integer"));
-    assert!(e("run 1.5").contains("non-negative integer"));
-    assert!(e("run 10 forever").contains("unknown run keyword 'forever'"));
+    refused(&[
+        ("run -5", "non-negative integer"),
+        ("run 1.5", "non-negative integer"),
+        ("run 10 forever", "unknown run keyword 'forever'"),
+    ]);
 }
 
 #[test]
 fn control_commands() {
+    let def = |line: &str| match p(line) {
+        Command::Variable { def, .. } => def,
+        c => panic!("{c:?}"),
+    };
     assert!(matches!(
-        p("variable a equal 2*v_b"),
-        Command::Variable {
-            def: VariableDef::Equal { .. },
-            ..
-        }
+        def("variable a equal 2*v_b"),
+        VariableDef::Equal { .. }
     ));
-    assert!(e("variable a equal 1 + 2").contains("quoted"));
-    assert!(e("variable a string x y").contains("quoted"));
     assert!(matches!(
-        p("variable a atom 2*c_r"),
-        Command::Variable {
-            def: VariableDef::Atom { .. },
-            ..
-        }
+        def("variable a atom 2*c_r"),
+        VariableDef::Atom { .. }
     ));
-    assert!(e("variable a universe x").contains("unknown variable style 'universe'"));
-    assert!(e("variable a index").contains("at least one value"));
+    refused(&[
+        ("variable a equal 1 + 2", "quoted"),
+        ("variable a string x y", "quoted"),
+        ("variable a universe x", "unknown variable style 'universe'"),
+        ("variable a index", "at least one value"),
+    ]);
     assert_eq!(
         p("variable a loop 2 5 pad"),
         Command::Variable {
@@ -798,8 +913,10 @@ fn control_commands() {
     assert_eq!(p("next a b"), Command::Next(vec!["a".into(), "b".into()]));
     assert_eq!(p("label top"), Command::Label("top".into()));
     assert_eq!(p("include m.in"), Command::Include(PathBuf::from("m.in")));
-    assert!(e("if \"1\" \"print a\"").contains("expected 'then'"));
-    assert!(e("if \"1\" then").contains("at least one"));
+    refused(&[
+        ("if \"1\" \"print a\"", "expected 'then'"),
+        ("if \"1\" then", "at least one"),
+    ]);
 }
 
 #[test]
@@ -816,8 +933,10 @@ fn read_data_reads_the_file() {
     assert!(e(&format!("read_data {} add merge", f.display()))
         .contains("keyword 'add' is not supported"));
     std::fs::write(&f, "t\n1 atoms\n").unwrap();
-    assert!(e(&format!("read_data {}", f.display())).contains("atom types"));
-    assert!(e("read_data /nonexistent.data").contains("cannot read data file"));
+    refused(&[
+        (&format!("read_data {}", f.display()), "atom types"),
+        ("read_data /nonexistent.data", "cannot read data file"),
+    ]);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -844,12 +963,22 @@ fn dt_adapt_and_halt() {
             },
         })
     );
-    assert!(e("fix a all dt/adapt/mcdem every 5").contains("needs 'fraction F'"));
-    assert!(e("fix a all dt/adapt/mcdem fraction 1").contains("allowed 0 < F < 1"));
-    assert!(e("fix a all dt/adapt/mcdem fraction 0.1 rayleigh 2").contains("0 < R <= 1"));
-    assert!(e("fix a all dt/adapt/mcdem fraction 0.1 min 2e-9 max 1e-9").contains("above max"));
-    assert!(e("fix a all dt/adapt/mcdem fraction 0.1 speed 2")
-        .contains("unknown dt/adapt/mcdem keyword 'speed'"));
+    refused(&[
+        ("fix a all dt/adapt/mcdem every 5", "needs 'fraction F'"),
+        ("fix a all dt/adapt/mcdem fraction 1", "allowed 0 < F < 1"),
+        (
+            "fix a all dt/adapt/mcdem fraction 0.1 rayleigh 2",
+            "0 < R <= 1",
+        ),
+        (
+            "fix a all dt/adapt/mcdem fraction 0.1 min 2e-9 max 1e-9",
+            "above max",
+        ),
+        (
+            "fix a all dt/adapt/mcdem fraction 0.1 speed 2",
+            "unknown dt/adapt/mcdem keyword 'speed'",
+        ),
+    ]);
     assert_eq!(
         fix("fix h all halt 10 v_t >= 1.5e-4 error continue message no"),
         FixStyle::Halt(Halt {
@@ -861,8 +990,16 @@ fn dt_adapt_and_halt() {
             message: false,
         })
     );
-    assert!(e("fix h all halt 1 tlimit > 5").contains("not supported (supported: v_name"));
-    assert!(e("fix h all halt 1 v_t => 5").contains("unknown halt operator '=>'"));
-    assert!(e("fix h all halt 1 v_t > 5 error soft").contains("'soft' is not supported"));
+    refused(&[
+        (
+            "fix h all halt 1 tlimit > 5",
+            "not supported (supported: v_name",
+        ),
+        ("fix h all halt 1 v_t => 5", "unknown halt operator '=>'"),
+        (
+            "fix h all halt 1 v_t > 5 error soft",
+            "'soft' is not supported",
+        ),
+    ]);
     assert!(HaltOperator::Xor.holds(1.0, 0.0) && !HaltOperator::Xor.holds(2.0, 3.0));
 }
