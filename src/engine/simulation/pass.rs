@@ -460,6 +460,15 @@ pub(super) fn parallel_force<const MC: bool, const H: bool, const T: bool>(
     Ok(())
 }
 
+/// The first `len` elements off the front of `rest` (all that is left if it is shorter).
+fn front<'a, X>(rest: &mut &'a mut [X], len: usize) -> &'a mut [X] {
+    // (the length before `take` empties `rest`)
+    let len = len.min(rest.len());
+    let (head, tail) = std::mem::take(rest).split_at_mut(len);
+    *rest = tail;
+    head
+}
+
 /// Add the buffers to the main arrays: buffer k (of part k + 1) from its part's first row on,
 /// each element in member order. A large band is split between the team's threads (the split
 /// does not change any sum).
@@ -529,15 +538,14 @@ fn add_buffers<const MC: bool, const T: bool>(
         let (mut f, mut t, mut s, mut g) = (force, torque, stress, gain);
         let mut start = lo;
         for _ in 0..members {
+            // (the torque, stress and gain chunks were empty here before: `len.min(t.len())`
+            // read the length after `take`, and the band's torques, S_i and gains of the
+            // other threads were lost from 2048 particles in the band on)
             let len = chunk.min(f.len());
-            let (f0, f1) = std::mem::take(&mut f).split_at_mut(len);
-            f = f1;
-            let (t0, t1) = std::mem::take(&mut t).split_at_mut(len.min(t.len()));
-            t = t1;
-            let (s0, s1) = std::mem::take(&mut s).split_at_mut(len.min(s.len()));
-            s = s1;
-            let (g0, g1) = std::mem::take(&mut g).split_at_mut(len.min(g.len()));
-            g = g1;
+            let f0 = front(&mut f, len);
+            let t0 = front(&mut t, len);
+            let s0 = front(&mut s, len);
+            let g0 = front(&mut g, len);
             parts.push(Mutex::new((start, f0, t0, s0, g0)));
             start += len;
         }
@@ -584,4 +592,45 @@ pub(super) fn select_pass(c: KernelConfig) -> PassFn {
         (true, true, true, false),
         (true, true, true, true),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_split_reduction_adds_every_sum_of_the_band() {
+        let n = 5000;
+        let bounds = [0, 1000, n];
+        assert!(n - bounds[1] >= PARALLEL_REDUCTION);
+        let value = |i: usize| i as f64 + 0.5;
+        let buffer = ThreadBuffer {
+            force: (0..n).map(|i| Vector3::repeat(value(i))).collect(),
+            torque: (0..n).map(|i| Vector3::repeat(2.0 * value(i))).collect(),
+            stress: (0..n).map(|i| 3.0 * value(i)).collect(),
+            gain: (0..n).map(|i| 4.0 * value(i)).collect(),
+            ..ThreadBuffer::default()
+        };
+        let mut force = vec![Vector3::repeat(1.0); n];
+        let mut torque = vec![Vector3::repeat(1.0); n];
+        let (mut stress, mut gain) = (vec![1.0; n], vec![1.0; n]);
+        let mut main = Sums {
+            force: &mut force,
+            torque: &mut torque,
+            stress: &mut stress,
+            gain: &mut gain,
+            extra: &mut [],
+            contacts: 0,
+            virial: [0.0; 6],
+        };
+        let team = Team::new(2).unwrap();
+        add_buffers::<true, true>(&mut main, std::slice::from_ref(&buffer), &bounds, &team);
+        for i in 0..n {
+            let added = if i >= bounds[1] { value(i) } else { 0.0 };
+            assert_eq!(force[i], Vector3::repeat(1.0 + added), "force {i}");
+            assert_eq!(torque[i], Vector3::repeat(1.0 + 2.0 * added), "torque {i}");
+            assert_eq!(stress[i], 1.0 + 3.0 * added, "stress {i}");
+            assert_eq!(gain[i], 1.0 + 4.0 * added, "gain {i}");
+        }
+    }
 }
