@@ -10,7 +10,7 @@
 mod engine_support;
 
 use engine_support::*;
-use mcdem::engine::{TriMesh, GROUP_ALL};
+use mcdem::engine::{SeamRule, TriMesh, GROUP_ALL};
 use nalgebra::Vector3;
 
 /// Elastic Hertz force of one sphere–wall contact with overlap δ (wall law of `hertz_laws`).
@@ -24,12 +24,18 @@ fn hertz(delta: f64) -> f64 {
 
 /// The force on a resting sphere at `x` from `mesh`, and the mesh's contact count.
 fn touch(mesh: &TriMesh, x: Vector3<f64>) -> (Vector3<f64>, usize) {
+    touch_by(mesh, x, SeamRule::Once)
+}
+
+/// [`touch`] with the seam rule `rule`.
+fn touch_by(mesh: &TriMesh, x: Vector3<f64>, rule: SeamRule) -> (Vector3<f64>, usize) {
     let mut sim = simulation(
         domain([-1e-3; 3], [1e-3; 3], [false; 3]),
         hertz_laws(0.5, 0.5, 0.5, 0.5),
         1e-8,
         1e-5,
     );
+    sim.set_seam_rule(rule);
     let h = sim.add_mesh(mesh, 2, GROUP_ALL).unwrap();
     sim.add_particle(&sphere(1, R, [x.x, x.y, x.z], [0.0; 3]))
         .unwrap();
@@ -89,23 +95,58 @@ fn a_sphere_on_a_ridge_feels_one_contact() {
     assert_force(f, Vector3::new(0.0, 0.0, hertz(delta)), "ridge");
 }
 
+/// A centre over the right face of `fold(5e-4, slope)` (`slope` < 0: a roof, > 0: a valley),
+/// 0.3 R from the fold with overlap 0.15 R into that face, whose left face's closest point is
+/// the fold (within reach); the right face's normal.
+fn near_the_fold(slope: f64) -> (Vector3<f64>, Vector3<f64>) {
+    let n_right = Vector3::new(-slope, 0.0, 1.0).normalize();
+    let foot = Vector3::new(0.3 * R, 0.0, slope * 0.3 * R);
+    let x = foot + n_right * (R - 0.15 * R);
+    let to_fold = Vector3::new(x.x, 0.0, x.z);
+    assert!(to_fold.norm() < R, "the fold is within reach of the sphere");
+    (x, n_right)
+}
+
 #[test]
 fn over_a_face_near_a_ridge_only_the_face_counts() {
-    // a gentle roof (slope 0.05): a centre over the right face, 0.3 R from the ridge, whose
-    // left face's closest point is the ridge (also within reach)
-    let slope = 0.05f64;
-    let mesh = fold(5e-4, -slope);
-    let n_right = Vector3::new(slope, 0.0, 1.0).normalize();
-    let foot = Vector3::new(0.3 * R, 0.0, -slope * 0.3 * R);
-    let delta = 0.15 * R;
-    let x = foot + n_right * (R - delta);
-    assert!(
-        x.norm() < R,
-        "the ridge point is within reach of the sphere"
-    );
+    // a gentle roof (slope 0.05)
+    let mesh = fold(5e-4, -0.05);
+    let (x, n_right) = near_the_fold(-0.05);
     let (f, n) = touch(&mesh, x);
     assert_eq!(n, 1, "contacts over the face");
-    assert_force(f, n_right * hertz(delta), "face near the ridge");
+    assert_force(f, n_right * hertz(0.15 * R), "face near the ridge");
+}
+
+#[test]
+fn by_liggghts_rule_a_seam_counts_in_its_owners_region_only() {
+    // fold's shared edge belongs to triangles 0 (left) and 3 (right): LIGGGHTS gives it to
+    // the higher-numbered, the right face. Over the right face the left face's contact at the
+    // fold goes; over the left face (the mirror image) the right face's contact at the fold
+    // counts next to the face contact, at a ridge as at a crease.
+    for slope in [-0.05, 0.05] {
+        let mesh = fold(5e-4, slope);
+        let (x, n_right) = near_the_fold(slope);
+        let (f, n) = touch_by(&mesh, x, SeamRule::Liggghts);
+        assert_eq!(n, 1, "slope {slope}: over the right face");
+        assert_force(f, n_right * hertz(0.15 * R), "right face");
+        let mirror = Vector3::new(-x.x, x.y, x.z);
+        let (f, n) = touch_by(&mesh, mirror, SeamRule::Liggghts);
+        assert_eq!(n, 2, "slope {slope}: over the left face");
+        let n_left = Vector3::new(-n_right.x, 0.0, n_right.z);
+        let to_fold = Vector3::new(mirror.x, 0.0, mirror.z);
+        let want = n_left * hertz(0.15 * R) + to_fold.normalize() * hertz(R - to_fold.norm());
+        assert_force(f, want, "left face and the fold");
+    }
+    // on the apex and on the ridge: one contact, as by the default rule
+    let delta = 0.2 * R;
+    let x = Vector3::new(0.0, 0.0, 5e-4 + R - delta);
+    let (f, n) = touch_by(&pyramid(5e-4, 5e-4), x, SeamRule::Liggghts);
+    assert_eq!(n, 1, "contacts at the apex");
+    assert_force(f, Vector3::new(0.0, 0.0, hertz(delta)), "apex");
+    let x = Vector3::new(0.0, 1e-5, R - 0.1 * R);
+    let (f, n) = touch_by(&fold(5e-4, -1.0), x, SeamRule::Liggghts);
+    assert_eq!(n, 1, "contacts on the ridge");
+    assert_force(f, Vector3::new(0.0, 0.0, hertz(0.1 * R)), "ridge");
 }
 
 #[test]
@@ -125,21 +166,13 @@ fn in_a_valley_both_faces_count() {
 
 #[test]
 fn over_a_face_near_a_crease_the_crease_counts_too() {
-    // a gentle valley (slope 0.05): a centre over the right face, 0.3 R from the crease; the
-    // left face's closest point is the crease, and the sphere reaches into the left face there
-    let slope = 0.05f64;
-    let mesh = fold(5e-4, slope);
-    let n_right = Vector3::new(-slope, 0.0, 1.0).normalize();
-    let foot = Vector3::new(0.3 * R, 0.0, slope * 0.3 * R);
-    let delta = 0.15 * R;
-    let x = foot + n_right * (R - delta);
+    // a gentle valley (slope 0.05): the left face's closest point is the crease, and the
+    // sphere reaches into the left face there
+    let mesh = fold(5e-4, 0.05);
+    let (x, n_right) = near_the_fold(0.05);
     let to_crease = Vector3::new(x.x, 0.0, x.z);
-    assert!(
-        to_crease.norm() < R,
-        "the crease is within reach of the sphere"
-    );
     let (f, n) = touch(&mesh, x);
     assert_eq!(n, 2, "contacts over the face next to the crease");
-    let want = n_right * hertz(delta) + to_crease.normalize() * hertz(R - to_crease.norm());
+    let want = n_right * hertz(0.15 * R) + to_crease.normalize() * hertz(R - to_crease.norm());
     assert_force(f, want, "face next to a crease");
 }

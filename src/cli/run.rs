@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use crate::deck::Echo;
-use crate::engine::LaneChoice;
+use crate::engine::{LaneChoice, SeamRule};
 use crate::run::{run_deck, Progress, RunOptions};
 
 /// Arguments of `mcdem run`.
@@ -24,6 +24,13 @@ pub struct RunArgs {
     /// same bit for bit): auto (AVX2 when the processor has it), avx2, portable, or off
     #[arg(long, default_value = "auto", value_parser = ["auto", "avx2", "portable", "off"])]
     pub lanes: String,
+    /// Where flat regions of a mesh meet at an edge or vertex, which of a sphere's contacts
+    /// count: once (a seam touched counts once; a contact in a concave crease counts too) or
+    /// liggghts (LIGGGHTS' active edges and corners: each seam belongs to one of its
+    /// triangles, the highest-numbered, whose contact there counts even next to a face contact
+    /// of its neighbour; docs/meshes.md)
+    #[arg(long, default_value = "once", value_parser = ["once", "liggghts"])]
+    pub mesh_seams: String,
     /// No screen output (thermo, print, summary)
     #[arg(long)]
     pub quiet: bool,
@@ -193,6 +200,10 @@ pub fn run(args: &RunArgs) -> Result<(), String> {
             "portable" => LaneChoice::Portable,
             "off" => LaneChoice::Off,
             _ => LaneChoice::Auto,
+        },
+        mesh_seams: match args.mesh_seams.as_str() {
+            "liggghts" => SeamRule::Liggghts,
+            _ => SeamRule::Once,
         },
         quiet: args.quiet || sw.screen_none,
         compaction_csv: args.compaction_csv.clone(),

@@ -10,7 +10,8 @@
 //! LIGGGHTS instead counts per triangle with edge/corner flags and double-counts at some seams
 //! of flat meshes. Contacts with two *different* regions are two contacts where the sphere lies
 //! over both faces (a concave corner); where its closest points lie on the seam between regions
-//! (a convex edge, a vertex of a curved surface) the seam counts once (`super::seams`).
+//! (a convex edge, a vertex of a curved surface) the seam counts once (`super::seams`), or as
+//! LIGGGHTS counts it (`SeamRule::Liggghts`, docs/meshes.md).
 
 use std::collections::HashMap;
 use std::path::Path;

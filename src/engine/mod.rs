@@ -79,6 +79,7 @@ pub use laws::LawTable;
 pub use mesh::TriMesh;
 pub use neighbor::NeighborSettings;
 pub use particles::{sphere_mass, ParticleSpec, Particles, GROUP_ALL};
+pub use seams::SeamRule;
 pub use simulation::{
     KernelConfig, LaneChoice, Lanes, PairContact, PassProfile, Simulation, SortSettings,
     THREADS_MIN_PARTICLES,

@@ -21,10 +21,13 @@
 //! penetration into the other face near the crease, and counts.
 //!
 //! Face contacts always count: a sphere in a concave corner over the faces of two regions
-//! touches both (a die's wall and floor). LIGGGHTS reaches a similar count with per-triangle
-//! "active" edges and corners (each seam belongs to one of its triangles, which then counts a
-//! contact there even next to a face contact of the other); a mesh without seams (a flat plate,
-//! two separate plates) is not affected at all.
+//! touches both (a die's wall and floor). A mesh without seams (a flat plate, two separate
+//! plates) is not affected at all.
+//!
+//! [`SeamRule::Liggghts`] counts instead as LIGGGHTS' per-triangle "active" edges and corners
+//! do: each seam belongs to one of its triangles (the highest-numbered), and a seam contact
+//! counts only in that triangle's region, even next to a face contact of another region
+//! (docs/meshes.md, with the figures of LIGGGHTS' example movingMeshGran).
 
 use std::collections::HashMap;
 
@@ -69,12 +72,37 @@ pub(crate) struct Seams {
     edge_regions: Vec<Vec<u32>>,
     /// The regions that share each vertex (sorted, each once).
     vertex_regions: Vec<Vec<u32>>,
+    /// Region of each triangle.
+    tri_region: Vec<u32>,
+    /// LIGGGHTS' owner of each edge: the highest-numbered triangle sharing it.
+    edge_owner: Vec<u32>,
+    /// LIGGGHTS' owner of each vertex: the highest-numbered triangle around it, None where
+    /// two of its edges are colinear or none of its edges is active.
+    vertex_owner: Vec<Option<u32>>,
+    /// Which contacts count at a seam.
+    rule: SeamRule,
+}
+
+/// Which of a sphere's region contacts count where regions of a mesh meet (module docs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SeamRule {
+    /// A seam contact counts unless it repeats a nearer contact across a convex seam, and the
+    /// same seam point once (the default: a rigid surface touched once, whatever the order of
+    /// its triangles).
+    #[default]
+    Once,
+    /// LIGGGHTS' active edges and corners: each seam edge belongs to the highest-numbered of
+    /// its two triangles, each seam vertex to the highest-numbered triangle around it (none
+    /// where two of its edges are colinear or none of its edges is active), and a seam
+    /// contact counts only in the region of that owner, also next to a face contact of
+    /// another region. The count then depends on the triangles' order in the file.
+    Liggghts,
 }
 
 impl Seams {
     /// The seams of `mesh` whose triangles lie in the regions `region_of`; None when no edge
     /// or vertex is shared by two regions (then every region contact counts).
-    pub(crate) fn new(mesh: &TriMesh, region_of: &[u32]) -> Option<Seams> {
+    pub(crate) fn new(mesh: &TriMesh, region_of: &[u32], rule: SeamRule) -> Option<Seams> {
         let mut vertex_regions: Vec<Vec<u32>> = vec![Vec::new(); mesh.vertices.len()];
         let mut edge_index: HashMap<[u32; 2], u32> = HashMap::new();
         let mut edge_vertices: Vec<[u32; 2]> = Vec::new();
@@ -103,13 +131,63 @@ impl Seams {
             list.dedup();
             shared |= list.len() > 1;
         }
+        let mut edge_owner = vec![0u32; edge_vertices.len()];
+        let mut edge_count = vec![0u32; edge_vertices.len()];
+        let mut vertex_max = vec![0u32; mesh.vertices.len()];
+        for (t, edges) in tri_edge.iter().enumerate() {
+            for &e in edges {
+                edge_owner[e as usize] = edge_owner[e as usize].max(t as u32);
+                edge_count[e as usize] += 1;
+            }
+            for &v in &mesh.triangles[t] {
+                vertex_max[v as usize] = vertex_max[v as usize].max(t as u32);
+            }
+        }
+        // LIGGGHTS: an edge is active (for its owner) where two regions meet or at the mesh's
+        // border; inside a flat region it is not
+        let active = |e: u32| edge_count[e as usize] == 1 || edge_regions[e as usize].len() > 1;
+        let mut any_active = vec![false; mesh.vertices.len()];
+        let mut dirs: Vec<Vec<(Vector3<f64>, u32)>> = vec![Vec::new(); mesh.vertices.len()];
+        for (t, tri) in mesh.triangles.iter().enumerate() {
+            for k in 0..3 {
+                let (a, b) = (tri[k], tri[(k + 1) % 3]);
+                let e = tri_edge[t][k];
+                if active(e) && edge_owner[e as usize] == t as u32 {
+                    any_active[a as usize] = true;
+                    any_active[b as usize] = true;
+                }
+                let d = (mesh.vertices[b as usize] - mesh.vertices[a as usize]).normalize();
+                dirs[a as usize].push((d, b));
+                dirs[b as usize].push((-d, a));
+            }
+        }
+        let vertex_owner = (0..mesh.vertices.len())
+            .map(|v| {
+                let list = &dirs[v];
+                let colinear = list.iter().enumerate().any(|(i, (d, end))| {
+                    list[i + 1..]
+                        .iter()
+                        .any(|(w, end2)| end != end2 && d.dot(w).abs() > 1.0 - 1e-5)
+                });
+                (!colinear && any_active[v]).then_some(vertex_max[v])
+            })
+            .collect();
         shared.then(|| Seams {
             tri_vertex: mesh.triangles.clone(),
             tri_edge,
             edge_vertices,
             edge_regions,
             vertex_regions,
+            tri_region: region_of.to_vec(),
+            edge_owner,
+            vertex_owner,
+            rule,
         })
+    }
+
+    /// Count seam contacts by `rule` from now on.
+    pub(crate) fn set_rule(&mut self, rule: SeamRule) {
+        self.rule = rule;
     }
 
     /// The mesh-wide feature of a closest point on triangle `triangle`.
@@ -132,6 +210,14 @@ impl Seams {
     ) -> bool {
         let c = contacts[k];
         let t = c.triangle as usize;
+        if self.rule == SeamRule::Liggghts {
+            let owner = match c.feature {
+                Feature::Face => return true,
+                Feature::Edge(e) => Some(self.edge_owner[e as usize]),
+                Feature::Vertex(v) => self.vertex_owner[v as usize],
+            };
+            return owner.is_some_and(|o| self.tri_region[o as usize] == c.region);
+        }
         // a vertex of the seam (on the plane or edge of every region sharing it), and whether
         // c's triangle lies behind the plane through it normal to another contact's normal
         let seam_vertex = match c.feature {
@@ -193,7 +279,7 @@ mod tests {
     fn a_flat_plate_has_no_seams() {
         let plate = TriMesh::grid(2, 0.0, [0.0, 0.0], [1.0, 1.0], 3, 3);
         let (region, _) = plate.flat_regions().unwrap();
-        assert!(Seams::new(&plate, &region).is_none());
+        assert!(Seams::new(&plate, &region, SeamRule::Once).is_none());
     }
 
     fn contact(region: u32, feature: Feature, triangle: u32, normal: [f64; 3]) -> SeamContact {
@@ -215,7 +301,7 @@ mod tests {
     #[test]
     fn the_apex_counts_once_and_an_edge_once() {
         let (mesh, region) = pyramid();
-        let seams = Seams::new(&mesh, &region).unwrap();
+        let seams = Seams::new(&mesh, &region, SeamRule::Once).unwrap();
         let apex = mesh.vertices.iter().position(|v| v.z == 1.0).unwrap() as u32;
         let up = [0.0, 0.0, 1.0];
         // every region reports the apex: only the lowest-numbered one counts
@@ -256,7 +342,7 @@ mod tests {
         // +y face) whose closest point of region 2 (the -x face) is their common edge — a
         // second penetration, kept
         let (mesh, region) = pyramid();
-        let seams = Seams::new(&mesh, &region).unwrap();
+        let seams = Seams::new(&mesh, &region, SeamRule::Once).unwrap();
         let shared = seams.tri_edge[1][1];
         assert!(seams.tri_edge[2].contains(&shared));
         let contacts = [
@@ -275,7 +361,7 @@ mod tests {
     #[test]
     fn a_seam_contact_away_from_the_other_regions_counts() {
         let (mesh, region) = pyramid();
-        let seams = Seams::new(&mesh, &region).unwrap();
+        let seams = Seams::new(&mesh, &region, SeamRule::Once).unwrap();
         // a base corner of region 0 is not shared with region 2 (opposite face): both count
         let corner = seams.tri_vertex[0][0];
         assert!(!seams.vertex_regions[corner as usize].contains(&2));

@@ -22,7 +22,7 @@ use crate::law::ContactHistory;
 use super::domain::Domain;
 use super::error::EngineError;
 use super::mesh::{closest_point_on_triangle, TriMesh};
-use super::seams::Seams;
+use super::seams::{SeamRule, Seams};
 
 /// A primitive plane wall (LIGGGHTS `fix wall/gran … primitive type T xplane|yplane|zplane POS`).
 /// Particles on either side are repelled; one contact history per particle.
@@ -264,7 +264,7 @@ impl MeshState {
             })
             .collect();
         let face_force = vec![Vector3::zeros(); corners.len()];
-        let seams = Seams::new(mesh, &region_of);
+        let seams = Seams::new(mesh, &region_of, SeamRule::default());
         Ok(MeshState {
             wall_type,
             group,

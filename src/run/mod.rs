@@ -64,6 +64,8 @@ pub struct RunOptions {
     pub threads: usize,
     /// Whether the pair loop may evaluate eight contacts at a time (same results, faster).
     pub lanes: crate::engine::LaneChoice,
+    /// Which contacts count where flat regions of a mesh meet (`--mesh-seams once|liggghts`).
+    pub mesh_seams: crate::engine::SeamRule,
     /// No screen output (thermo, print, notes, summary) on stdout.
     pub quiet: bool,
     /// Write the compaction table ([`compaction`]) to this CSV file at every thermo output.
@@ -99,6 +101,7 @@ impl Default for RunOptions {
             progress: Progress::Auto,
             threads: 1,
             lanes: crate::engine::LaneChoice::Auto,
+            mesh_seams: crate::engine::SeamRule::Once,
             quiet: false,
             compaction_csv: None,
             log: None,

@@ -20,6 +20,7 @@ use super::laws::LawTable;
 use super::mesh::TriMesh;
 use super::neighbor::{NeighborList, NeighborSettings};
 use super::particles::{ParticleSpec, Particles};
+use super::seams::SeamRule;
 use super::stress::StressTrace;
 use super::team::Team;
 use super::walls::{CylinderWall, MeshHandle, MeshState, PlaneHandle, PlaneState, PlaneWall};
@@ -204,6 +205,7 @@ pub struct Simulation {
     contacts: u64,
     threads: usize,
     lane_choice: LaneChoice,
+    seam_rule: SeamRule,
     team: Option<Team>,
     buffers: Vec<ThreadBuffer>,
     /// The particle shares of the team's members: the last force evaluation's row split
@@ -271,6 +273,7 @@ impl Simulation {
             contacts: 0,
             threads: 1,
             lane_choice: LaneChoice::Auto,
+            seam_rule: SeamRule::Once,
             team: None,
             buffers: Vec::new(),
             shares: Vec::new(),
@@ -335,7 +338,10 @@ impl Simulation {
         wall_type: u32,
         group: u32,
     ) -> Result<MeshHandle, EngineError> {
-        let state = MeshState::new(mesh, wall_type, group)?;
+        let mut state = MeshState::new(mesh, wall_type, group)?;
+        if let Some(seams) = &mut state.seams {
+            seams.set_rule(self.seam_rule);
+        }
         self.prepared = false;
         self.meshes.push(state);
         Ok(MeshHandle(self.meshes.len() - 1))
@@ -711,6 +717,16 @@ impl Simulation {
     pub fn set_lanes(&mut self, choice: LaneChoice) {
         self.lane_choice = choice;
         self.prepared = false;
+    }
+
+    /// Which contacts count where flat regions of a mesh meet, for the meshes there are and
+    /// those added later. Default [`SeamRule::Once`]; [`SeamRule::Liggghts`] counts as
+    /// LIGGGHTS' active edges and corners do.
+    pub fn set_seam_rule(&mut self, rule: SeamRule) {
+        self.seam_rule = rule;
+        for seams in self.meshes.iter_mut().filter_map(|m| m.seams.as_mut()) {
+            seams.set_rule(rule);
+        }
     }
 
     /// Accumulate the stress trace S_i even when no law has a multi-contact term (for output).

@@ -142,6 +142,7 @@ impl State {
         sim.set_threads(self.opts.threads)
             .map_err(|e| e.to_string())?;
         sim.set_lanes(self.opts.lanes);
+        sim.set_seam_rule(self.opts.mesh_seams);
         if self.pair.as_ref().is_some_and(|m| m.cohesion_sjkr) {
             let table = self.props.cohesion_table(b.ntypes)?;
             sim.set_cohesion(Some(table)).map_err(|e| e.to_string())?;
