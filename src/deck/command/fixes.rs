@@ -392,12 +392,8 @@ pub struct FixPrint {
     pub every: u64,
     /// The text with its `$` references, substituted at each print.
     pub text: String,
-    /// `file F` or `append F`: the output file; `None`: the screen only.
-    pub file: Option<PathBuf>,
-    /// `append` instead of `file`.
-    pub append: bool,
-    /// `screen yes|no` (default yes): also print on the screen.
-    pub screen: bool,
+    /// `file`, `append`, `screen`.
+    pub to: PrintTarget,
     /// None: `# Fix print output for fix ID`; Some("none"): no title line.
     pub title: Option<String>,
 }

@@ -341,14 +341,32 @@ pub struct Run {
 pub struct Print {
     /// The text (already substituted).
     pub text: String,
-    /// `file F` or `append F`: also write the text to F.
+    /// `file`, `append`, `screen`.
+    pub to: PrintTarget,
+    /// `newline yes|no` (default yes): end the text with a newline.
+    pub newline: bool,
+}
+
+/// Where `print` and `fix print` write.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PrintTarget {
+    /// `file F` or `append F`: also write the text to F; `None`: the screen only.
     pub file: Option<PathBuf>,
     /// `append`: add to F rather than overwrite it.
     pub append: bool,
     /// `screen yes|no` (default yes): print on the screen.
     pub screen: bool,
-    /// `newline yes|no` (default yes): end the text with a newline.
-    pub newline: bool,
+}
+
+impl Default for PrintTarget {
+    /// The screen only.
+    fn default() -> PrintTarget {
+        PrintTarget {
+            file: None,
+            append: false,
+            screen: true,
+        }
+    }
 }
 
 /// `if` with its branches.

@@ -693,23 +693,15 @@ pub(super) fn ave_time(a: &mut Args) -> Result<FixStyle, String> {
 pub(super) fn fix_print(a: &mut Args) -> Result<FixStyle, String> {
     let every = a.count("N (print every N steps)")? as u64;
     let text = a.word("the text to print")?.to_string();
-    let mut p = FixPrint {
+    let mut title = None;
+    let to = print_keywords(a, "fix print keyword", "title", |a| {
+        title = Some(a.word("the title")?.to_string());
+        Ok(())
+    })?;
+    Ok(FixStyle::Print(FixPrint {
         every,
         text,
-        file: None,
-        append: false,
-        screen: true,
-        title: None,
-    };
-    while !a.done() {
-        match a.keyword("fix print keyword", &["file", "append", "screen", "title"])? {
-            k @ ("file" | "append") => {
-                p.file = Some(PathBuf::from(a.word("the file name")?));
-                p.append = k == "append";
-            }
-            "screen" => p.screen = a.yes_no("screen")?,
-            _ => p.title = Some(a.word("the title")?.to_string()),
-        }
-    }
-    Ok(FixStyle::Print(p))
+        to,
+        title,
+    }))
 }

@@ -250,22 +250,32 @@ pub(super) fn run(a: &mut Args) -> Result<Command, String> {
 
 pub(super) fn print(a: &mut Args) -> Result<Command, String> {
     let text = a.word("the text")?.to_string();
-    let mut p = Print {
-        text,
-        file: None,
-        append: false,
-        screen: true,
-        newline: true,
-    };
+    let mut newline = true;
+    let to = print_keywords(a, "print keyword", "newline", |a| {
+        newline = a.yes_no("newline")?;
+        Ok(())
+    })?;
+    Ok(Command::Print(Print { text, to, newline }))
+}
+
+/// The keywords of `print` or `fix print` (`what`) to the end of the line: `file F`, `append F`
+/// and `screen yes|no` into the returned target, the command's own keyword `own` by `read_own`.
+pub(super) fn print_keywords(
+    a: &mut Args,
+    what: &str,
+    own: &str,
+    mut read_own: impl FnMut(&mut Args) -> Result<(), String>,
+) -> Result<PrintTarget, String> {
+    let mut to = PrintTarget::default();
     while !a.done() {
-        match a.keyword("print keyword", &["file", "append", "screen", "newline"])? {
+        match a.keyword(what, &["file", "append", "screen", own])? {
             k @ ("file" | "append") => {
-                p.file = Some(PathBuf::from(a.word("the file name")?));
-                p.append = k == "append";
+                to.file = Some(PathBuf::from(a.word("the file name")?));
+                to.append = k == "append";
             }
-            "screen" => p.screen = a.yes_no("screen")?,
-            _ => p.newline = a.yes_no("newline")?,
+            "screen" => to.screen = a.yes_no("screen")?,
+            _ => read_own(a)?,
         }
     }
-    Ok(Command::Print(p))
+    Ok(to)
 }

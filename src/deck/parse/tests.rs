@@ -670,24 +670,31 @@ fn prints() {
         FixStyle::Print(FixPrint {
             every: 100,
             text: "${step} ${delta}".into(),
-            file: Some(PathBuf::from("normal_force.txt")),
-            append: false,
-            screen: false,
+            to: PrintTarget {
+                file: Some(PathBuf::from("normal_force.txt")),
+                append: false,
+                screen: false,
+            },
             title: Some("step overlap_m".into())
         })
     );
     assert!(matches!(
         fix("fix out all print 1 x append a.txt"),
-        FixStyle::Print(FixPrint { append: true, .. })
+        FixStyle::Print(FixPrint {
+            to: PrintTarget { append: true, .. },
+            ..
+        })
     ));
     assert!(e("fix out all print 0 x").contains("at least 1"));
     assert_eq!(
         p("print \"hello world\" append log.txt screen no newline no"),
         Command::Print(Print {
             text: "hello world".into(),
-            file: Some(PathBuf::from("log.txt")),
-            append: true,
-            screen: false,
+            to: PrintTarget {
+                file: Some(PathBuf::from("log.txt")),
+                append: true,
+                screen: false,
+            },
             newline: false
         })
     );

@@ -347,9 +347,9 @@ impl Executor<'_> {
                 FixKind::Fill(Box::new(self.st.fill_kind(f, mask).map_err(|m| err(s, m))?))
             }
             FixStyle::Print(p) => {
-                let file = match &p.file {
+                let file = match &p.to.file {
                     Some(path) => {
-                        let mut pf = LiveFile::create(path, p.append).map_err(|e| {
+                        let mut pf = LiveFile::create(path, p.to.append).map_err(|e| {
                             err(s, format!("cannot create {}: {e}", path.display()))
                         })?;
                         match p.title.as_deref() {

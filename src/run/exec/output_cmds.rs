@@ -60,7 +60,7 @@ impl Executor<'_> {
     }
 
     pub(super) fn print(&mut self, s: &Statement, p: &Print) -> Result<(), DeckError> {
-        if p.screen {
+        if p.to.screen {
             if p.newline {
                 self.say(&p.text);
             } else {
@@ -70,13 +70,13 @@ impl Executor<'_> {
                 }
             }
         }
-        if let Some(path) = &p.file {
+        if let Some(path) = &p.to.file {
             let text = if p.newline {
                 format!("{}\n", p.text)
             } else {
                 p.text.clone()
             };
-            let r = if p.append {
+            let r = if p.to.append {
                 std::fs::OpenOptions::new()
                     .create(true)
                     .append(true)

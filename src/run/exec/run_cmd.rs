@@ -288,7 +288,7 @@ impl Executor<'_> {
                             let f = &self.st.fixes[k];
                             run_err(&f.origin, &format!("fix print {}", f.id), m)
                         })?;
-                    let screen = p.spec.screen;
+                    let screen = p.spec.to.screen;
                     {
                         let f = &mut self.st.fixes[k];
                         let FixKind::Print(p) = &mut f.kind else {
