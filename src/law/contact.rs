@@ -7,13 +7,11 @@ use nalgebra::Vector3;
 
 use super::damping::damping_coefficient;
 use super::multicontact::{
-    area_over_pi, combine_factor, contact_area, multicontact_force, pair_pressure, Stress,
+    combine_factor, contact_area, multicontact_force, pair_pressure, Stress,
 };
 use super::normal::{hysteretic_force_with_power, pow_n, Branch};
 use super::pair::{ContactConstants, PairKind, PairLaw, RadiusConstants};
-use super::params::{
-    AreaMode, CdtForce, Exponent, Options, PressureMode, Rolling, Tangential, WallMode,
-};
+use super::params::{AreaMode, CdtForce, Exponent, Options, PressureMode, Rolling, Tangential};
 use super::rolling::{cdt_torque, epsd2_torque};
 use super::stress::{branch_length, trace_contribution};
 use super::tangential::{history_force, tangential_torques, tangential_velocity, viscous_force};
@@ -595,23 +593,8 @@ impl PairLaw {
 
         // Multi-contact term (Eq. 18): P from the previous step's particle stresses.
         let beta = coef.multicontact_prefactor;
-        let mc_active = !(beta == 0.0 || (wall && opts.mc_wall == WallMode::Off));
-        // A/π of the multi-contact term (Hertz: R*·δ; lens: the intersection circle's a²).
-        let area_pi = if mc_active && opts.mc_area == AreaMode::Lens {
-            area_over_pi(
-                AreaMode::Lens,
-                c.effective_radius,
-                input.radius_i,
-                input.radius_j,
-                delta,
-                wall,
-            )
-        } else {
-            c.effective_radius * delta
-        };
-        let mc = if !mc_active {
-            0.0
-        } else {
+        let area_pi = self.multicontact_area_over_pi(opts, wall, c, input, delta);
+        let mc = if let Some(area_pi) = area_pi {
             let (ti, tj) = if wall {
                 (input.trace_i, input.trace_i)
             } else {
@@ -651,6 +634,8 @@ impl PairLaw {
                     pressure,
                 )
             }
+        } else {
+            0.0
         };
         let elastic = hys.force + mc;
 
@@ -710,7 +695,7 @@ impl PairLaw {
             }
         };
         // Numerators of the feedback gains (docs/model.md Eq. 37): β·ν·c·A·l on each side.
-        let (gain_i, gain_j) = if mc_active {
+        let (gain_i, gain_j) = if let Some(area_pi) = area_pi {
             // (π·R*)·δ for Hertz: the engine's arithmetic before the gain moved into the law.
             let area = match opts.mc_area {
                 AreaMode::Hertz => std::f64::consts::PI * c.effective_radius * delta,

@@ -1,8 +1,9 @@
 //! Pair constants (docs/model.md §3): effective moduli per type pair, and the per-contact constants
 //! that depend on the radii and masses (R*, m*, k1, k2, kc, δ*_max).
 
+use super::contact::NormalInput;
 use super::damping::{log_damping_factor, SQRT_FIVE_SIXTHS};
-use super::multicontact::combine_factor;
+use super::multicontact::{area_over_pi, combine_factor};
 use super::normal::pow_n;
 use super::params::{
     Exponent, K2Mode, Material, Options, PairCoefficients, ParamError, Rolling, Tangential,
@@ -148,6 +149,33 @@ impl PairLaw {
     pub fn multicontact_active(&self) -> bool {
         self.coefficients.multicontact_prefactor > 0.0
             && (self.kind == PairKind::Particle || self.options.mc_wall == WallMode::Mirror)
+    }
+
+    /// A/π of a contact's multi-contact term (Hertz: R*·δ; lens: the intersection circle's a²,
+    /// [`area_over_pi`]) at the overlap `delta` the law is evaluated at, or None where the term
+    /// is off: β = 0, or a wall contact with `mc_wall off`. `options` and `wall` are the
+    /// evaluation's (a compiled instance of the law may fix them).
+    #[inline(always)]
+    pub(crate) fn multicontact_area_over_pi(
+        &self,
+        options: &Options,
+        wall: bool,
+        c: &ContactConstants,
+        input: &NormalInput,
+        delta: f64,
+    ) -> Option<f64> {
+        let off = self.coefficients.multicontact_prefactor == 0.0
+            || (wall && options.mc_wall == WallMode::Off);
+        (!off).then(|| {
+            area_over_pi(
+                options.mc_area,
+                c.effective_radius,
+                input.radius_i,
+                input.radius_j,
+                delta,
+                wall,
+            )
+        })
     }
 
     /// Whether the law's contacts keep a history: a hysteretic normal law (k2 > k1: δ_max) or

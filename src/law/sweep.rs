@@ -10,9 +10,8 @@
 use std::fmt;
 
 use super::contact::{NormalInput, NormalOutput};
-use super::multicontact::area_over_pi;
 use super::pair::{ContactConstants, PairKind, PairLaw};
-use super::params::{AreaMode, Options, ParamError, PressureMode, VolumeMode, WallMode};
+use super::params::{Options, ParamError, PressureMode, VolumeMode};
 use super::stress::{branch_length, trace_contribution};
 
 /// Which traces the multi-contact term of a step uses.
@@ -227,25 +226,10 @@ impl PairLaw {
             };
         }
         let opts = &self.options;
-        let beta = self.coefficients.multicontact_prefactor;
-        let mc_active = !(beta == 0.0 || (wall && opts.mc_wall == WallMode::Off));
-        let slope = if mc_active {
-            // β·ν·c·π/3 × A/π, as the trace variant of the law folds it (Eqs. 18–20).
-            let area_pi = match opts.mc_area {
-                AreaMode::Hertz => c.effective_radius * delta,
-                AreaMode::Lens => area_over_pi(
-                    AreaMode::Lens,
-                    c.effective_radius,
-                    input.radius_i,
-                    input.radius_j,
-                    delta,
-                    wall,
-                ),
-            };
-            self.multicontact_trace_prefactor * area_pi
-        } else {
-            0.0
-        };
+        // β·ν·c·π/3 × A/π, as the trace variant of the law folds it (Eqs. 18–20).
+        let slope = self
+            .multicontact_area_over_pi(opts, wall, c, input, delta)
+            .map_or(0.0, |area_pi| self.multicontact_trace_prefactor * area_pi);
         TraceLink {
             base: output.hysteretic_force,
             slope,
