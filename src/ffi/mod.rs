@@ -483,6 +483,27 @@ fn fail(message: *mut c_char, message_len: usize, status: Status, text: &str) ->
     status
 }
 
+/// Run a check that returns its verdict's code (OK 0, WARN 1, STOP 2, as `mcdem_gain_verdict`
+/// and `mcdem_stability_verdict`) and, unless OK, the message for `message`; a panic is a STOP
+/// with an internal-error message naming the `check`.
+fn verdict_check(
+    message: *mut c_char,
+    message_len: usize,
+    check: &str,
+    f: impl FnOnce() -> (u32, Option<String>),
+) -> i32 {
+    const STOP: u32 = b::mcdem_gain_verdict::MCDEM_GAIN_STOP;
+    const _: () = assert!(STOP == b::mcdem_stability_verdict::MCDEM_STABILITY_STOP);
+    let (code, text) = catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|_| {
+        let text = format!("mcdem: internal error (panic in the {check} check)");
+        (STOP, Some(text))
+    });
+    if let Some(text) = text {
+        write_message(message, message_len, &text);
+    }
+    code as i32
+}
+
 /// 4/3 π R³.
 #[no_mangle]
 pub extern "C" fn mcdem_particle_volume(radius: f64) -> f64 {
@@ -526,30 +547,22 @@ pub unsafe extern "C" fn mcdem_gain_check(
     message_len: usize,
 ) -> i32 {
     use crate::law::gain::{gain_message, gain_verdict, GainVerdict};
-    catch_unwind(AssertUnwindSafe(|| {
+    verdict_check(message, message_len, "gain", || {
         let verdict = gain_verdict(gain);
-        if verdict != GainVerdict::Ok {
-            let text = gain_message(
+        let text = (verdict != GainVerdict::Ok).then(|| {
+            gain_message(
                 verdict,
                 gain,
                 u64::try_from(particle).unwrap_or(0),
                 u64::try_from(step).unwrap_or(0),
-            );
-            write_message(message, message_len, &text);
-        }
-        match verdict {
-            GainVerdict::Ok => b::mcdem_gain_verdict::MCDEM_GAIN_OK as i32,
-            GainVerdict::Warn => b::mcdem_gain_verdict::MCDEM_GAIN_WARN as i32,
-            GainVerdict::Stop => b::mcdem_gain_verdict::MCDEM_GAIN_STOP as i32,
-        }
-    }))
-    .unwrap_or_else(|_| {
-        write_message(
-            message,
-            message_len,
-            "mcdem: internal error (panic in the gain check)",
-        );
-        b::mcdem_gain_verdict::MCDEM_GAIN_STOP as i32
+            )
+        });
+        let code = match verdict {
+            GainVerdict::Ok => b::mcdem_gain_verdict::MCDEM_GAIN_OK,
+            GainVerdict::Warn => b::mcdem_gain_verdict::MCDEM_GAIN_WARN,
+            GainVerdict::Stop => b::mcdem_gain_verdict::MCDEM_GAIN_STOP,
+        };
+        (code, text)
     })
 }
 
@@ -669,10 +682,10 @@ pub unsafe extern "C" fn mcdem_stability_check(
     message_len: usize,
 ) -> i32 {
     use crate::law::timestep::{stability_message, stability_verdict, StabilityVerdict};
-    catch_unwind(AssertUnwindSafe(|| {
+    verdict_check(message, message_len, "stability", || {
         let verdict = stability_verdict(ratio, start);
-        if verdict != StabilityVerdict::Ok {
-            let text = stability_message(
+        let text = (verdict != StabilityVerdict::Ok).then(|| {
+            stability_message(
                 verdict,
                 ratio,
                 start,
@@ -680,22 +693,14 @@ pub unsafe extern "C" fn mcdem_stability_check(
                 u64::try_from(step).unwrap_or(0),
                 u64::try_from(particle).unwrap_or(0),
                 u64::try_from(partner).ok(),
-            );
-            write_message(message, message_len, &text);
-        }
-        match verdict {
-            StabilityVerdict::Ok => b::mcdem_stability_verdict::MCDEM_STABILITY_OK as i32,
-            StabilityVerdict::Warn => b::mcdem_stability_verdict::MCDEM_STABILITY_WARN as i32,
-            StabilityVerdict::Stop => b::mcdem_stability_verdict::MCDEM_STABILITY_STOP as i32,
-        }
-    }))
-    .unwrap_or_else(|_| {
-        write_message(
-            message,
-            message_len,
-            "mcdem: internal error (panic in the stability check)",
-        );
-        b::mcdem_stability_verdict::MCDEM_STABILITY_STOP as i32
+            )
+        });
+        let code = match verdict {
+            StabilityVerdict::Ok => b::mcdem_stability_verdict::MCDEM_STABILITY_OK,
+            StabilityVerdict::Warn => b::mcdem_stability_verdict::MCDEM_STABILITY_WARN,
+            StabilityVerdict::Stop => b::mcdem_stability_verdict::MCDEM_STABILITY_STOP,
+        };
+        (code, text)
     })
 }
 

@@ -344,6 +344,18 @@ fn find(name: &str) -> Result<&'static crate::law::table::Setting, (Status, Stri
     })
 }
 
+/// The setting `name` and the deck's `value` of it, as the call `who` was given them.
+///
+/// # Safety
+/// `name`, `value` are NULL or NUL-terminated.
+unsafe fn setting_value<'a>(
+    name: *const c_char,
+    value: *const c_char,
+    who: &str,
+) -> Result<(&'static crate::law::table::Setting, &'a str), (Status, String)> {
+    Ok((find(text(name, who)?)?, text(value, who)?))
+}
+
 /// Check a deck's value of a setting; see `cpp/mcdem.h`.
 ///
 /// # Safety
@@ -356,8 +368,7 @@ pub unsafe extern "C" fn mcdem_setting_check(
     message_len: usize,
 ) -> Status {
     guarded(message, message_len, || {
-        let row = find(text(name, "mcdem_setting_check")?)?;
-        let value = text(value, "mcdem_setting_check")?;
+        let (row, value) = setting_value(name, value, "mcdem_setting_check")?;
         row.parse(value).map_err(|e| invalid(e.to_string()))?;
         Ok(())
     })
@@ -377,8 +388,7 @@ pub unsafe extern "C" fn mcdem_option_set(
     message_len: usize,
 ) -> Status {
     guarded(message, message_len, || {
-        let row = find(text(name, "mcdem_option_set")?)?;
-        let value = text(value, "mcdem_option_set")?;
+        let (row, value) = setting_value(name, value, "mcdem_option_set")?;
         let c = options.as_mut().ok_or((
             b::mcdem_status::MCDEM_ERR_NULL_POINTER,
             "mcdem_option_set: NULL options".to_string(),
