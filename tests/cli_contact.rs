@@ -4,7 +4,7 @@
 mod common;
 
 use std::path::Path;
-use std::process::Command;
+use std::process::{Command, Output};
 
 use common::scratch;
 
@@ -86,6 +86,18 @@ fn wall_contact_and_svg() {
     assert!(csv.lines().count() == 402 && csv.contains(",loading,"));
 }
 
+/// `mcdem contact --material MATERIAL ARGS --out CSV`.
+fn contact(material: &Path, args: &[&str], csv: &Path) -> Output {
+    mcdem()
+        .args(["contact", "--material"])
+        .arg(material)
+        .args(args)
+        .arg("--out")
+        .arg(csv)
+        .output()
+        .unwrap()
+}
+
 #[test]
 fn bad_arguments_fail_clearly_and_write_nothing() {
     let dir = scratch("cli", "bad");
@@ -96,23 +108,19 @@ fn bad_arguments_fail_clearly_and_write_nothing() {
     assert!(!out.status.success());
     // An option value the law's table does not have: clap names the flag and the table's
     // values.
-    let out = mcdem()
-        .args(["contact", "--material"])
-        .arg(&material)
-        .args([
+    let out = contact(
+        &material,
+        &[
             "--radius",
             "1e-4",
             "--path",
             "0,1e-6",
             "--reset",
             "sometimes",
-            "--out",
-        ])
-        .arg(&csv)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success());
+        ],
+        &csv,
+    );
+    let err = common::failure(&out);
     assert!(
         err.contains("--reset")
             && err.contains("self_consistent")
@@ -120,13 +128,7 @@ fn bad_arguments_fail_clearly_and_write_nothing() {
         "{err}"
     );
     // Negative radius.
-    let out = mcdem()
-        .args(["contact", "--material"])
-        .arg(&material)
-        .args(["--radius", "-1", "--path", "0,1e-6", "--out"])
-        .arg(&csv)
-        .output()
-        .unwrap();
+    let out = contact(&material, &["--radius", "-1", "--path", "0,1e-6"], &csv);
     assert!(common::failure(&out).contains("--radius"));
     // A bad material value names the parameter and its range.
     let bad = dir.join("bad.toml");
@@ -135,35 +137,25 @@ fn bad_arguments_fail_clearly_and_write_nothing() {
         "coefficientPlasticityDepth = 1.5",
     );
     std::fs::write(&bad, text).unwrap();
-    let out = mcdem()
-        .args(["contact", "--material"])
-        .arg(&bad)
-        .args(["--radius", "1e-4", "--path", "0,1e-6", "--out"])
-        .arg(&csv)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success());
+    let out = contact(&bad, &["--radius", "1e-4", "--path", "0,1e-6"], &csv);
+    let err = common::failure(&out);
     assert!(
         err.contains("coefficientPlasticityDepth") && err.contains("(0, 1)"),
         "{err}"
     );
     // An overlap beyond the law's range stops the run, and no partial CSV remains.
-    let out = mcdem()
-        .args(["contact", "--material"])
-        .arg(&material)
-        .args([
+    let out = contact(
+        &material,
+        &[
             "--radius",
             "1e-4",
             "--path",
             "0,3e-4",
             "--increment",
             "1e-6",
-            "--out",
-        ])
-        .arg(&csv)
-        .output()
-        .unwrap();
+        ],
+        &csv,
+    );
     assert!(common::failure(&out).contains("beyond the law's range"));
     let left: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
@@ -173,12 +165,6 @@ fn bad_arguments_fail_clearly_and_write_nothing() {
     assert!(left.is_empty(), "left behind: {left:?}");
     // Unknown key in a material file.
     std::fs::write(&bad, "youngsModulus = 1e8\nfoo = 1\n").unwrap();
-    let out = mcdem()
-        .args(["contact", "--material"])
-        .arg(&bad)
-        .args(["--radius", "1e-4", "--path", "0,1e-6", "--out"])
-        .arg(&csv)
-        .output()
-        .unwrap();
+    let out = contact(&bad, &["--radius", "1e-4", "--path", "0,1e-6"], &csv);
     assert!(common::failure(&out).contains("foo"));
 }

@@ -79,6 +79,14 @@ extern "C" {
     pub fn mcdem_cpp_parameters_by_name(count: *mut i32, buffer: *mut c_char, len: usize) -> i32;
 }
 
+/// Call a client function with a message buffer of 512 bytes (given to `f` as `buffer, len`):
+/// what it returned and the message it wrote.
+pub fn with_message<T>(f: impl FnOnce(*mut c_char, usize) -> T) -> (T, String) {
+    let mut buffer = [0u8; 512];
+    let value = f(buffer.as_mut_ptr().cast(), buffer.len());
+    (value, message(&buffer))
+}
+
 /// A message buffer's text up to its NUL.
 pub fn message(buffer: &[u8]) -> String {
     let end = buffer.iter().position(|&b| b == 0).unwrap_or(buffer.len());

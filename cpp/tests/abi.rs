@@ -23,10 +23,9 @@ fn defaults_and_layout_seen_from_cpp() {
 
 #[test]
 fn invalid_parameter_is_reported_with_its_name() {
-    let mut buf = [0u8; 256];
-    let status = unsafe { mcdem_cpp_invalid_restitution(buf.as_mut_ptr().cast(), buf.len()) };
+    let (status, text) =
+        with_message(|buffer, len| unsafe { mcdem_cpp_invalid_restitution(buffer, len) });
     assert_eq!(status, 1, "MCDEM_ERR_INVALID_PARAMETER");
-    let text = message(&buf);
     assert!(
         text.contains("coefficientRestitution") && text.contains("(0.05, 1]"),
         "{text}"
@@ -35,10 +34,10 @@ fn invalid_parameter_is_reported_with_its_name() {
 
 #[test]
 fn overlap_beyond_range_is_a_numerical_error() {
-    let mut buf = [0u8; 256];
-    let status = unsafe { mcdem_cpp_overlap_error(buf.as_mut_ptr().cast(), buf.len()) };
+    let (status, text) =
+        with_message(|buffer, len| unsafe { mcdem_cpp_overlap_error(buffer, len) });
     assert_eq!(status, 2, "MCDEM_ERR_NUMERICAL");
-    assert!(message(&buf).contains("beyond the law's range"));
+    assert!(text.contains("beyond the law's range"));
 }
 
 #[test]
@@ -48,19 +47,18 @@ fn t3_path_equals_the_rust_law() {
     ];
     let n = path.len();
     let (mut f, mut b, mut d) = (vec![0.0; n], vec![0i32; n], vec![0.0; n]);
-    let mut buf = [0u8; 256];
-    let status = unsafe {
+    let (status, text) = with_message(|buffer, len| unsafe {
         mcdem_cpp_t3_path(
             path.as_ptr(),
             n as i32,
             f.as_mut_ptr(),
             b.as_mut_ptr(),
             d.as_mut_ptr(),
-            buf.as_mut_ptr().cast(),
-            buf.len(),
+            buffer,
+            len,
         )
-    };
-    assert_eq!(status, 0, "{}", message(&buf));
+    });
+    assert_eq!(status, 0, "{text}");
     let law = law(common::paper_coefficients(1.0, 0.0), Options::default());
     let mut h = ContactHistory::default();
     for k in 0..n {
@@ -83,16 +81,10 @@ fn t3_path_equals_the_rust_law() {
 fn t11_tangential_and_rolling_through_the_abi() {
     let mut v = [0.0; 15];
     let mut slip = 0;
-    let mut buf = [0u8; 256];
-    let status = unsafe {
-        mcdem_cpp_t11(
-            v.as_mut_ptr(),
-            &mut slip,
-            buf.as_mut_ptr().cast(),
-            buf.len(),
-        )
-    };
-    assert_eq!(status, 0, "{}", message(&buf));
+    let (status, text) = with_message(|buffer, len| unsafe {
+        mcdem_cpp_t11(v.as_mut_ptr(), &mut slip, buffer, len)
+    });
+    assert_eq!(status, 0, "{text}");
     assert_eq!(slip, 9074);
     // LIGGGHTS' printed values (10 significant digits).
     let expected = [
@@ -118,19 +110,18 @@ fn epsd2_through_the_abi_equals_the_rust_law() {
     let n = 400;
     let w = 4000.0;
     let (mut m, mut ti, mut tj) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    let mut buf = [0u8; 256];
-    let status = unsafe {
+    let (status, text) = with_message(|buffer, len| unsafe {
         mcdem_cpp_epsd2(
             n as i32,
             w,
             m.as_mut_ptr(),
             ti.as_mut_ptr(),
             tj.as_mut_ptr(),
-            buf.as_mut_ptr().cast(),
-            buf.len(),
+            buffer,
+            len,
         )
-    };
-    assert_eq!(status, 0, "{}", message(&buf));
+    });
+    assert_eq!(status, 0, "{text}");
     let options = Options {
         rolling: mcdem::law::Rolling::Epsd2,
         ..Options::default()
@@ -182,20 +173,10 @@ fn gain_check_from_cpp() {
     let volume = 4.0 / 3.0 * std::f64::consts::PI * r * r * r;
     for (g, verdict) in [(0.3, 0), (0.7, 1), (0.951, 2), (1.2, 2)] {
         let sum = 1.5 * g * volume;
-        let mut buf = [0u8; 512];
         let (mut gain, mut ties) = (0.0, 0);
-        let v = unsafe {
-            mcdem_cpp_gain_check(
-                sum,
-                r,
-                17,
-                4000,
-                &mut gain,
-                &mut ties,
-                buf.as_mut_ptr().cast(),
-                buf.len(),
-            )
-        };
+        let (v, text) = with_message(|buffer, len| unsafe {
+            mcdem_cpp_gain_check(sum, r, 17, 4000, &mut gain, &mut ties, buffer, len)
+        });
         assert_eq!(gain, particle_gain(sum, r));
         assert!(close(gain, g, 1e-12), "{gain}");
         assert_eq!(ties, 1);
@@ -204,7 +185,7 @@ fn gain_check_from_cpp() {
             GainVerdict::Ok => String::new(),
             other => gain_message(other, gain, 17, 4000),
         };
-        assert_eq!(if v == 0 { String::new() } else { message(&buf) }, expected);
+        assert_eq!(if v == 0 { String::new() } else { text }, expected);
     }
 }
 
@@ -221,9 +202,8 @@ fn stability_check_from_cpp() {
     let (overlap, delta_max, ti, tj, gain) = (5e-6, 6e-6, 2e7, 3e7, 0.3);
     let k = law.timestep_stiffness(&c, overlap, delta_max, ti, tj);
     for dt in [1e-9, 2e-8, 1e-7] {
-        let mut buf = [0u8; 512];
         let (mut stiffness, mut ratio) = (0.0, 0.0);
-        let v = unsafe {
+        let (v, text) = with_message(|buffer, len| unsafe {
             mcdem_cpp_stability(
                 overlap,
                 delta_max,
@@ -233,17 +213,17 @@ fn stability_check_from_cpp() {
                 dt,
                 &mut stiffness,
                 &mut ratio,
-                buf.as_mut_ptr().cast(),
-                buf.len(),
+                buffer,
+                len,
             )
-        };
+        });
         assert!(close(stiffness, k, 1e-14), "{stiffness} {k}");
         let expected = stability_ratio(dt, particle_stiffness(k, gain) / m);
         assert!(close(ratio, expected, 1e-14), "{ratio} {expected}");
         let verdict = stability_verdict(expected, 0.1);
         assert_eq!(v, verdict as i32, "dt {dt}: C = {ratio}");
-        let text = stability_message(verdict, ratio, 0.1, dt, 500, 3, Some(8));
-        assert_eq!(if v == 0 { String::new() } else { message(&buf) }, text);
+        let expected = stability_message(verdict, ratio, 0.1, dt, 500, 3, Some(8));
+        assert_eq!(if v == 0 { String::new() } else { text }, expected);
     }
 }
 
@@ -262,8 +242,7 @@ fn lean_normal_call_equals_the_rust_law_and_keeps_its_constants_current() {
     let (n, change) = (path.len(), 6);
     const L: usize = mcdem::ffi::bindings::MCDEM_NORMAL_HISTORY_LEN as usize;
     let (mut probe, mut f, mut h) = (vec![0.0; n], vec![0.0; n], vec![0.0; n * L]);
-    let mut buf = [0u8; 256];
-    let status = unsafe {
+    let (status, text) = with_message(|buffer, len| unsafe {
         mcdem_cpp_normal_path(
             path.as_ptr(),
             n as i32,
@@ -271,15 +250,14 @@ fn lean_normal_call_equals_the_rust_law_and_keeps_its_constants_current() {
             probe.as_mut_ptr(),
             f.as_mut_ptr(),
             h.as_mut_ptr(),
-            buf.as_mut_ptr().cast(),
-            buf.len(),
+            buffer,
+            len,
         )
-    };
+    });
     assert_eq!(
-        status,
-        0,
+        status, 0,
         "{} (2: update_history 0 changed the history)",
-        message(&buf)
+        text
     );
     let coefficients = common::paper_coefficients(0.352, 1.3);
     let law = law(coefficients, Options::default());
@@ -320,15 +298,14 @@ fn lean_normal_call_equals_the_rust_law_and_keeps_its_constants_current() {
 /// name, the option line of mcdem run.
 #[test]
 fn settings_by_name_through_the_table() {
-    let mut buf = [0u8; 512];
-    let n = unsafe { mcdem_cpp_settings(buf.as_mut_ptr().cast(), buf.len()) };
+    let (n, text) = with_message(|buffer, len| unsafe { mcdem_cpp_settings(buffer, len) });
     assert_eq!(n as usize, mcdem::law::table::SETTINGS.len());
     let o = Options {
         k2_mode: mcdem::law::K2Mode::Constant,
         limit_force: true,
         ..Options::default()
     };
-    assert_eq!(message(&buf), o.describe());
+    assert_eq!(text, o.describe());
 }
 
 /// A bad value or name: MCDEM_ERR_INVALID_PARAMETER, the message naming the setting and what it
@@ -340,12 +317,9 @@ fn a_bad_setting_names_the_key_and_the_values() {
         (c"limitForce", c"maybe", "limitForce 'maybe': the value must be on or off"),
         (c"k2mode", c"constant", "'k2mode' is not a setting of the mcdem law (settings: overlap_exponent k2_mode"),
     ] {
-        let mut buf = [0u8; 512];
-        let status = unsafe {
-            mcdem_cpp_option_error(name.as_ptr(), value.as_ptr(), buf.as_mut_ptr().cast(), buf.len())
-        };
+        let (status, text) = with_message(|buffer, len| unsafe { mcdem_cpp_option_error(name.as_ptr(), value.as_ptr(), buffer, len) });
         assert_eq!(status, 1, "MCDEM_ERR_INVALID_PARAMETER");
-        assert!(message(&buf).starts_with(want), "{}", message(&buf));
+        assert!(text.starts_with(want), "{text}");
     }
 }
 
@@ -353,14 +327,15 @@ fn a_bad_setting_names_the_key_and_the_values() {
 /// with the list.
 #[test]
 fn parameters_by_name_through_the_table() {
-    let (mut count, mut buf) = (0, [0u8; 512]);
-    let status =
-        unsafe { mcdem_cpp_parameters_by_name(&mut count, buf.as_mut_ptr().cast(), buf.len()) };
+    let mut count = 0;
+    let (status, text) = with_message(|buffer, len| unsafe {
+        mcdem_cpp_parameters_by_name(&mut count, buffer, len)
+    });
     assert_eq!(count, 11);
-    assert_eq!(status, 1, "{}", message(&buf));
+    assert_eq!(status, 1, "{text}");
     assert!(
-        message(&buf).starts_with("'youngModulus' is not a parameter of the mcdem law (parameters: youngsModulus poissonsRatio coefficientRestitution"),
+        text.starts_with("'youngModulus' is not a parameter of the mcdem law (parameters: youngsModulus poissonsRatio coefficientRestitution"),
         "{}",
-        message(&buf)
+        text
     );
 }

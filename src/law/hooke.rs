@@ -81,24 +81,24 @@ mod tests {
     use crate::law::{ContactHistory, ContactInput};
     use nalgebra::Vector3;
 
-    fn law(kind: PairKind) -> PairLaw {
-        let m = Material {
+    /// E = 5 MPa and ν.
+    fn material(poissons_ratio: f64) -> Material {
+        Material {
             youngs_modulus: 5e6,
-            poissons_ratio: 0.45,
-        };
-        let options = Options {
-            exponent: Exponent::Linear,
-            ..Options::DEFAULT
-        };
-        PairLaw::hooke(
-            &m,
-            &m,
-            &PairCoefficients::hertz(0.7, 0.5),
-            &options,
-            kind,
-            2.0,
-        )
-        .unwrap()
+            poissons_ratio,
+        }
+    }
+
+    /// The options of model hooke: the linear exponent.
+    const LINEAR: Options = Options {
+        exponent: Exponent::Linear,
+        ..Options::DEFAULT
+    };
+
+    fn law(kind: PairKind) -> PairLaw {
+        let m = material(0.45);
+        let c = PairCoefficients::hertz(0.7, 0.5);
+        PairLaw::hooke(&m, &m, &c, &LINEAR, kind, 2.0).unwrap()
     }
 
     /// k, γ_n, k_t and the force against the formulas written out by hand, for a pair and a
@@ -149,21 +149,14 @@ mod tests {
 
     #[test]
     fn hooke_refuses_what_it_cannot_be() {
-        let m = Material {
-            youngs_modulus: 5e6,
-            poissons_ratio: 0.3,
-        };
-        let lin = Options {
-            exponent: Exponent::Linear,
-            ..Options::DEFAULT
-        };
+        let m = material(0.3);
         let c = PairCoefficients::hertz(0.7, 0.5);
         let k = PairKind::Particle;
-        assert!(PairLaw::hooke(&m, &m, &c, &lin, k, 0.0).is_err());
+        assert!(PairLaw::hooke(&m, &m, &c, &LINEAR, k, 0.0).is_err());
         assert!(PairLaw::hooke(&m, &m, &c, &Options::DEFAULT, k, 1.0).is_err());
         let mut plastic = c;
         plastic.unloading_stiffness = 2.0;
-        let e = PairLaw::hooke(&m, &m, &plastic, &lin, k, 1.0).unwrap_err();
+        let e = PairLaw::hooke(&m, &m, &plastic, &LINEAR, k, 1.0).unwrap_err();
         assert_eq!(e.name, "UnloadingStiffness");
     }
 }
