@@ -714,12 +714,7 @@ private:
         char message[mcdem_liggghts::MESSAGE_LEN];
         message[0] = '\0';
         const int verdict = mcdem_gain_check(max, id, update->ntimestep, message, sizeof message);
-        if (verdict == MCDEM_GAIN_STOP) {
-            error->all(FLERR, message);
-        } else if (verdict == MCDEM_GAIN_WARN && !gain_warned_) {
-            gain_warned_ = true;
-            if (comm->me == 0) error->warning(FLERR, message);
-        }
+        act_on(verdict == MCDEM_GAIN_STOP, verdict == MCDEM_GAIN_WARN, gain_warned_, message);
     }
 
     /** The start check of mcdem run (docs/model.md §12), in the set-up pass of every run: a time
@@ -785,10 +780,17 @@ private:
         message[0] = '\0';
         const int verdict = mcdem_stability_check(ratio, stability_start_, update->dt, update->ntimestep,
                                                   id, partner, message, sizeof message);
-        if (verdict == MCDEM_STABILITY_STOP) {
+        act_on(verdict == MCDEM_STABILITY_STOP, verdict == MCDEM_STABILITY_WARN, stability_warned_,
+               message);
+    }
+
+    /** What a verdict of the law's gain or stability check asks (collective): stop the run with
+     *  its message, or warn once (`warned` remembers it; rank 0 writes the warning). */
+    void act_on(bool stop, bool warn, bool &warned, const char *message) {
+        if (stop) {
             error->all(FLERR, message);
-        } else if (verdict == MCDEM_STABILITY_WARN && !stability_warned_) {
-            stability_warned_ = true;
+        } else if (warn && !warned) {
+            warned = true;
             if (comm->me == 0) error->warning(FLERR, message);
         }
     }
