@@ -19,13 +19,9 @@ set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
 . "$here/lib.sh"
-steps=${STEPS:-4000}
 repeat=${REPEAT:-2}
-work=${BENCH_OUT:-${TMPDIR:-/tmp}/mcdem-bench-engines}
-bench_mcdem
 bench_liggghts
-bench_pack "$work"
-bench_vars "$work/dense" "$steps"
+bench_dense engines
 
 # bench LABEL COMMAND...: runs COMMAND REPEAT times in $work/LABEL and prints the fastest
 # "Loop time" of the second run (the timed segment), in seconds

@@ -45,6 +45,17 @@ bench_pack() {
     coordination=$(sed -n 's/^mean_coordination = //p' "$dir/dense.summary.txt")
 }
 
+# bench_dense NAME: the set-up of the dense deck's benches (bench/engines.sh, bench/models.sh):
+# sets `work` (the scratch folder: $BENCH_OUT, else $TMPDIR or /tmp, /mcdem-bench-NAME), `steps`
+# ($STEPS, 4000), `mcdem`, the packing $work/dense with `atoms`, `coordination`, and `vars`
+bench_dense() {
+    work=${BENCH_OUT:-${TMPDIR:-/tmp}/mcdem-bench-$1}
+    steps=${STEPS:-4000}
+    bench_mcdem
+    bench_pack "$work"
+    bench_vars "$work/dense" "$steps"
+}
+
 # bench_vars PACKING STEPS: sets `vars`, the deck variables of tests/compaction/compaction.in on
 # the packing PACKING (path without .data): STEPS steps of loading to a small strain (0.01, so
 # that the packing stays dense and moving) in 2 segments, the second to be timed

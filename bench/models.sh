@@ -16,12 +16,8 @@ set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
 . "$here/lib.sh"
-steps=${STEPS:-4000}
 rounds=${ROUNDS:-5}
-work=${BENCH_OUT:-${TMPDIR:-/tmp}/mcdem-bench-models}
-bench_mcdem
-bench_pack "$work"
-bench_vars "$work/dense" "$steps"
+bench_dense models
 
 # one LABEL MODEL LANES: one run in $work/LABEL; appends "loop cpu" to $work/LABEL.times
 one() {
