@@ -454,40 +454,60 @@ pub fn run_case(
 /// A Markdown report of several cases.
 pub fn markdown_report(reports: &[CaseReport]) -> String {
     let mut s = String::from("# mcdem validation report\n\n");
-    s.push_str("| case | check | value | limit | result |\n|---|---|---|---|---|\n");
-    for r in reports {
-        for c in &r.checks {
-            s.push_str(&markdown_row(&[
+    let checks = reports.iter().flat_map(|r| {
+        r.checks.iter().map(|c| {
+            [
                 r.name.clone(),
                 c.what.clone(),
                 format!("{:.3e}", c.value),
                 format!("{:.3e}", c.limit),
                 if c.pass { "pass" } else { "**FAIL**" }.into(),
-            ]));
-        }
-    }
-    s.push_str("\n## Runs and speed (same machine, same session)\n\n| case | run | wall time (s) | ns per particle-step | command |\n|---|---|---|---|---|\n");
-    for r in reports {
-        for run in &r.runs {
-            s.push_str(&markdown_row(&[
+            ]
+        })
+    });
+    s.push_str(&markdown_table(
+        &["case", "check", "value", "limit", "result"],
+        checks,
+    ));
+    s.push_str("\n## Runs and speed (same machine, same session)\n\n");
+    let runs = reports.iter().flat_map(|r| {
+        r.runs.iter().map(|run| {
+            [
                 r.name.clone(),
                 run.label.clone(),
                 format!("{:.3}", run.wall_seconds),
                 run.ns_per_particle_step
                     .map_or("–".into(), |v| format!("{v:.1}")),
                 format!("`{}`", run.command),
-            ]));
-        }
-    }
+            ]
+        })
+    });
+    s.push_str(&markdown_table(
+        &[
+            "case",
+            "run",
+            "wall time (s)",
+            "ns per particle-step",
+            "command",
+        ],
+        runs,
+    ));
     s.push_str(
         "\n`$ROOT` is the folder `mcdem validate` ran in; each command runs in its run folder.\n",
     );
     s
 }
 
-/// One row of a Markdown table: `| a | b |` and a newline.
-fn markdown_row(cells: &[String]) -> String {
-    format!("| {} |\n", cells.join(" | "))
+/// A Markdown table: the header row, the separator, one row per item of `rows`.
+fn markdown_table<const N: usize>(
+    header: &[&str; N],
+    rows: impl Iterator<Item = [String; N]>,
+) -> String {
+    let mut s = format!("| {} |\n|{}\n", header.join(" | "), "---|".repeat(N));
+    for row in rows {
+        s.push_str(&format!("| {} |\n", row.join(" | ")));
+    }
+    s
 }
 
 /// The same results as CSV rows: case, check, value, limit, pass.
@@ -518,6 +538,44 @@ mod tests {
         assert_eq!(
             portable_command(&c),
             "cd out && $ROOT/target/release/mcdem run $ROOT/inputs/a.in"
+        );
+    }
+
+    #[test]
+    fn markdown_report_text() {
+        let run = |label: &str, ns| RunResult {
+            label: label.into(),
+            table: Table {
+                columns: vec![],
+                rows: vec![],
+            },
+            wall_seconds: 1.5,
+            ns_per_particle_step: ns,
+            command: "mcdem run a.in".into(),
+        };
+        let check = |pass| Check {
+            what: "liggghts vs mcdem".into(),
+            value: 1e-3,
+            limit: 2e-3,
+            pass,
+        };
+        let r = CaseReport {
+            name: "a".into(),
+            description: String::new(),
+            runs: vec![run("mcdem", Some(12.34)), run("liggghts", None)],
+            checks: vec![check(true), check(false)],
+        };
+        assert_eq!(
+            markdown_report(&[r]),
+            "# mcdem validation report\n\n\
+             | case | check | value | limit | result |\n|---|---|---|---|---|\n\
+             | a | liggghts vs mcdem | 1.000e-3 | 2.000e-3 | pass |\n\
+             | a | liggghts vs mcdem | 1.000e-3 | 2.000e-3 | **FAIL** |\n\
+             \n## Runs and speed (same machine, same session)\n\n\
+             | case | run | wall time (s) | ns per particle-step | command |\n|---|---|---|---|---|\n\
+             | a | mcdem | 1.500 | 12.3 | `mcdem run a.in` |\n\
+             | a | liggghts | 1.500 | – | `mcdem run a.in` |\n\
+             \n`$ROOT` is the folder `mcdem validate` ran in; each command runs in its run folder.\n"
         );
     }
 
