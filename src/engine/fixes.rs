@@ -219,6 +219,36 @@ impl<'a> NveShare<'a> {
         shares
     }
 
+    /// One share from the arrays of one particle range (all of the same length); the team's
+    /// fused end of a force evaluation builds it after adding the threads' forces.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn new(
+        group: &'a [u32],
+        radius: &'a [f64],
+        mass: &'a [f64],
+        force: &'a [Vector3<f64>],
+        torque: &'a [Vector3<f64>],
+        position: &'a mut [Vector3<f64>],
+        velocity: &'a mut [Vector3<f64>],
+        omega: &'a mut [Vector3<f64>],
+    ) -> NveShare<'a> {
+        NveShare {
+            group,
+            radius,
+            mass,
+            force,
+            torque,
+            position,
+            velocity,
+            omega,
+        }
+    }
+
+    /// The share's positions (after [`NveShare::initial`]: those of this step).
+    pub(crate) fn position(&self) -> &[Vector3<f64>] {
+        self.position
+    }
+
     /// Half kick of particle `i`'s velocity: v += ½dt·f/m (`dtf` = ½dt).
     #[inline(always)]
     fn kick_velocity(&mut self, i: usize, dtf: f64) {

@@ -8,7 +8,7 @@
 //! comes from the forces of step n − 1.
 
 use crate::law::gain::{
-    gain_message, gain_verdict, largest_gain, particle_gain, particle_gain_with_volume, GainVerdict,
+    gain_message, gain_ties, gain_verdict, particle_gain, particle_gain_with_volume, GainVerdict,
 };
 use crate::law::multicontact::Stress;
 use crate::law::stress::{
@@ -165,22 +165,52 @@ impl StressTrace {
         id: &[u64],
         radius: &[f64],
     ) -> Result<(), EngineError> {
+        let n = radius.len();
+        let part = particle_gains(
+            self.extras,
+            &self.gain_sum[..n],
+            &self.extra_sum,
+            radius,
+            &mut self.gain[..n],
+            0,
+        );
+        self.close_pass(step, id, &[part])
+    }
+
+    /// The end of [`StressTrace::end_pass`] once g_i of every particle is set (by
+    /// [`particle_gains`], on the team's threads a range each, with that range's [`GainPart`]):
+    /// the mean, the largest (of several that tie, the lowest id, as `largest_gain`; only the
+    /// ranges whose largest ties with it are searched) and the law's verdict. One part of all
+    /// particles gives the one-thread figures bit for bit.
+    pub(crate) fn close_pass(
+        &mut self,
+        step: u64,
+        id: &[u64],
+        parts: &[GainPart],
+    ) -> Result<(), EngineError> {
+        let n = id.len();
         let mut stats = GainStats::default();
-        let mut total = 0.0;
-        for (i, &r) in radius.iter().enumerate() {
-            let sum = self.gain_sum[i];
-            let g = if self.extras.any() {
-                particle_gain_with_volume(sum, self.volume(i, r))
-            } else {
-                particle_gain(sum, r)
-            };
-            self.gain[i] = g;
-            total += g;
+        let total = parts.iter().fold(0.0, |t, p| t + p.sum);
+        if n > 0 {
+            stats.mean = total / n as f64;
         }
-        if !radius.is_empty() {
-            stats.mean = total / radius.len() as f64;
+        // (never NaN: f64::max passes a NaN over)
+        stats.max = parts.iter().fold(0.0f64, |m, p| m.max(p.max));
+        if stats.max > 0.0 {
+            stats.max_id = parts
+                .iter()
+                .filter(|p| gain_ties(p.max, stats.max))
+                .filter_map(|p| {
+                    self.gain[p.range.clone()]
+                        .iter()
+                        .zip(&id[p.range.clone()])
+                        .filter(|(&g, _)| gain_ties(g, stats.max))
+                        .map(|(_, &id)| id)
+                        .min()
+                })
+                .min()
+                .unwrap_or(0);
         }
-        (stats.max, stats.max_id) = largest_gain(&self.gain[..radius.len()], id);
         self.stats = stats;
         match gain_verdict(stats.max) {
             GainVerdict::Ok => Ok(()),
@@ -214,5 +244,46 @@ impl StressTrace {
         self.extra_sum.fill(0.0);
         self.tensor.fill([0.0; 6]);
         self.last_pass_step = None;
+    }
+}
+
+/// A range of particles' share of the gain statistics: Σ g_i in index order and max g_i
+/// (`f64::max` from 0, as `largest_gain`).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct GainPart {
+    /// The particles.
+    pub(crate) range: std::ops::Range<usize>,
+    /// Σ g_i.
+    pub(crate) sum: f64,
+    /// max(0, max g_i).
+    pub(crate) max: f64,
+}
+
+/// g_i of the particles `start..start + gain.len()` from their sums of the pass: `gain_sum`,
+/// `radius` and `gain` of the range, `extra_sum` its [`EXTRA`] values per particle (read only
+/// with `extras.any()`); returns the range's [`GainPart`].
+pub(crate) fn particle_gains(
+    extras: StressExtras,
+    gain_sum: &[f64],
+    extra_sum: &[f64],
+    radius: &[f64],
+    gain: &mut [f64],
+    start: usize,
+) -> GainPart {
+    let (mut sum, mut max) = (0.0, 0.0f64);
+    for (i, ((g, &s), &r)) in gain.iter_mut().zip(gain_sum).zip(radius).enumerate() {
+        *g = if extras.any() {
+            let w = &extra_sum[EXTRA * i..EXTRA * i + 2];
+            particle_gain_with_volume(s, stress_volume(extras.volume, r, [w[0], w[1]]))
+        } else {
+            particle_gain(s, r)
+        };
+        sum += *g;
+        max = max.max(*g);
+    }
+    GainPart {
+        range: start..start + gain.len(),
+        sum,
+        max,
     }
 }

@@ -232,6 +232,13 @@ pub struct Simulation {
     profile: PassProfile,
     /// `cohesion sjkr`: the energy density of each type pair, J/m³ (simulation/cohesion.rs).
     cohesion: Option<Vec<f64>>,
+    /// The groups of the `nve/sphere` fixes whose second half the force evaluation may do in
+    /// its last team round (set by `finish_step` for its evaluation, else empty).
+    fused_nve: Vec<u32>,
+    /// Whether the last force evaluation did that second half.
+    fused_done: bool,
+    /// The neighbour check done by the first half of `nve/sphere` on the team this step.
+    moved: Option<shares::Moved>,
 }
 
 impl Simulation {
@@ -290,6 +297,9 @@ impl Simulation {
             reorder: None,
             profile: PassProfile::default(),
             cohesion: None,
+            fused_nve: Vec::new(),
+            fused_done: false,
+            moved: None,
         })
     }
 

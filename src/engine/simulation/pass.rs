@@ -8,24 +8,29 @@ use nalgebra::Vector3;
 
 use crate::engine::consistent::Scene;
 use crate::engine::error::EngineError;
+use crate::engine::fixes::NveShare;
 use crate::engine::kernel::{
     mesh_contacts, mesh_part, pair_rows, plane_contacts, Frame, MeshPart, Sums,
 };
 use crate::engine::neighbor::{image_table, PairList};
 use crate::engine::particles::Particles;
+use crate::engine::stress::{particle_gains, GainPart, StressTrace, EXTRA};
 use crate::engine::team::Team;
 use crate::engine::walls::MeshState;
 use crate::law::{ContactHistory, EvalMode};
 
 use super::{KernelConfig, PassFn, Simulation, ThreadBuffer};
 
-/// The force evaluation for one kernel combination.
+/// The force evaluation for one kernel combination. With a team and `sim.fused_nve` set (by
+/// `finish_step`), the end of the evaluation runs on the team in one round ([`post_round`]):
+/// the threads' sums added, g_i, and the second half of `nve/sphere` for those groups.
 pub(super) fn force_pass<const MC: bool, const H: bool, const T: bool, const G: bool>(
     sim: &mut Simulation,
     update_history: bool,
 ) -> Result<(), EngineError> {
     let step = sim.step;
     let started = Instant::now();
+    sim.fused_done = false;
     if MC {
         sim.stress.begin_pass(step, &sim.particles.radius);
         if sim.evaluation.mode == EvalMode::Consistent {
@@ -44,6 +49,9 @@ pub(super) fn force_pass<const MC: bool, const H: bool, const T: bool, const G: 
                 .solve(&scene, &sim.evaluation, &mut sim.stress.trace)?;
         }
     }
+    let n = sim.particles.len();
+    // the end of the evaluation in one team round: not with cohesion (added after the pass)
+    let fuse = sim.team.is_some() && n > 0 && !sim.fused_nve.is_empty() && sim.cohesion.is_none();
     let Particles {
         id,
         atom_type,
@@ -57,7 +65,6 @@ pub(super) fn force_pass<const MC: bool, const H: bool, const T: bool, const G: 
         torque,
         ..
     } = &mut sim.particles;
-    let n = position.len();
     match sim.gravity {
         Some(g) if G => {
             for i in 0..n {
@@ -124,6 +131,7 @@ pub(super) fn force_pass<const MC: bool, const H: bool, const T: bool, const G: 
                 &mut sim.buffers,
                 &mut sim.shares,
                 &mut reduction,
+                !fuse,
             )?;
             true
         }
@@ -153,14 +161,35 @@ pub(super) fn force_pass<const MC: bool, const H: bool, const T: bool, const G: 
         }
     }
     let walls_ended = Instant::now();
-    let profile = &mut sim.profile;
-    profile.pairs += walls_started - pairs_started - reduction;
-    profile.reduction += reduction;
-    profile.walls += walls_ended - walls_started;
     sim.contacts = sums.contacts;
     sim.virial = sums.virial;
+    let mut gains = Vec::new();
+    if fuse {
+        if let Some(team) = &sim.team {
+            gains = post_round::<MC, T>(
+                team,
+                &mut sim.particles,
+                &mut sim.stress,
+                &sim.buffers,
+                &sim.shares,
+                &sim.fused_nve,
+                sim.dt,
+            );
+            sim.fused_done = true;
+        }
+    }
+    let post_ended = Instant::now();
+    let profile = &mut sim.profile;
+    profile.pairs += walls_started - pairs_started - reduction;
+    profile.reduction += reduction + (post_ended - walls_ended);
+    profile.walls += walls_ended - walls_started;
     if MC {
-        sim.stress.end_pass(step, id, radius)?;
+        if fuse {
+            sim.stress.close_pass(step, &sim.particles.id, &gains)?;
+        } else {
+            sim.stress
+                .end_pass(step, &sim.particles.id, &sim.particles.radius)?;
+        }
         if sim.evaluation.mode == EvalMode::Consistent {
             // the warning above g = 0.5 is about the lagged evaluation's stability (§11.2)
             sim.stress.warning = None;
@@ -226,6 +255,7 @@ pub(super) fn parallel_force<const MC: bool, const H: bool, const T: bool>(
     buffers: &mut Vec<ThreadBuffer>,
     shares: &mut Vec<usize>,
     reduction: &mut Duration,
+    reduce: bool,
 ) -> Result<(), EngineError> {
     let threads = team.members();
     let n = fr.position.len();
@@ -454,9 +484,11 @@ pub(super) fn parallel_force<const MC: bool, const H: bool, const T: bool>(
     for (v, w) in main.virial.iter_mut().zip(virial) {
         *v += w;
     }
-    let reduction_started = Instant::now();
-    add_buffers::<MC, T>(main, buffers, &bounds, team);
-    *reduction += reduction_started.elapsed();
+    if reduce {
+        let reduction_started = Instant::now();
+        add_buffers::<MC, T>(main, buffers, &bounds, team);
+        *reduction += reduction_started.elapsed();
+    }
     Ok(())
 }
 
@@ -467,6 +499,39 @@ fn front<'a, X>(rest: &mut &'a mut [X], len: usize) -> &'a mut [X] {
     let (head, tail) = std::mem::take(rest).split_at_mut(len);
     *rest = tail;
     head
+}
+
+/// Add the buffers over the particles `start..start + force.len()`.
+fn add_band<const MC: bool, const T: bool>(
+    buffers: &[ThreadBuffer],
+    bounds: &[usize],
+    start: usize,
+    force: &mut [Vector3<f64>],
+    torque: &mut [Vector3<f64>],
+    stress: &mut [f64],
+    gain: &mut [f64],
+) {
+    let end = start + force.len();
+    for (k, b) in buffers.iter().enumerate() {
+        let from = bounds[k + 1].clamp(start, end);
+        let (o, range) = (from - start, from..end);
+        for (a, x) in force[o..].iter_mut().zip(&b.force[range.clone()]) {
+            *a += x;
+        }
+        if T {
+            for (a, x) in torque[o..].iter_mut().zip(&b.torque[range.clone()]) {
+                *a += x;
+            }
+        }
+        if MC {
+            for (a, x) in stress[o..].iter_mut().zip(&b.stress[range.clone()]) {
+                *a += x;
+            }
+            for (a, x) in gain[o..].iter_mut().zip(&b.gain[range]) {
+                *a += x;
+            }
+        }
+    }
 }
 
 /// Add the buffers to the main arrays: buffer k (of part k + 1) from its part's first row on,
@@ -481,38 +546,6 @@ fn add_buffers<const MC: bool, const T: bool>(
     let n = main.force.len();
     let lo = bounds[1].min(n);
     let band = n - lo;
-    /// Add the buffers over the particles `start..start + force.len()`.
-    fn add<const MC: bool, const T: bool>(
-        buffers: &[ThreadBuffer],
-        bounds: &[usize],
-        start: usize,
-        force: &mut [Vector3<f64>],
-        torque: &mut [Vector3<f64>],
-        stress: &mut [f64],
-        gain: &mut [f64],
-    ) {
-        let end = start + force.len();
-        for (k, b) in buffers.iter().enumerate() {
-            let from = bounds[k + 1].clamp(start, end);
-            let (o, range) = (from - start, from..end);
-            for (a, x) in force[o..].iter_mut().zip(&b.force[range.clone()]) {
-                *a += x;
-            }
-            if T {
-                for (a, x) in torque[o..].iter_mut().zip(&b.torque[range.clone()]) {
-                    *a += x;
-                }
-            }
-            if MC {
-                for (a, x) in stress[o..].iter_mut().zip(&b.stress[range.clone()]) {
-                    *a += x;
-                }
-                for (a, x) in gain[o..].iter_mut().zip(&b.gain[range]) {
-                    *a += x;
-                }
-            }
-        }
-    }
     let force = &mut main.force[lo..];
     let torque: &mut [Vector3<f64>] = if T { &mut main.torque[lo..] } else { &mut [] };
     let (stress, gain): (&mut [f64], &mut [f64]) = if MC {
@@ -521,7 +554,7 @@ fn add_buffers<const MC: bool, const T: bool>(
         (&mut [], &mut [])
     };
     if band < PARALLEL_REDUCTION {
-        add::<MC, T>(buffers, bounds, lo, force, torque, stress, gain);
+        add_band::<MC, T>(buffers, bounds, lo, force, torque, stress, gain);
     } else {
         // one chunk of the band per member
         let members = team.members();
@@ -552,7 +585,7 @@ fn add_buffers<const MC: bool, const T: bool>(
         team.run(|k| {
             let mut guard = parts[k].lock().expect("reduction chunk");
             let (start, f, t, s, g) = &mut *guard;
-            add::<MC, T>(buffers, bounds, *start, f, t, s, g);
+            add_band::<MC, T>(buffers, bounds, *start, f, t, s, g);
         });
     }
     // The law variants' extra sums (rare: added on the calling thread, in member order).
@@ -563,6 +596,148 @@ fn add_buffers<const MC: bool, const T: bool>(
             }
         }
     }
+}
+
+/// The bounds of the fused end's chunks ([`post_round`]): about equal work, a particle
+/// counting 2 (g_i and the integration) plus 1 for each buffer that covers it (buffer k from
+/// `bounds[k + 1]` on).
+fn post_bounds(n: usize, bounds: &[usize], members: usize) -> Vec<usize> {
+    let cost = |i: usize| -> u64 {
+        let covered: usize = bounds[1..bounds.len() - 1]
+            .iter()
+            .map(|&b| i.saturating_sub(b))
+            .sum();
+        (2 * i + covered) as u64
+    };
+    let total = cost(n);
+    let mut out = vec![0usize];
+    for t in 1..members {
+        let target = total * t as u64 / members as u64;
+        let (mut lo, mut hi) = (*out.last().unwrap(), n);
+        while lo < hi {
+            let mid = (lo + hi) / 2;
+            if cost(mid) < target {
+                lo = mid + 1;
+            } else {
+                hi = mid;
+            }
+        }
+        out.push(lo);
+    }
+    out.push(n);
+    out
+}
+
+/// The end of a force evaluation in one team round, each member a chunk of the particles
+/// ([`post_bounds`]): the buffers added to the main arrays (each element in member order, as
+/// [`add_buffers`]), g_i ([`particle_gains`], with each chunk's share of their statistics,
+/// returned in chunk order), then the second half of `nve/sphere` for each
+/// group of `nve` in order. Every particle's arithmetic is that of the unfused end, whichever
+/// thread runs its chunk. The law variants' extra sums are added first, on this thread.
+fn post_round<const MC: bool, const T: bool>(
+    team: &Team,
+    p: &mut Particles,
+    st: &mut StressTrace,
+    buffers: &[ThreadBuffer],
+    bounds: &[usize],
+    nve: &[u32],
+    dt: f64,
+) -> Vec<GainPart> {
+    let n = p.len();
+    if MC && !st.extra_sum.is_empty() {
+        for b in buffers {
+            for (a, x) in st.extra_sum.iter_mut().zip(&b.extra) {
+                *a += x;
+            }
+        }
+    }
+    let members = team.members();
+    let chunks = post_bounds(n, bounds, members);
+    /// One member's chunk.
+    struct Chunk<'a> {
+        start: usize,
+        force: &'a mut [Vector3<f64>],
+        torque: &'a mut [Vector3<f64>],
+        stress: &'a mut [f64],
+        gain_sum: &'a mut [f64],
+        gain: &'a mut [f64],
+        extra: &'a [f64],
+        group: &'a [u32],
+        radius: &'a [f64],
+        mass: &'a [f64],
+        position: &'a mut [Vector3<f64>],
+        velocity: &'a mut [Vector3<f64>],
+        omega: &'a mut [Vector3<f64>],
+        /// The chunk's gain statistics (with multi-contact).
+        gains: Option<GainPart>,
+    }
+    let Particles {
+        group,
+        radius,
+        mass,
+        position,
+        velocity,
+        omega,
+        force,
+        torque,
+        ..
+    } = p;
+    let extras = st.extras;
+    let extra_all: &[f64] = &st.extra_sum;
+    let (mut f, mut t): (&mut [_], &mut [_]) = (force, torque);
+    let (mut x, mut v, mut w): (&mut [_], &mut [_], &mut [_]) = (position, velocity, omega);
+    let (mut s, mut gs, mut g): (&mut [f64], &mut [f64], &mut [f64]) = if MC {
+        (&mut st.sum[..n], &mut st.gain_sum[..n], &mut st.gain[..n])
+    } else {
+        (&mut [], &mut [], &mut [])
+    };
+    let mut jobs: Vec<Mutex<Chunk>> = Vec::with_capacity(members);
+    for k in 0..members {
+        let (a, b) = (chunks[k], chunks[k + 1]);
+        let len = b - a;
+        jobs.push(Mutex::new(Chunk {
+            start: a,
+            force: front(&mut f, len),
+            torque: front(&mut t, len),
+            stress: front(&mut s, len),
+            gain_sum: front(&mut gs, len),
+            gain: front(&mut g, len),
+            extra: if MC && extras.any() {
+                &extra_all[EXTRA * a..EXTRA * b]
+            } else {
+                &[]
+            },
+            group: &group[a..b],
+            radius: &radius[a..b],
+            mass: &mass[a..b],
+            position: front(&mut x, len),
+            velocity: front(&mut v, len),
+            omega: front(&mut w, len),
+            gains: None,
+        }));
+    }
+    team.run(|k| {
+        let mut guard = jobs[k].lock().expect("post chunk");
+        let c = &mut *guard;
+        let torque: &mut [Vector3<f64>] = if T { &mut *c.torque } else { &mut [] };
+        add_band::<MC, T>(
+            buffers, bounds, c.start, c.force, torque, c.stress, c.gain_sum,
+        );
+        if MC {
+            c.gains = Some(particle_gains(
+                extras, c.gain_sum, c.extra, c.radius, c.gain, c.start,
+            ));
+        }
+        for &group in nve {
+            NveShare::new(
+                c.group, c.radius, c.mass, c.force, c.torque, c.position, c.velocity, c.omega,
+            )
+            .finish(group, dt);
+        }
+    });
+    jobs.into_iter()
+        .filter_map(|c| c.into_inner().expect("post chunk").gains)
+        .collect()
 }
 
 /// The kernel instance for a combination.

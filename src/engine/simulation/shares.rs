@@ -5,6 +5,9 @@
 
 use std::sync::Mutex;
 
+use nalgebra::Vector3;
+
+use crate::engine::domain::Domain;
 use crate::engine::fixes::NveShare;
 use crate::engine::particles::Particles;
 use crate::engine::team::Team;
@@ -24,9 +27,33 @@ pub(super) fn share_bounds(shares: &[usize], n: usize, members: usize) -> Vec<us
 /// speed end to end with it on the team, 0.89× without.
 const PARALLEL_INTEGRATION: usize = 4096;
 
+/// The neighbour check of the next force evaluation, done by the first half of `nve/sphere`
+/// on the team right after it moved each share (when nothing else moves particles before the
+/// evaluation): whether a particle moved more than the trigger distance since the last build,
+/// and whether one is not finite or outside the box (then the caller repeats the check on one
+/// thread for its exact error).
+pub(super) struct MoveCheck<'a> {
+    /// The positions at the last neighbour build.
+    pub(super) built_at: &'a [Vector3<f64>],
+    /// The squared trigger distance.
+    pub(super) trigger: f64,
+    /// The box.
+    pub(super) domain: &'a Domain,
+}
+
+/// What [`MoveCheck`] found.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(super) struct Moved {
+    /// Some particle moved more than the trigger distance.
+    pub(super) far: bool,
+    /// Some position is not finite or outside the box.
+    pub(super) bad: bool,
+}
+
 /// `nve/sphere` (the first half when `first`, else the second) on the team's threads, each
 /// its share, or on this thread without a team or with fewer than [`PARALLEL_INTEGRATION`]
-/// particles.
+/// particles. With `check` and the team, each share is checked after it moved
+/// ([`MoveCheck`]; the result is returned), else `None`.
 pub(super) fn nve(
     team: Option<&Team>,
     shares: &[usize],
@@ -34,27 +61,48 @@ pub(super) fn nve(
     group: u32,
     dt: f64,
     first: bool,
-) {
+    check: Option<MoveCheck>,
+) -> Option<Moved> {
     let n = p.len();
     let team = team.filter(|_| n >= PARALLEL_INTEGRATION);
     let bounds = match team {
         Some(team) => share_bounds(shares, n, team.members()),
         None => vec![0, n],
     };
-    let parts: Vec<Mutex<NveShare>> = NveShare::split(p, &bounds)
+    let check = check.filter(|_| team.is_some() && first);
+    let parts: Vec<Mutex<(NveShare, usize, Moved)>> = NveShare::split(p, &bounds)
         .into_iter()
-        .map(Mutex::new)
+        .zip(&bounds)
+        .map(|(share, &start)| Mutex::new((share, start, Moved::default())))
         .collect();
     let work = |k: usize| {
-        let mut share = parts[k].lock().expect("nve share");
+        let mut guard = parts[k].lock().expect("nve share");
+        let (share, start, moved) = &mut *guard;
         if first {
             share.initial(group, dt);
         } else {
             share.finish(group, dt);
+        }
+        if let Some(c) = &check {
+            let built = &c.built_at[*start..*start + share.position().len()];
+            for (x, b) in share.position().iter().zip(built) {
+                moved.bad |= !(x.x.is_finite() && x.y.is_finite() && x.z.is_finite())
+                    || c.domain.outside(x).is_some();
+                moved.far |= (x - b).norm_squared() > c.trigger;
+            }
         }
     };
     match team {
         Some(team) => team.run(work),
         None => work(0),
     }
+    check.map(|_| {
+        parts.into_iter().fold(Moved::default(), |m, part| {
+            let (_, _, k) = part.into_inner().expect("nve share");
+            Moved {
+                far: m.far || k.far,
+                bad: m.bad || k.bad,
+            }
+        })
+    })
 }

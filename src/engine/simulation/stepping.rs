@@ -53,7 +53,7 @@ impl Simulation {
     /// walls, with gravity), final integration. Runs [`Simulation::setup`] first if the scene
     /// changed. The same as [`Simulation::begin_step`] then [`Simulation::finish_step`].
     pub fn step(&mut self) -> Result<(), EngineError> {
-        self.begin_step()?;
+        self.begin(true)?;
         self.finish_step()
     }
 
@@ -61,6 +61,14 @@ impl Simulation {
     /// (particles and meshes moved). The caller may then read the state and move reflecting
     /// faces ([`Simulation::set_reflect_position`]) before [`Simulation::finish_step`].
     pub fn begin_step(&mut self) -> Result<(), EngineError> {
+        self.begin(false)
+    }
+
+    /// [`Simulation::begin_step`]; with `fused` (from [`Simulation::step`], nothing changes the
+    /// particles before `finish_step`) the team's first half of `nve/sphere` also does the
+    /// neighbour check when it is the only fix that moves particles.
+    fn begin(&mut self, fused: bool) -> Result<(), EngineError> {
+        self.moved = None;
         if self.mid_step {
             return Err(EngineError::Config(
                 "begin_step: the previous step was not finished (finish_step)".into(),
@@ -75,16 +83,42 @@ impl Simulation {
             m.velocity = m.surface_velocity;
             m.angular = nalgebra::Vector3::zeros();
         }
+        let movers = self
+            .fixes
+            .iter()
+            .flatten()
+            .filter(|f| {
+                matches!(
+                    f,
+                    Fix::NveSphere { .. }
+                        | Fix::MoveLinear(_)
+                        | Fix::MoveRotate(_)
+                        | Fix::WallReflect(_)
+                )
+            })
+            .count();
+        let check = fused
+            && self.team.is_some()
+            && movers == 1
+            && self.neighbor.built_at.len() == self.particles.len();
         for fix in self.fixes.iter_mut().flatten() {
             match fix {
-                Fix::NveSphere { group } => shares::nve(
-                    self.team.as_ref(),
-                    &self.shares,
-                    &mut self.particles,
-                    *group,
-                    dt,
-                    true,
-                ),
+                Fix::NveSphere { group } => {
+                    let check = check.then(|| shares::MoveCheck {
+                        built_at: &self.neighbor.built_at,
+                        trigger: self.neighbor.trigger_sq(),
+                        domain: &self.domain,
+                    });
+                    self.moved = shares::nve(
+                        self.team.as_ref(),
+                        &self.shares,
+                        &mut self.particles,
+                        *group,
+                        dt,
+                        true,
+                        check,
+                    );
+                }
                 Fix::MoveLinear(m) => {
                     move_linear_initial(&mut self.particles, m, self.step, dt, &self.domain)
                 }
@@ -126,24 +160,51 @@ impl Simulation {
                 wall_reflect(&mut self.particles, w, dt);
             }
         }
-        if self.needs_rebuild()? {
+        let rebuild = match self.moved.take() {
+            Some(moved) if !moved.bad => moved.far || self.meshes_moved(),
+            _ => self.needs_rebuild()?,
+        };
+        if rebuild {
             if self.sort_due() {
                 self.sort_particles();
             }
             self.rebuild(true);
         }
-        (self.pass)(self, true)?;
+        // With a team, the evaluation's last round integrates too when every fix of the final
+        // stage is nve/sphere (or has no final stage).
+        self.fused_nve.clear();
+        if self.team.is_some() {
+            let mut fusable = true;
+            for fix in self.fixes.iter().flatten() {
+                match fix {
+                    Fix::NveSphere { group } => self.fused_nve.push(*group),
+                    Fix::MoveLinear(_) => fusable = false,
+                    _ => {}
+                }
+            }
+            if !fusable {
+                self.fused_nve.clear();
+            }
+        }
+        let pass = (self.pass)(self, true);
+        self.fused_nve.clear();
+        pass?;
         self.add_cohesion();
+        let fused = std::mem::take(&mut self.fused_done);
         for fix in self.fixes.iter().flatten() {
             match fix {
-                Fix::NveSphere { group } => shares::nve(
-                    self.team.as_ref(),
-                    &self.shares,
-                    &mut self.particles,
-                    *group,
-                    dt,
-                    false,
-                ),
+                Fix::NveSphere { .. } if fused => {}
+                Fix::NveSphere { group } => {
+                    shares::nve(
+                        self.team.as_ref(),
+                        &self.shares,
+                        &mut self.particles,
+                        *group,
+                        dt,
+                        false,
+                        None,
+                    );
+                }
                 Fix::MoveLinear(m) => move_linear_final(&mut self.particles, m, dt),
                 Fix::MoveRotate(_)
                 | Fix::MoveMesh { .. }
@@ -166,6 +227,20 @@ impl Simulation {
     pub(super) fn needs_rebuild(&self) -> Result<bool, EngineError> {
         let p = &self.particles;
         let trigger = self.neighbor.trigger_sq();
+        // one scan without branches; the one with the error below only when it found one
+        let (lo, hi) = (self.domain.lo, self.domain.hi);
+        let open = self.domain.periodic.map(|periodic| !periodic);
+        let (mut far, mut bad) = (false, false);
+        for (x, b) in p.position.iter().zip(&self.neighbor.built_at) {
+            // (a comparison with NaN is false: a NaN coordinate is "not inside")
+            let inside = |k: usize| !open[k] | ((x[k] >= lo[k]) & (x[k] <= hi[k]));
+            let finite = x.x.is_finite() & x.y.is_finite() & x.z.is_finite();
+            bad |= !(finite & inside(0) & inside(1) & inside(2));
+            far |= (x - b).norm_squared() > trigger;
+        }
+        if !bad && p.position.len() == self.neighbor.built_at.len() {
+            return Ok(far || self.meshes_moved());
+        }
         let mut rebuild = false;
         for (i, x) in p.position.iter().enumerate() {
             if !(x.x.is_finite() && x.y.is_finite() && x.z.is_finite()) {
@@ -185,11 +260,15 @@ impl Simulation {
             }
             rebuild |= (x - self.neighbor.built_at[i]).norm_squared() > trigger;
         }
-        rebuild |= self
-            .meshes
+        Ok(rebuild || self.meshes_moved())
+    }
+
+    /// Whether a mesh moved more than the trigger distance since the last build.
+    fn meshes_moved(&self) -> bool {
+        let trigger = self.neighbor.trigger_sq();
+        self.meshes
             .iter()
-            .any(|m| (m.moved.norm() + m.rotated).powi(2) > trigger);
-        Ok(rebuild)
+            .any(|m| (m.moved.norm() + m.rotated).powi(2) > trigger)
     }
 
     pub(super) fn rebuild(&mut self, keep_history: bool) {
