@@ -632,3 +632,82 @@ fn time_is_steps_times_dt_as_in_lammps() {
     sim.run(2).unwrap();
     assert_eq!(sim.time(), 40001.0 * 1e-6 + 3.0 * 1.2e-6 + 2.0 * 1.2e-6);
 }
+
+/// A settling packing of 20 × 20 × 11 = 4400 spheres on a plane floor (more than the team's
+/// thresholds for `nve/sphere` on the team, 4096, and a split reduction, 2048 in the band).
+fn wide_packing(threads: usize, steps: u64) -> Simulation {
+    let l = 20.0 * 2.05e-4;
+    let mut sim = simulation(
+        domain([0.0, 0.0, -1e-4], [l, l, 3e-3], [true, true, false]),
+        laws(
+            &paper_coefficients(0.4, 1.3),
+            &paper_coefficients(0.4, 0.0),
+            &Options::default(),
+        ),
+        2e-8,
+        1e-5,
+    );
+    sim.set_threads(threads).unwrap();
+    sim.add_plane(plane(2, 0.0)).unwrap();
+    let mut rnd = uniform(11);
+    for (id, x) in column_sites(20, 11, 2.05e-4) {
+        let r = R * (0.8 + 0.2 * rnd());
+        let v = [0.1 * (rnd() - 0.5), 0.1 * (rnd() - 0.5), -0.2];
+        sim.add_particle(&sphere(id, r, x, v)).unwrap();
+    }
+    sim.add_nve_sphere(GROUP_ALL);
+    gravity_down(&mut sim, 9.81);
+    sim.run(steps).unwrap();
+    sim
+}
+
+/// From 4096 particles (the team's integration, its neighbour check and the fused end of the
+/// force evaluation) one and two threads agree to round-off in every per-particle sum, the
+/// torques and the stress sums of the second thread's rows included (a split reduction once
+/// dropped them), and in the gain statistics.
+#[test]
+fn threads_agree_from_4096_particles() {
+    let (one, two) = (wide_packing(1, 40), wide_packing(2, 40));
+    let (a, b) = (&one.particles, &two.particles);
+    assert!(a.len() > 4096);
+    assert!(
+        one.contact_count() > 300,
+        "{} contacts",
+        one.contact_count()
+    );
+    assert_eq!(one.contact_count(), two.contact_count());
+    let scale = |v: &[Vector3<f64>]| v.iter().map(|x| x.norm()).fold(0.0, f64::max);
+    let (fs, ts, vs, ws) = (
+        scale(&a.force),
+        scale(&a.torque),
+        scale(&a.velocity),
+        scale(&a.omega),
+    );
+    assert!(ts > 0.0 && ws > 0.0);
+    for i in 0..a.len() {
+        assert!(
+            (a.position[i] - b.position[i]).norm() < 1e-15,
+            "position {i}"
+        );
+        assert!((a.force[i] - b.force[i]).norm() <= 1e-9 * fs, "force {i}");
+        assert!(
+            (a.torque[i] - b.torque[i]).norm() <= 1e-9 * ts,
+            "torque {i}"
+        );
+        assert!(
+            (a.velocity[i] - b.velocity[i]).norm() <= 1e-9 * vs,
+            "velocity {i}"
+        );
+        assert!((a.omega[i] - b.omega[i]).norm() <= 1e-9 * ws, "omega {i}");
+    }
+    let (s1, s2) = (one.stress_sum(), two.stress_sum());
+    let sscale = s1.iter().map(|s| s.abs()).fold(0.0, f64::max);
+    assert!(sscale > 0.0);
+    for i in 0..s1.len() {
+        assert!((s1[i] - s2[i]).abs() <= 1e-9 * sscale, "stress sum {i}");
+    }
+    let (g1, g2) = (one.gain_stats(), two.gain_stats());
+    assert!(g1.max > 0.0);
+    assert!((g1.max - g2.max).abs() <= 1e-9 * g1.max);
+    assert!((g1.mean - g2.mean).abs() <= 1e-9 * g1.mean);
+}
