@@ -8,7 +8,7 @@ use std::sync::OnceLock;
 use super::bindings as b;
 use super::{guarded, invalid, write_message, Status};
 use crate::law::table::{
-    setting, Need, Target, Values, MATERIAL_PARAMS, OPTION_COUNT, PAIR_PARAMS, SETTINGS,
+    setting, Need, Param, Target, Values, MATERIAL_PARAMS, OPTION_COUNT, PAIR_PARAMS, SETTINGS,
 };
 use crate::law::{Material, Options, PairCoefficients};
 
@@ -111,22 +111,30 @@ struct CTable {
     values: Vec<Vec<(u8, CString)>>,
 }
 
+/// A string of the table, NUL-terminated.
+fn c(s: &str) -> CString {
+    CString::new(s).expect("no NUL in the table")
+}
+
+/// name, symbol, unit, allowed, description of a parameter.
+fn param_strings<T>(p: &Param<T>) -> [CString; 5] {
+    [
+        c(p.name),
+        c(p.symbol),
+        c(p.unit),
+        c(p.allowed),
+        c(p.description),
+    ]
+}
+
 fn c_table() -> &'static CTable {
     static TABLE: OnceLock<CTable> = OnceLock::new();
     TABLE.get_or_init(|| {
-        let c = |s: &str| CString::new(s).expect("no NUL in the table");
-        let param = |name, symbol, unit, allowed, description| {
-            [c(name), c(symbol), c(unit), c(allowed), c(description)]
-        };
-        let mut parameters: Vec<[CString; 5]> = MATERIAL_PARAMS
+        let parameters: Vec<[CString; 5]> = MATERIAL_PARAMS
             .iter()
-            .map(|p| param(p.name, p.symbol, p.unit, p.allowed, p.description))
+            .map(param_strings)
+            .chain(PAIR_PARAMS.iter().map(param_strings))
             .collect();
-        parameters.extend(
-            PAIR_PARAMS
-                .iter()
-                .map(|p| param(p.name, p.symbol, p.unit, p.allowed, p.description)),
-        );
         let settings = SETTINGS
             .iter()
             .map(|s| {

@@ -71,6 +71,29 @@ impl<T> Param<T> {
             })
         }
     }
+
+    /// Its row of the reference (docs/parameters.md, [`reference`]).
+    fn reference_row(&self) -> String {
+        let need = match self.need {
+            Need::Always => "always",
+            Need::Friction => "with a tangential model or model mcdem",
+            Need::Rolling => "with a rolling model",
+            Need::Mcdem => "with model mcdem",
+            Need::Optional => "never (model mcdem reads it)",
+            Need::LinearExponent => "with overlap_exponent 1",
+        };
+        let default = self
+            .default
+            .map_or("required".to_string(), |v| v.to_string());
+        format!(
+            "| `{}` | {} | {} | {} | {default} | {need} | {} |\n",
+            self.name,
+            self.symbol,
+            self.unit,
+            self.allowed.replace('|', "\\|"),
+            self.description
+        )
+    }
 }
 
 /// A table row: name, symbol, unit, allowed range (in words, and as a test), default, when a
@@ -431,38 +454,32 @@ impl Setting {
 /// An option row: the field of [`Options`] and its choices, `(name, Variant, meaning)`, the
 /// first of a variant the one the law writes.
 macro_rules! option {
-    ($name:literal, $field:ident, $given:ident, $models:expr, $default:literal,
-     [$(($choice:literal, $variant:expr, $meaning:literal)),+ $(,)?], $description:literal) => {
+    (@row $name:literal, $field:ident, $given:ident, $models:expr, $default:literal, $values:expr,
+     $set:expr, $description:literal) => {
         Setting {
             name: $name,
             field: stringify!($field),
-            values: Values::Choice(&[$(Choice { name: $choice, code: $variant as u8, meaning: $meaning }),+]),
+            values: $values,
             default: $default,
             models: $models,
             given: Given::$given,
             plugin: true,
             target: Target::Option {
                 get: |o| o.$field as u8,
-                set: |o, c| { $(if c == $variant as u8 { o.$field = $variant; })+ },
+                set: $set,
             },
             description: $description,
         }
     };
+    ($name:literal, $field:ident, $given:ident, $models:expr, $default:literal,
+     [$(($choice:literal, $variant:expr, $meaning:literal)),+ $(,)?], $description:literal) => {
+        option!(@row $name, $field, $given, $models, $default,
+                Values::Choice(&[$(Choice { name: $choice, code: $variant as u8, meaning: $meaning }),+]),
+                |o, c| { $(if c == $variant as u8 { o.$field = $variant; })+ }, $description)
+    };
     ($name:literal, $field:ident, $models:expr, $default:literal, on_off, $description:literal) => {
-        Setting {
-            name: $name,
-            field: stringify!($field),
-            values: Values::OnOff,
-            default: $default,
-            models: $models,
-            given: Given::Setting,
-            plugin: true,
-            target: Target::Option {
-                get: |o| o.$field as u8,
-                set: |o, c| o.$field = c == 1,
-            },
-            description: $description,
-        }
+        option!(@row $name, $field, Setting, $models, $default, Values::OnOff,
+                |o, c| o.$field = c == 1, $description)
     };
 }
 
@@ -634,44 +651,11 @@ pub fn reference() -> String {
          | name | symbol | unit | allowed | default | a deck needs it | description |\n\
          |---|---|---|---|---|---|---|\n",
     );
-    let need = |n: Need| match n {
-        Need::Always => "always",
-        Need::Friction => "with a tangential model or model mcdem",
-        Need::Rolling => "with a rolling model",
-        Need::Mcdem => "with model mcdem",
-        Need::Optional => "never (model mcdem reads it)",
-        Need::LinearExponent => "with overlap_exponent 1",
-    };
-    let default = |d: Option<f64>| d.map_or("required".to_string(), |v| v.to_string());
-    let mut row = |name: &str, symbol: &str, unit: &str, allowed: &str, d, n, description: &str| {
-        out += &format!(
-            "| `{name}` | {symbol} | {unit} | {} | {} | {} | {description} |\n",
-            allowed.replace('|', "\\|"),
-            default(d),
-            need(n)
-        );
-    };
     for p in &MATERIAL_PARAMS {
-        row(
-            p.name,
-            p.symbol,
-            p.unit,
-            p.allowed,
-            p.default,
-            p.need,
-            p.description,
-        );
+        out += &p.reference_row();
     }
     for p in &PAIR_PARAMS {
-        row(
-            p.name,
-            p.symbol,
-            p.unit,
-            p.allowed,
-            p.default,
-            p.need,
-            p.description,
-        );
+        out += &p.reference_row();
     }
     let v = &CHARACTERISTIC_VELOCITY;
     out += &format!(
