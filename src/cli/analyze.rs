@@ -12,7 +12,7 @@ use clap::Args;
 
 use crate::analysis::compaction::{
     heckel, heckel_ordinate, kawakita, kawakita_whole, release_point, turning_point, work, Heckel,
-    Kawakita, RangeOptions, Work,
+    Kawakita, LineFit, RangeOptions, Work,
 };
 use crate::analysis::curve::Table;
 use crate::output::AtomicFile;
@@ -435,12 +435,22 @@ fn points(x: impl Iterator<Item = f64>, y: impl Iterator<Item = f64>) -> Vec<(f6
         .collect()
 }
 
-fn fit_series(label: String, h: &Heckel) -> Series {
-    let (p0, p1) = h.pressure_range;
-    let f = |p: f64| h.fit.slope * p + h.fit.intercept;
+/// The straight line `fit` over the pressures `(p0, p1)` it was fitted on.
+fn fit_series(label: String, fit: &LineFit, (p0, p1): (f64, f64)) -> Series {
+    let f = |p: f64| fit.slope * p + fit.intercept;
     Series {
         label,
         points: vec![(p0, f(p0)), (p1, f(p1))],
+    }
+}
+
+/// A figure against the pressure in MPa.
+fn pressure_figure(title: String, y_label: &str, series: Vec<Series>) -> Figure {
+    Figure {
+        title,
+        x_label: "pressure P (MPa)".into(),
+        y_label: y_label.into(),
+        series,
     }
 }
 
@@ -461,12 +471,11 @@ fn figures(c: &Curve, a: &Analysis, name: &str) -> Vec<(&'static str, Figure, St
     }
     out.push((
         "density",
-        Figure {
-            title: format!("{name}: relative density against pressure"),
-            x_label: "pressure P (MPa)".into(),
-            y_label: "relative density D (–)".into(),
-            series: density,
-        },
+        pressure_figure(
+            format!("{name}: relative density against pressure"),
+            "relative density D (–)",
+            density,
+        ),
         Style {
             dashed: vec![1],
             legend_lower_right: true,
@@ -496,19 +505,18 @@ fn figures(c: &Curve, a: &Analysis, name: &str) -> Vec<(&'static str, Figure, St
         parts.push((data, color, false));
         if let Some(h) = h {
             let label = format!("fit, P_y = {:.1} MPa", h.yield_pressure);
-            parts.push((fit_series(label, h), color, true));
+            parts.push((fit_series(label, &h.fit, h.pressure_range), color, true));
         }
     }
     let dashed = (0..parts.len()).filter(|&k| parts[k].2).collect();
     let colors = parts.iter().map(|p| p.1).collect();
     out.push((
         "heckel",
-        Figure {
-            title: format!("{name}: Heckel plot"),
-            x_label: "pressure P (MPa)".into(),
-            y_label: "ln(1/(1 − D)) (–)".into(),
-            series: parts.into_iter().map(|p| p.0).collect(),
-        },
+        pressure_figure(
+            format!("{name}: Heckel plot"),
+            "ln(1/(1 − D)) (–)",
+            parts.into_iter().map(|p| p.0).collect(),
+        ),
         Style {
             dashed,
             colors: Some(colors),
@@ -531,21 +539,16 @@ fn figures(c: &Curve, a: &Analysis, name: &str) -> Vec<(&'static str, Figure, St
         ),
     }];
     if let Some(k) = &a.kawakita {
-        let (p0, p1) = k.pressure_range;
-        let f = |p: f64| k.fit.slope * p + k.fit.intercept;
-        kawakita_series.push(Series {
-            label: format!("fit, a = {:.3}, 1/b = {:.1} MPa", k.a, 1.0 / k.b),
-            points: vec![(p0, f(p0)), (p1, f(p1))],
-        });
+        let label = format!("fit, a = {:.3}, 1/b = {:.1} MPa", k.a, 1.0 / k.b);
+        kawakita_series.push(fit_series(label, &k.fit, k.pressure_range));
     }
     out.push((
         "kawakita",
-        Figure {
-            title: format!("{name}: Kawakita plot"),
-            x_label: "pressure P (MPa)".into(),
-            y_label: "P/C (MPa)".into(),
-            series: kawakita_series,
-        },
+        pressure_figure(
+            format!("{name}: Kawakita plot"),
+            "P/C (MPa)",
+            kawakita_series,
+        ),
         Style {
             dashed: vec![1],
             colors: Some(vec![0, 1]),
