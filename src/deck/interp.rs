@@ -393,29 +393,25 @@ mod tests {
         );
         let e = all("units si\nprint $x\n", &[]).unwrap_err();
         assert_eq!(e.to_string(), "deck.in:2: print: unknown variable 'x' (define it with 'variable x ...' or -var x VALUE)");
-        let e = all("units si\nfoo 1 &\n 2\n", &[]).unwrap_err();
-        assert_eq!(e.line, 2);
-        assert!(
-            e.to_string().starts_with("deck.in:2: foo: unknown command"),
-            "{e}"
-        );
-        let e = all("variable a equal 1+\n", &[]).unwrap_err();
-        assert!(
-            e.to_string()
-                .starts_with("deck.in:1: variable: variable a: formula '1+' ends"),
-            "{e}"
-        );
-        let e = all("variable a string x\nvariable a equal 1\n", &[]).unwrap_err();
-        assert!(
-            e.to_string().contains("already defined as string style"),
-            "{e}"
-        );
-        let e = all("print \"$(step)\"\n", &[]).unwrap_err();
-        assert!(
-            e.to_string()
-                .starts_with("deck.in:1: print: $(step): thermo keyword 'step'"),
-            "{e}"
-        );
+        assert_eq!(all("units si\nfoo 1 &\n 2\n", &[]).unwrap_err().line, 2);
+        for (deck, start) in [
+            ("units si\nfoo 1 &\n 2\n", "deck.in:2: foo: unknown command"),
+            (
+                "variable a equal 1+\n",
+                "deck.in:1: variable: variable a: formula '1+' ends",
+            ),
+            (
+                "variable a string x\nvariable a equal 1\n",
+                "deck.in:2: variable: variable a is already defined as string style",
+            ),
+            (
+                "print \"$(step)\"\n",
+                "deck.in:1: print: $(step): thermo keyword 'step'",
+            ),
+        ] {
+            let e = all(deck, &[]).unwrap_err().to_string();
+            assert!(e.starts_with(start), "{deck}: {e}");
+        }
     }
 
     #[test]
