@@ -107,15 +107,7 @@ pub(super) fn force_pass<const MC: bool, const H: bool, const T: bool, const G: 
     } else {
         (&mut [], &mut [], &mut [])
     };
-    let mut sums = Sums {
-        force,
-        torque,
-        stress,
-        gain,
-        extra,
-        contacts: 0,
-        virial: [0.0; 6],
-    };
+    let mut sums = fresh_sums(force, torque, stress, gain, extra);
     let pairs = &mut sim.neighbor.pairs;
     let pairs_started = Instant::now();
     let mut reduction = Duration::ZERO;
@@ -209,6 +201,26 @@ const PARALLEL_REDUCTION: usize = 2048;
 /// of the loop for a tenth as many entries as pairs).
 const MESH_ENTRY_COST: u64 = 4;
 
+/// The accumulators of one evaluation over these arrays, with no contact counted and a zero
+/// virial yet.
+fn fresh_sums<'a>(
+    force: &'a mut [Vector3<f64>],
+    torque: &'a mut [Vector3<f64>],
+    stress: &'a mut [f64],
+    gain: &'a mut [f64],
+    extra: &'a mut [f64],
+) -> Sums<'a> {
+    Sums {
+        force,
+        torque,
+        stress,
+        gain,
+        extra,
+        contacts: 0,
+        virial: [0.0; 6],
+    }
+}
+
 /// The row bounds of the parts: contiguous row ranges of about equal cost (pair-list entries
 /// plus [`MESH_ENTRY_COST`] per mesh entry of the rows' particles).
 fn part_bounds(pairs: &PairList, meshes: &[MeshState], n: usize, parts: usize) -> Vec<usize> {
@@ -219,11 +231,17 @@ fn part_bounds(pairs: &PairList, meshes: &[MeshState], n: usize, parts: usize) -
         }
         c
     };
+    balanced_bounds(n, parts, cost)
+}
+
+/// `parts + 1` bounds `0 = b_0 ≤ b_1 ≤ … ≤ b_parts = n` cutting `0..n` into ranges of about
+/// equal cost: `b_t` is the first i whose prefix cost `cost(i)` (monotone in i, `cost(0) = 0`)
+/// reaches t/parts of `cost(n)`.
+fn balanced_bounds(n: usize, parts: usize, cost: impl Fn(usize) -> u64) -> Vec<usize> {
     let total = cost(n);
     let mut bounds = vec![0usize];
     for t in 1..parts {
         let target = total * t as u64 / parts as u64;
-        // the first row whose prefix cost reaches the target (cost is monotone in i)
         let (mut lo, mut hi) = (*bounds.last().unwrap(), n);
         while lo < hi {
             let mid = (lo + hi) / 2;
@@ -319,15 +337,13 @@ pub(super) fn parallel_force<const MC: bool, const H: bool, const T: bool>(
     let mut mesh_offset = vec![0usize; meshes_read.len()];
     let mut jobs: Vec<Mutex<Job>> = Vec::with_capacity(threads);
     let mut buffer_iter = buffers.iter_mut();
-    let mut main_sums = Some(Sums {
-        force: &mut *main.force,
-        torque: &mut *main.torque,
-        stress: &mut *main.stress,
-        gain: &mut *main.gain,
-        extra: &mut *main.extra,
-        contacts: 0,
-        virial: [0.0; 6],
-    });
+    let mut main_sums = Some(fresh_sums(
+        &mut *main.force,
+        &mut *main.torque,
+        &mut *main.stress,
+        &mut *main.gain,
+        &mut *main.extra,
+    ));
     let mut main_faces = Some(mesh_face.iter_mut());
     for t in 0..threads {
         let (a, b) = (bounds[t], bounds[t + 1]);
@@ -352,15 +368,7 @@ pub(super) fn parallel_force<const MC: bool, const H: bool, const T: bool>(
             };
             let torque: &mut [Vector3<f64>] = if T { &mut buf.torque } else { &mut [] };
             (
-                Sums {
-                    force: &mut buf.force,
-                    torque,
-                    stress,
-                    gain,
-                    extra,
-                    contacts: 0,
-                    virial: [0.0; 6],
-                },
+                fresh_sums(&mut buf.force, torque, stress, gain, extra),
                 buf.faces.iter_mut().map(|f| f.as_mut_slice()).collect(),
             )
         };
@@ -609,23 +617,7 @@ fn post_bounds(n: usize, bounds: &[usize], members: usize) -> Vec<usize> {
             .sum();
         (2 * i + covered) as u64
     };
-    let total = cost(n);
-    let mut out = vec![0usize];
-    for t in 1..members {
-        let target = total * t as u64 / members as u64;
-        let (mut lo, mut hi) = (*out.last().unwrap(), n);
-        while lo < hi {
-            let mid = (lo + hi) / 2;
-            if cost(mid) < target {
-                lo = mid + 1;
-            } else {
-                hi = mid;
-            }
-        }
-        out.push(lo);
-    }
-    out.push(n);
-    out
+    balanced_bounds(n, members, cost)
 }
 
 /// The end of a force evaluation in one team round, each member a chunk of the particles
@@ -789,15 +781,7 @@ mod tests {
         let mut force = vec![Vector3::repeat(1.0); n];
         let mut torque = vec![Vector3::repeat(1.0); n];
         let (mut stress, mut gain) = (vec![1.0; n], vec![1.0; n]);
-        let mut main = Sums {
-            force: &mut force,
-            torque: &mut torque,
-            stress: &mut stress,
-            gain: &mut gain,
-            extra: &mut [],
-            contacts: 0,
-            virial: [0.0; 6],
-        };
+        let mut main = fresh_sums(&mut force, &mut torque, &mut stress, &mut gain, &mut []);
         let team = Team::new(2).unwrap();
         add_buffers::<true, true>(&mut main, std::slice::from_ref(&buffer), &bounds, &team);
         for i in 0..n {
