@@ -76,6 +76,10 @@ fn invalid(text: String) -> (Status, String) {
     (b::mcdem_status::MCDEM_ERR_INVALID_PARAMETER, text)
 }
 
+fn null_pointer(text: String) -> (Status, String) {
+    (b::mcdem_status::MCDEM_ERR_NULL_POINTER, text)
+}
+
 /// The volume mode of its C code (the row `mc_volume` of the law's table).
 fn volume_mode(value: i32) -> Result<VolumeMode, (Status, String)> {
     let mut c = options_to_c(&Options::default());
@@ -121,12 +125,7 @@ pub unsafe extern "C" fn mcdem_law_new(
     message_len: usize,
 ) -> Status {
     guarded(message, message_len, || {
-        let null = || {
-            (
-                b::mcdem_status::MCDEM_ERR_NULL_POINTER,
-                "mcdem_law_new: NULL argument".to_string(),
-            )
-        };
+        let null = || null_pointer("mcdem_law_new: NULL argument".into());
         let (mi, mj, c, o) = (
             material_i.as_ref().ok_or_else(null)?,
             material_j.as_ref().ok_or_else(null)?,
@@ -186,12 +185,7 @@ pub unsafe extern "C" fn mcdem_contact_evaluate(
     message_len: usize,
 ) -> Status {
     guarded(message, message_len, || {
-        let null = || {
-            (
-                b::mcdem_status::MCDEM_ERR_NULL_POINTER,
-                "mcdem_contact_evaluate: NULL argument".to_string(),
-            )
-        };
+        let null = || null_pointer("mcdem_contact_evaluate: NULL argument".into());
         let law = (law as *const PairLaw).as_ref().ok_or_else(null)?;
         let inp = input.as_ref().ok_or_else(null)?;
         let hist = (history as *mut ContactHistory).as_mut().ok_or_else(null)?;

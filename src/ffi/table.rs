@@ -6,7 +6,7 @@ use std::ffi::{c_char, CStr, CString};
 use std::sync::OnceLock;
 
 use super::bindings as b;
-use super::{guarded, invalid, write_message, Status};
+use super::{guarded, invalid, null_pointer, write_message, Status};
 use crate::law::table::{
     setting, Need, Param, Target, Values, MATERIAL_PARAMS, OPTION_COUNT, PAIR_PARAMS, SETTINGS,
 };
@@ -184,10 +184,7 @@ fn need_code(need: Need) -> i32 {
 /// `s` is NULL or a NUL-terminated string.
 unsafe fn text<'a>(s: *const c_char, who: &str) -> Result<&'a str, (Status, String)> {
     if s.is_null() {
-        return Err((
-            b::mcdem_status::MCDEM_ERR_NULL_POINTER,
-            format!("{who}: NULL argument"),
-        ));
+        return Err(null_pointer(format!("{who}: NULL argument")));
     }
     CStr::from_ptr(s)
         .to_str()
@@ -256,10 +253,9 @@ pub unsafe extern "C" fn mcdem_parameter_set(
     guarded(message, message_len, || {
         let name = text(name, "mcdem_parameter_set")?;
         let null = || {
-            (
-                b::mcdem_status::MCDEM_ERR_NULL_POINTER,
-                format!("mcdem_parameter_set: {name} needs its struct, got NULL"),
-            )
+            null_pointer(format!(
+                "mcdem_parameter_set: {name} needs its struct, got NULL"
+            ))
         };
         if let Some(p) = MATERIAL_PARAMS.iter().find(|p| p.name == name) {
             let m = material.as_mut().ok_or_else(null)?;
@@ -397,10 +393,9 @@ pub unsafe extern "C" fn mcdem_option_set(
 ) -> Status {
     guarded(message, message_len, || {
         let (row, value) = setting_value(name, value, "mcdem_option_set")?;
-        let c = options.as_mut().ok_or((
-            b::mcdem_status::MCDEM_ERR_NULL_POINTER,
-            "mcdem_option_set: NULL options".to_string(),
-        ))?;
+        let c = options
+            .as_mut()
+            .ok_or_else(|| null_pointer("mcdem_option_set: NULL options".into()))?;
         let mut o = options_from_c(c)?;
         row.apply(&mut o, value)
             .map_err(|e| invalid(e.to_string()))?;
@@ -420,10 +415,9 @@ pub unsafe extern "C" fn mcdem_options_describe(
     text_len: usize,
 ) -> Status {
     guarded(text, text_len, || {
-        let o = options.as_ref().ok_or((
-            b::mcdem_status::MCDEM_ERR_NULL_POINTER,
-            "mcdem_options_describe: NULL options".to_string(),
-        ))?;
+        let o = options
+            .as_ref()
+            .ok_or_else(|| null_pointer("mcdem_options_describe: NULL options".into()))?;
         let line = options_from_c(o)?.describe();
         write_message(text, text_len, &line);
         Ok(())
