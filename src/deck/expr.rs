@@ -938,22 +938,26 @@ mod tests {
     #[test]
     fn precedence_matches_liggghts() {
         // Values printed by LIGGGHTS 3.8 for the same formulas.
-        assert_eq!(ev("2^3^2"), 64.0);
-        assert_eq!(ev("-2^2"), 4.0);
-        assert_eq!(ev("-(2^2)"), -4.0);
-        assert_eq!(ev("2-3-4"), -5.0);
-        assert_eq!(ev("1<2==1"), 1.0);
-        assert_eq!(ev("1+2*3"), 7.0);
-        assert_eq!(ev("(1+2)*3"), 9.0);
-        assert_eq!(ev("8/4/2"), 1.0);
-        assert_eq!(ev("2*3^2"), 18.0);
-        assert_eq!(ev("2^-1"), 0.5);
-        assert_eq!(ev("2*-3"), -6.0);
-        assert_eq!(ev("--3"), 3.0);
-        assert_eq!(ev("5/2"), 2.5);
-        assert_eq!(ev("2*3e-1+.5"), 1.1);
-        assert_eq!(ev("1.5E+2"), 150.0);
-        assert_eq!(ev("0^0"), 1.0);
+        for (formula, value) in [
+            ("2^3^2", 64.0),
+            ("-2^2", 4.0),
+            ("-(2^2)", -4.0),
+            ("2-3-4", -5.0),
+            ("1<2==1", 1.0),
+            ("1+2*3", 7.0),
+            ("(1+2)*3", 9.0),
+            ("8/4/2", 1.0),
+            ("2*3^2", 18.0),
+            ("2^-1", 0.5),
+            ("2*-3", -6.0),
+            ("--3", 3.0),
+            ("5/2", 2.5),
+            ("2*3e-1+.5", 1.1),
+            ("1.5E+2", 150.0),
+            ("0^0", 1.0),
+        ] {
+            assert_eq!(ev(formula), value, "{formula}");
+        }
     }
 
     #[test]
