@@ -249,10 +249,9 @@ fn history_survives_neighbour_rebuilds() {
     assert_eq!(wide, narrow);
 }
 
-/// A small random packing settling under gravity on a floor (a plane wall, or a mesh of 32
-/// triangles when `mesh`), for the thread tests.
-fn settling_packing(threads: usize, steps: usize, mesh: bool) -> Simulation {
-    let l = 1.2e-3;
+/// The box of the settling packings: edge `l` across (periodic), z from −0.1 to 3 mm; the paper's
+/// coefficients with β = 1.3 (walls β = 0); Δt = 2e-8 s, skin 1e-5 m; on `threads` threads.
+fn settling_box(l: f64, threads: usize) -> Simulation {
     let mut sim = simulation(
         domain([0.0, 0.0, -1e-4], [l, l, 3e-3], [true, true, false]),
         laws(
@@ -264,6 +263,28 @@ fn settling_packing(threads: usize, steps: usize, mesh: bool) -> Simulation {
         1e-5,
     );
     sim.set_threads(threads).unwrap();
+    sim
+}
+
+/// Spheres at the `column_sites(columns, layers, 2.05e-4)`, radii 0.8-1.0 R and small random
+/// velocities (falling at 0.2 m/s) from the generator `seed`, integrated under gravity for `steps`.
+fn settle(sim: &mut Simulation, columns: usize, layers: usize, seed: u64, steps: u64) {
+    let mut rnd = uniform(seed);
+    for (id, x) in column_sites(columns, layers, 2.05e-4) {
+        let r = R * (0.8 + 0.2 * rnd());
+        let v = [0.1 * (rnd() - 0.5), 0.1 * (rnd() - 0.5), -0.2];
+        sim.add_particle(&sphere(id, r, x, v)).unwrap();
+    }
+    sim.add_nve_sphere(GROUP_ALL);
+    gravity_down(sim, 9.81);
+    sim.run(steps).unwrap();
+}
+
+/// A small random packing settling under gravity on a floor (a plane wall, or a mesh of 32
+/// triangles when `mesh`), for the thread tests.
+fn settling_packing(threads: usize, steps: usize, mesh: bool) -> Simulation {
+    let l = 1.2e-3;
+    let mut sim = settling_box(l, threads);
     if mesh {
         // a floor and a ceiling that touch the larger spheres of the first and the last layer
         // (the first and the last particles: different threads' shares)
@@ -274,15 +295,7 @@ fn settling_packing(threads: usize, steps: usize, mesh: bool) -> Simulation {
     } else {
         sim.add_plane(plane(2, 0.0)).unwrap();
     }
-    let mut rnd = uniform(7);
-    for (id, x) in column_sites(6, 10, 2.05e-4) {
-        let r = R * (0.8 + 0.2 * rnd());
-        let v = [0.1 * (rnd() - 0.5), 0.1 * (rnd() - 0.5), -0.2];
-        sim.add_particle(&sphere(id, r, x, v)).unwrap();
-    }
-    sim.add_nve_sphere(GROUP_ALL);
-    gravity_down(&mut sim, 9.81);
-    sim.run(steps as u64).unwrap();
+    settle(&mut sim, 6, 10, 7, steps as u64);
     sim
 }
 
@@ -637,27 +650,9 @@ fn time_is_steps_times_dt_as_in_lammps() {
 /// thresholds for `nve/sphere` on the team, 4096, and a split reduction, 2048 in the band).
 fn wide_packing(threads: usize, steps: u64) -> Simulation {
     let l = 20.0 * 2.05e-4;
-    let mut sim = simulation(
-        domain([0.0, 0.0, -1e-4], [l, l, 3e-3], [true, true, false]),
-        laws(
-            &paper_coefficients(0.4, 1.3),
-            &paper_coefficients(0.4, 0.0),
-            &Options::default(),
-        ),
-        2e-8,
-        1e-5,
-    );
-    sim.set_threads(threads).unwrap();
+    let mut sim = settling_box(l, threads);
     sim.add_plane(plane(2, 0.0)).unwrap();
-    let mut rnd = uniform(11);
-    for (id, x) in column_sites(20, 11, 2.05e-4) {
-        let r = R * (0.8 + 0.2 * rnd());
-        let v = [0.1 * (rnd() - 0.5), 0.1 * (rnd() - 0.5), -0.2];
-        sim.add_particle(&sphere(id, r, x, v)).unwrap();
-    }
-    sim.add_nve_sphere(GROUP_ALL);
-    gravity_down(&mut sim, 9.81);
-    sim.run(steps).unwrap();
+    settle(&mut sim, 20, 11, 11, steps);
     sim
 }
 
