@@ -423,24 +423,39 @@ mod tests {
             ContactConstants::UNDEFINED
         });
         let per = domain.periodicity();
-        let mut expect = Vec::new();
+        assert_eq!(listed_pairs(&nl), brute_force_pairs(&per, &pos, &rad, skin));
+    }
+
+    /// The pairs (i, j > i) closer than R_i + R_j + `skin` (minimum image), in order.
+    fn brute_force_pairs(
+        per: &crate::engine::Periodicity,
+        pos: &[Vector3<f64>],
+        rad: &[f64],
+        skin: f64,
+    ) -> Vec<(u32, u32)> {
+        let n = pos.len();
+        let mut pairs = Vec::new();
         for i in 0..n {
             for j in i + 1..n {
                 let mut d = pos[i] - pos[j];
                 per.minimum_image(&mut d);
                 let c = rad[i] + rad[j] + skin;
                 if d.norm_squared() < c * c {
-                    expect.push((i as u32, j as u32));
+                    pairs.push((i as u32, j as u32));
                 }
             }
         }
-        let mut got = Vec::new();
-        for i in 0..n {
-            for k in nl.pairs.row_start[i]..nl.pairs.row_start[i + 1] {
-                got.push((i as u32, nl.pairs.partner[k as usize]));
-            }
-        }
-        assert_eq!(got, expect);
+        pairs
+    }
+
+    /// The list's pairs (i, partner), row by row.
+    fn listed_pairs(nl: &NeighborList) -> Vec<(u32, u32)> {
+        (0..nl.pairs.rows())
+            .flat_map(|i| {
+                (nl.pairs.row_start[i]..nl.pairs.row_start[i + 1])
+                    .map(move |k| (i as u32, nl.pairs.partner[k as usize]))
+            })
+            .collect()
     }
 
     /// The list holds exactly the pairs a brute-force minimum-image search finds.
@@ -462,24 +477,8 @@ mod tests {
         let none = |_: usize, _: usize| dummy_constants();
         nl.build(&domain, &pos, &rad, true, none);
         let per = domain.periodicity();
-        let mut expect = Vec::new();
-        for i in 0..n {
-            for j in i + 1..n {
-                let mut d = pos[i] - pos[j];
-                per.minimum_image(&mut d);
-                let c = rad[i] + rad[j] + 0.01;
-                if d.norm_squared() < c * c {
-                    expect.push((i as u32, j as u32));
-                }
-            }
-        }
-        let mut got = Vec::new();
-        for i in 0..n {
-            for k in nl.pairs.row_start[i]..nl.pairs.row_start[i + 1] {
-                got.push((i as u32, nl.pairs.partner[k as usize]));
-            }
-        }
-        assert_eq!(got, expect);
+        let got = listed_pairs(&nl);
+        assert_eq!(got, brute_force_pairs(&per, &pos, &rad, 0.01));
         let table = image_table(&per);
         for i in 0..n {
             for k in nl.pairs.row_start[i] as usize..nl.pairs.row_start[i + 1] as usize {
