@@ -170,78 +170,72 @@ pub enum Fix {
     WallReflect(WallReflect),
 }
 
+/// The first `len` elements off the front of `rest` (all that is left if it is shorter).
+pub(crate) fn front<'a, X>(rest: &mut &'a mut [X], len: usize) -> &'a mut [X] {
+    // (the length before `take` empties `rest`)
+    let len = len.min(rest.len());
+    let (head, tail) = std::mem::take(rest).split_at_mut(len);
+    *rest = tail;
+    head
+}
+
 /// The arrays `nve/sphere` reads and writes, for one share of the particles (all of them, or
-/// one thread's contiguous range): index 0 is the share's first particle.
+/// one range): index 0 is the share's first particle. The force and torque are mutable so
+/// that the team's fused end of a force evaluation can add the threads' buffers to a share
+/// before it integrates it; the integration only reads them.
 pub(crate) struct NveShare<'a> {
-    group: &'a [u32],
-    radius: &'a [f64],
-    mass: &'a [f64],
-    force: &'a [Vector3<f64>],
-    torque: &'a [Vector3<f64>],
-    position: &'a mut [Vector3<f64>],
-    velocity: &'a mut [Vector3<f64>],
-    omega: &'a mut [Vector3<f64>],
+    pub(crate) group: &'a [u32],
+    pub(crate) radius: &'a [f64],
+    pub(crate) mass: &'a [f64],
+    pub(crate) force: &'a mut [Vector3<f64>],
+    pub(crate) torque: &'a mut [Vector3<f64>],
+    pub(crate) position: &'a mut [Vector3<f64>],
+    pub(crate) velocity: &'a mut [Vector3<f64>],
+    pub(crate) omega: &'a mut [Vector3<f64>],
 }
 
 impl<'a> NveShare<'a> {
-    /// The shares `bounds[k]..bounds[k + 1]` (`bounds` ascending from 0 to the particle count).
-    pub(crate) fn split(p: &'a mut Particles, bounds: &[usize]) -> Vec<NveShare<'a>> {
-        let Particles {
-            group,
-            radius,
-            mass,
-            force,
-            torque,
-            position,
-            velocity,
-            omega,
-            ..
-        } = p;
-        let (mut x, mut v, mut w): (&mut [_], &mut [_], &mut [_]) = (position, velocity, omega);
-        let mut shares = Vec::with_capacity(bounds.len().saturating_sub(1));
-        for k in 0..bounds.len().saturating_sub(1) {
-            let (a, b) = (bounds[k], bounds[k + 1]);
-            let (x0, x1) = std::mem::take(&mut x).split_at_mut(b - a);
-            let (v0, v1) = std::mem::take(&mut v).split_at_mut(b - a);
-            let (w0, w1) = std::mem::take(&mut w).split_at_mut(b - a);
-            (x, v, w) = (x1, v1, w1);
-            shares.push(NveShare {
-                group: &group[a..b],
-                radius: &radius[a..b],
-                mass: &mass[a..b],
-                force: &force[a..b],
-                torque: &torque[a..b],
-                position: x0,
-                velocity: v0,
-                omega: w0,
-            });
+    /// All particles as one share.
+    pub(crate) fn all(p: &'a mut Particles) -> NveShare<'a> {
+        NveShare {
+            group: &p.group,
+            radius: &p.radius,
+            mass: &p.mass,
+            force: &mut p.force,
+            torque: &mut p.torque,
+            position: &mut p.position,
+            velocity: &mut p.velocity,
+            omega: &mut p.omega,
         }
-        shares
     }
 
-    /// One share from the arrays of one particle range (all of the same length); the team's
-    /// fused end of a force evaluation builds it after adding the threads' forces.
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn new(
-        group: &'a [u32],
-        radius: &'a [f64],
-        mass: &'a [f64],
-        force: &'a [Vector3<f64>],
-        torque: &'a [Vector3<f64>],
-        position: &'a mut [Vector3<f64>],
-        velocity: &'a mut [Vector3<f64>],
-        omega: &'a mut [Vector3<f64>],
-    ) -> NveShare<'a> {
-        NveShare {
-            group,
-            radius,
-            mass,
-            force,
-            torque,
-            position,
-            velocity,
-            omega,
+    /// The share's first `len` particles (at most all of them), leaving the rest in `self`.
+    pub(crate) fn take_front(&mut self, len: usize) -> NveShare<'a> {
+        fn cut_shared<'a, X>(rest: &mut &'a [X], len: usize) -> &'a [X] {
+            let (head, tail) = rest.split_at(len);
+            *rest = tail;
+            head
         }
+        let len = len.min(self.position.len());
+        NveShare {
+            group: cut_shared(&mut self.group, len),
+            radius: cut_shared(&mut self.radius, len),
+            mass: cut_shared(&mut self.mass, len),
+            force: front(&mut self.force, len),
+            torque: front(&mut self.torque, len),
+            position: front(&mut self.position, len),
+            velocity: front(&mut self.velocity, len),
+            omega: front(&mut self.omega, len),
+        }
+    }
+
+    /// The shares `bounds[k]..bounds[k + 1]` (`bounds` ascending from 0 to the particle count).
+    pub(crate) fn split(p: &'a mut Particles, bounds: &[usize]) -> Vec<NveShare<'a>> {
+        let mut rest = NveShare::all(p);
+        bounds
+            .windows(2)
+            .map(|w| rest.take_front(w[1] - w[0]))
+            .collect()
     }
 
     /// The share's positions (after [`NveShare::initial`]: those of this step).

@@ -8,7 +8,7 @@ use nalgebra::Vector3;
 
 use crate::engine::consistent::Scene;
 use crate::engine::error::EngineError;
-use crate::engine::fixes::NveShare;
+use crate::engine::fixes::{front, NveShare};
 use crate::engine::kernel::{
     mesh_contacts, mesh_part, pair_rows, plane_contacts, Frame, MeshPart, Sums,
 };
@@ -500,15 +500,6 @@ pub(super) fn parallel_force<const MC: bool, const H: bool, const T: bool>(
     Ok(())
 }
 
-/// The first `len` elements off the front of `rest` (all that is left if it is shorter).
-fn front<'a, X>(rest: &mut &'a mut [X], len: usize) -> &'a mut [X] {
-    // (the length before `take` empties `rest`)
-    let len = len.min(rest.len());
-    let (head, tail) = std::mem::take(rest).split_at_mut(len);
-    *rest = tail;
-    head
-}
-
 /// Add the buffers over the particles `start..start + force.len()`.
 fn add_band<const MC: bool, const T: bool>(
     buffers: &[ThreadBuffer],
@@ -648,36 +639,18 @@ fn post_round<const MC: bool, const T: bool>(
     /// One member's chunk.
     struct Chunk<'a> {
         start: usize,
-        force: &'a mut [Vector3<f64>],
-        torque: &'a mut [Vector3<f64>],
+        /// The chunk's particle arrays: the buffers are added to its force and torque.
+        share: NveShare<'a>,
         stress: &'a mut [f64],
         gain_sum: &'a mut [f64],
         gain: &'a mut [f64],
         extra: &'a [f64],
-        group: &'a [u32],
-        radius: &'a [f64],
-        mass: &'a [f64],
-        position: &'a mut [Vector3<f64>],
-        velocity: &'a mut [Vector3<f64>],
-        omega: &'a mut [Vector3<f64>],
         /// The chunk's gain statistics (with multi-contact).
         gains: Option<GainPart>,
     }
-    let Particles {
-        group,
-        radius,
-        mass,
-        position,
-        velocity,
-        omega,
-        force,
-        torque,
-        ..
-    } = p;
+    let mut rest = NveShare::all(p);
     let extras = st.extras;
     let extra_all: &[f64] = &st.extra_sum;
-    let (mut f, mut t): (&mut [_], &mut [_]) = (force, torque);
-    let (mut x, mut v, mut w): (&mut [_], &mut [_], &mut [_]) = (position, velocity, omega);
     let (mut s, mut gs, mut g): (&mut [f64], &mut [f64], &mut [f64]) = if MC {
         (&mut st.sum[..n], &mut st.gain_sum[..n], &mut st.gain[..n])
     } else {
@@ -689,8 +662,7 @@ fn post_round<const MC: bool, const T: bool>(
         let len = b - a;
         jobs.push(Mutex::new(Chunk {
             start: a,
-            force: front(&mut f, len),
-            torque: front(&mut t, len),
+            share: rest.take_front(len),
             stress: front(&mut s, len),
             gain_sum: front(&mut gs, len),
             gain: front(&mut g, len),
@@ -699,32 +671,34 @@ fn post_round<const MC: bool, const T: bool>(
             } else {
                 &[]
             },
-            group: &group[a..b],
-            radius: &radius[a..b],
-            mass: &mass[a..b],
-            position: front(&mut x, len),
-            velocity: front(&mut v, len),
-            omega: front(&mut w, len),
             gains: None,
         }));
     }
     team.run(|k| {
         let mut guard = jobs[k].lock().expect("post chunk");
         let c = &mut *guard;
-        let torque: &mut [Vector3<f64>] = if T { &mut *c.torque } else { &mut [] };
+        let torque: &mut [Vector3<f64>] = if T { &mut *c.share.torque } else { &mut [] };
         add_band::<MC, T>(
-            buffers, bounds, c.start, c.force, torque, c.stress, c.gain_sum,
+            buffers,
+            bounds,
+            c.start,
+            c.share.force,
+            torque,
+            c.stress,
+            c.gain_sum,
         );
         if MC {
             c.gains = Some(particle_gains(
-                extras, c.gain_sum, c.extra, c.radius, c.gain, c.start,
+                extras,
+                c.gain_sum,
+                c.extra,
+                c.share.radius,
+                c.gain,
+                c.start,
             ));
         }
         for &group in nve {
-            NveShare::new(
-                c.group, c.radius, c.mass, c.force, c.torque, c.position, c.velocity, c.omega,
-            )
-            .finish(group, dt);
+            c.share.finish(group, dt);
         }
     });
     jobs.into_iter()
