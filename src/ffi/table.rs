@@ -191,6 +191,24 @@ unsafe fn text<'a>(s: *const c_char, who: &str) -> Result<&'a str, (Status, Stri
         .map_err(|_| invalid(format!("{who}: the name is not UTF-8")))
 }
 
+/// The describe calls' common part: `info` checked, the row of `index` built by `row` (None
+/// past the table's end) and written to `info`.
+///
+/// # Safety
+/// `info` is NULL or points to writable memory for one `T`.
+unsafe fn describe<T>(info: *mut T, index: i32, row: impl FnOnce(usize) -> Option<T>) -> Status {
+    let Some(info) = info.as_mut() else {
+        return b::mcdem_status::MCDEM_ERR_NULL_POINTER;
+    };
+    match usize::try_from(index).ok().and_then(row) {
+        Some(r) => {
+            *info = r;
+            b::mcdem_status::MCDEM_OK
+        }
+        None => b::mcdem_status::MCDEM_ERR_INVALID_PARAMETER,
+    }
+}
+
 /// The number of parameters; see `cpp/mcdem.h`.
 #[no_mangle]
 pub extern "C" fn mcdem_parameter_count() -> i32 {
@@ -206,35 +224,27 @@ pub unsafe extern "C" fn mcdem_parameter_describe(
     index: i32,
     info: *mut b::mcdem_parameter_info,
 ) -> Status {
-    let Some(info) = info.as_mut() else {
-        return b::mcdem_status::MCDEM_ERR_NULL_POINTER;
-    };
-    let Some(strings) = usize::try_from(index)
-        .ok()
-        .and_then(|k| c_table().parameters.get(k))
-    else {
-        return b::mcdem_status::MCDEM_ERR_INVALID_PARAMETER;
-    };
-    let k = index as usize;
-    let (default, need, per_type) = match MATERIAL_PARAMS.get(k) {
-        Some(p) => (p.default, p.need, 1),
-        None => {
-            let p = &PAIR_PARAMS[k - MATERIAL_PARAMS.len()];
-            (p.default, p.need, 0)
-        }
-    };
-    *info = b::mcdem_parameter_info {
-        name: strings[0].as_ptr(),
-        symbol: strings[1].as_ptr(),
-        unit: strings[2].as_ptr(),
-        allowed: strings[3].as_ptr(),
-        description: strings[4].as_ptr(),
-        default_value: default.unwrap_or(0.0),
-        has_default: i32::from(default.is_some()),
-        need: need_code(need),
-        per_type,
-    };
-    b::mcdem_status::MCDEM_OK
+    describe(info, index, |k| {
+        let strings = c_table().parameters.get(k)?;
+        let (default, need, per_type) = match MATERIAL_PARAMS.get(k) {
+            Some(p) => (p.default, p.need, 1),
+            None => {
+                let p = &PAIR_PARAMS[k - MATERIAL_PARAMS.len()];
+                (p.default, p.need, 0)
+            }
+        };
+        Some(b::mcdem_parameter_info {
+            name: strings[0].as_ptr(),
+            symbol: strings[1].as_ptr(),
+            unit: strings[2].as_ptr(),
+            allowed: strings[3].as_ptr(),
+            description: strings[4].as_ptr(),
+            default_value: default.unwrap_or(0.0),
+            has_default: i32::from(default.is_some()),
+            need: need_code(need),
+            per_type,
+        })
+    })
 }
 
 /// Set one parameter by name; see `cpp/mcdem.h`.
@@ -298,33 +308,26 @@ pub unsafe extern "C" fn mcdem_setting_describe(
     index: i32,
     info: *mut b::mcdem_setting_info,
 ) -> Status {
-    let Some(info) = info.as_mut() else {
-        return b::mcdem_status::MCDEM_ERR_NULL_POINTER;
-    };
-    let Some((row, strings)) = usize::try_from(index)
-        .ok()
-        .and_then(|k| Some((SETTINGS.get(k)?, &c_table().settings[k])))
-    else {
-        return b::mcdem_status::MCDEM_ERR_INVALID_PARAMETER;
-    };
-    let kind = match row.values {
-        Values::Choice(_) => b::mcdem_setting_kind::MCDEM_SETTING_CHOICE,
-        Values::OnOff => b::mcdem_setting_kind::MCDEM_SETTING_ON_OFF,
-        Values::Number { .. } => b::mcdem_setting_kind::MCDEM_SETTING_NUMBER,
-    };
-    *info = b::mcdem_setting_info {
-        name: strings[0].as_ptr(),
-        field: strings[1].as_ptr(),
-        values: strings[2].as_ptr(),
-        default_value: strings[3].as_ptr(),
-        description: strings[4].as_ptr(),
-        kind: kind as i32,
-        models: i32::from(row.models),
-        by_model: i32::from(row.given == crate::law::table::Given::Model),
-        plugin: i32::from(row.plugin),
-        option: i32::from(matches!(row.target, Target::Option { .. })),
-    };
-    b::mcdem_status::MCDEM_OK
+    describe(info, index, |k| {
+        let (row, strings) = (SETTINGS.get(k)?, &c_table().settings[k]);
+        let kind = match row.values {
+            Values::Choice(_) => b::mcdem_setting_kind::MCDEM_SETTING_CHOICE,
+            Values::OnOff => b::mcdem_setting_kind::MCDEM_SETTING_ON_OFF,
+            Values::Number { .. } => b::mcdem_setting_kind::MCDEM_SETTING_NUMBER,
+        };
+        Some(b::mcdem_setting_info {
+            name: strings[0].as_ptr(),
+            field: strings[1].as_ptr(),
+            values: strings[2].as_ptr(),
+            default_value: strings[3].as_ptr(),
+            description: strings[4].as_ptr(),
+            kind: kind as i32,
+            models: i32::from(row.models),
+            by_model: i32::from(row.given == crate::law::table::Given::Model),
+            plugin: i32::from(row.plugin),
+            option: i32::from(matches!(row.target, Target::Option { .. })),
+        })
+    })
 }
 
 /// The name of a setting's value; see `cpp/mcdem.h`.
