@@ -12,7 +12,7 @@ use super::multicontact::{
 use super::normal::{hysteretic_force_with_power, pow_n, Branch};
 use super::pair::{ContactConstants, PairKind, PairLaw, RadiusConstants};
 use super::params::{AreaMode, CdtForce, Exponent, Options, PressureMode, Rolling, Tangential};
-use super::rolling::{cdt_torque, epsd2_torque};
+use super::rolling::{cdt_torque, epsd2_torque, RollingContact};
 use super::stress::{branch_length, trace_contribution};
 use super::tangential::{history_force, tangential_torques, tangential_velocity, viscous_force};
 
@@ -387,32 +387,22 @@ impl PairLaw {
         let cdt_force = normal.cdt_force;
         let (mut torque_i, mut torque_j) = (torque_t_i, torque_t_j);
         if opts.rolling != Rolling::Off {
-            let w = if wall {
-                input.omega_i
-            } else {
-                input.omega_i - input.omega_j
+            let rolling = RollingContact {
+                normal: *n,
+                relative_omega: if wall {
+                    input.omega_i
+                } else {
+                    input.omega_i - input.omega_j
+                },
+                coefficient: coef.coefficient_rolling_friction,
+                effective_radius: c.effective_radius,
+                torsion_torque: opts.torsion_torque,
             };
             let m = if opts.rolling == Rolling::Cdt {
-                cdt_torque(
-                    n,
-                    &w,
-                    coef.coefficient_rolling_friction,
-                    cdt_force,
-                    c.effective_radius,
-                    opts.torsion_torque,
-                )
+                cdt_torque(&rolling, cdt_force)
             } else {
-                let m = epsd2_torque(
-                    n,
-                    &w,
-                    &Vector3::from(history.rolling_torque),
-                    kt,
-                    coef.coefficient_rolling_friction,
-                    normal_force,
-                    c.effective_radius,
-                    input.dt,
-                    opts.torsion_torque,
-                );
+                let stored = Vector3::from(history.rolling_torque);
+                let m = epsd2_torque(&rolling, &stored, kt, normal_force, input.dt);
                 if input.update_history {
                     history.rolling_torque = m.into();
                 }

@@ -3,25 +3,35 @@
 
 use nalgebra::Vector3;
 
-/// The rolling torque M (N·m) with μ_r, the CDT normal force (N), R* (m) and the relative angular
-/// velocity ω_rel (rad/s; for walls ω_i). τ_i −= M, τ_j += M. Zero when ω_rel = 0.
+/// What both rolling models read of a contact; each model adds its own normal force (and EPSD2
+/// its spring and stored torque).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RollingContact {
+    /// Unit normal e_n.
+    pub normal: Vector3<f64>,
+    /// Relative angular velocity ω_rel = ω_i − ω_j (for walls ω_i), rad/s.
+    pub relative_omega: Vector3<f64>,
+    /// Coefficient of rolling friction μ_r.
+    pub coefficient: f64,
+    /// Effective radius R*, m.
+    pub effective_radius: f64,
+    /// Keep the torsional part (along e_n) of the torque (LIGGGHTS `torsionTorque`).
+    pub torsion_torque: bool,
+}
+
+/// The CDT rolling torque M (N·m) of `contact` with the CDT normal force (N). τ_i −= M,
+/// τ_j += M. Zero when ω_rel = 0.
 #[inline]
-pub fn cdt_torque(
-    normal: &Vector3<f64>,
-    relative_omega: &Vector3<f64>,
-    coefficient: f64,
-    normal_force: f64,
-    effective_radius: f64,
-    torsion_torque: bool,
-) -> Vector3<f64> {
-    let w = relative_omega.norm();
+pub fn cdt_torque(contact: &RollingContact, normal_force: f64) -> Vector3<f64> {
+    let (n, omega) = (&contact.normal, &contact.relative_omega);
+    let w = omega.norm();
     if w > 0.0 {
         // 1/|ω| first (it does not wait for the normal force), then multiply.
-        let direction_scale = coefficient * effective_radius / w;
-        let mut m = relative_omega * (direction_scale * normal_force);
-        if !torsion_torque {
-            let along = m.dot(normal);
-            m -= normal * along;
+        let direction_scale = contact.coefficient * contact.effective_radius / w;
+        let mut m = omega * (direction_scale * normal_force);
+        if !contact.torsion_torque {
+            let along = m.dot(n);
+            m -= n * along;
         }
         m
     } else {
@@ -39,27 +49,24 @@ pub fn cdt_torque(
 /// Unlike CDT, the torque changes by at most k_r·|ω_rel|·Δt in a step, so it does not flip its
 /// sign when a step overshoots ω_rel = 0; with k_r = k_t·R*² the rotational spring is no stiffer
 /// than the tangential one, so the tangential time step bounds it too.
-#[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn epsd2_torque(
-    normal: &Vector3<f64>,
-    relative_omega: &Vector3<f64>,
+    contact: &RollingContact,
     stored: &Vector3<f64>,
     tangential_stiffness: f64,
-    coefficient: f64,
     normal_force: f64,
-    effective_radius: f64,
     dt: f64,
-    torsion_torque: bool,
 ) -> Vector3<f64> {
-    let w = if torsion_torque {
-        *relative_omega
+    let (n, omega) = (&contact.normal, &contact.relative_omega);
+    let r = contact.effective_radius;
+    let w = if contact.torsion_torque {
+        *omega
     } else {
-        relative_omega - normal * relative_omega.dot(normal)
+        omega - n * omega.dot(n)
     };
-    let kr = tangential_stiffness * effective_radius * effective_radius;
+    let kr = tangential_stiffness * r * r;
     let m = stored + w * (dt * kr);
-    let limit = normal_force.abs() * effective_radius * coefficient;
+    let limit = normal_force.abs() * r * contact.coefficient;
     let magnitude = m.norm();
     if magnitude > limit {
         m * (limit / magnitude)
@@ -78,8 +85,18 @@ mod tests {
     const FN: f64 = 4.0e-3; // N
     const DT: f64 = 1.0e-8; // s
 
+    fn contact(w: Vector3<f64>, torsion: bool) -> RollingContact {
+        RollingContact {
+            normal: Vector3::x(),
+            relative_omega: w,
+            coefficient: MU_R,
+            effective_radius: R,
+            torsion_torque: torsion,
+        }
+    }
+
     fn step(stored: Vector3<f64>, w: Vector3<f64>, torsion: bool) -> Vector3<f64> {
-        epsd2_torque(&Vector3::x(), &w, &stored, KT, MU_R, FN, R, DT, torsion)
+        epsd2_torque(&contact(w, torsion), &stored, KT, FN, DT)
     }
 
     #[test]
@@ -118,7 +135,7 @@ mod tests {
         assert!((m.norm() - back.norm() - drop).abs() <= 1e-9 * drop);
         assert!(back.dot(&m) > 0.0);
         // the CDT torque for the same reversed rotation points the other way at full size
-        let cdt = cdt_torque(&Vector3::x(), &-w, MU_R, FN, R, false);
+        let cdt = cdt_torque(&contact(-w, false), FN);
         assert!((cdt.norm() - cap).abs() <= 1e-12 * cap && cdt.dot(&m) < 0.0);
     }
 
