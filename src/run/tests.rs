@@ -4,11 +4,37 @@ use std::path::{Path, PathBuf};
 
 use super::{run_deck_text, Progress, RunOptions};
 
-fn temp_dir(name: &str) -> PathBuf {
+/// A test's scratch folder: removed when it goes out of scope, unless the test is failing (then
+/// it stays for a look).
+struct TempDir(PathBuf);
+
+impl std::ops::Deref for TempDir {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl AsRef<Path> for TempDir {
+    fn as_ref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        if !std::thread::panicking() {
+            std::fs::remove_dir_all(&self.0).unwrap();
+        }
+    }
+}
+
+/// A fresh, empty `mcdem-run-NAME-PID` in the temp folder.
+fn temp_dir(name: &str) -> TempDir {
     let d = std::env::temp_dir().join(format!("mcdem-run-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
-    d
+    TempDir(d)
 }
 
 fn opts() -> RunOptions {
@@ -67,6 +93,14 @@ thermo 20
 {extra}",
         dir = dir.display()
     )
+}
+
+/// The [`falling`] deck with `extra`, run as `NAME.in` in a fresh temp dir `name`, which it
+/// returns.
+fn run_falling(name: &str, extra: &str) -> TempDir {
+    let dir = temp_dir(name);
+    run_ok(&format!("{name}.in"), &falling(&dir, extra));
+    dir
 }
 
 /// With the paper's law and β > 0 the multi-contact gain follows every thermo line, and the
@@ -153,7 +187,6 @@ fn ave_time_print_and_thermo_formats() {
         let name = e.unwrap().file_name().into_string().unwrap();
         assert!(!name.ends_with(".partial"), "{name}");
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -215,17 +248,14 @@ fn errors_name_the_run_line_and_keep_the_output() {
         }
         assert!(!dir.join(format!("{file}.partial")).exists());
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn custom_vtk_dumps_one_file_per_snapshot() {
-    let dir = temp_dir("vtk");
-    let deck = falling(
-        &dir,
+    let dir = run_falling(
+        "vtk",
         "dump d all custom/vtk 20 {dir}/p_*.vtk id type radius vx fz\nrun 40\n",
     );
-    run_ok("fall.in", &deck);
     for step in [0, 20, 40] {
         let t = std::fs::read_to_string(dir.join(format!("p_{step}.vtk"))).unwrap();
         assert!(t.starts_with("# vtk DataFile Version 3.0\n"));
@@ -236,7 +266,6 @@ fn custom_vtk_dumps_one_file_per_snapshot() {
         let b = dir.join(format!("p_boundingBox_{step}.vtk"));
         assert!(b.is_file(), "{}", b.display());
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 const PLATE: &str = "solid plate
@@ -291,7 +320,6 @@ fn mesh_walls_report_their_force_and_move() {
     assert!(std::fs::read_to_string(dir.join("s100.stl"))
         .unwrap()
         .starts_with("solid mcdem_step_100\n"));
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -315,22 +343,18 @@ fn unsupported_uses_are_refused_with_the_line() {
         assert_eq!(e.line, line, "{extra}: {e}");
         assert!(e.to_string().contains(text), "{extra}: {e}");
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn run_every_executes_commands_between_segments() {
-    let dir = temp_dir("every");
-    let deck = falling(
-        &dir,
+    let dir = run_falling(
+        "every",
         "run 30 every 10 \"print 'at $(step)' append {dir}/every.txt\"\n",
     );
-    run_ok("e.in", &deck);
     assert_eq!(
         std::fs::read_to_string(dir.join("every.txt")).unwrap(),
         "at 10\nat 20\n"
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// 27 spheres of two densities in a 3 × 3 × 3 cluster (periodic in x and y, overlaps of 2 µm)
@@ -420,7 +444,6 @@ fn spatial_order_changes_the_order_not_the_results() {
         let deck = cluster_deck(&dir, atom_modify);
         run_ok("cluster.in", &deck);
         let t = std::fs::read_to_string(dir.join("end.vtk")).unwrap();
-        std::fs::remove_dir_all(&dir).unwrap();
         let ids: Vec<usize> = vtk_field(&t, "id", n, 1)
             .iter()
             .map(|&v| v as usize)
