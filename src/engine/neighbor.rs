@@ -218,6 +218,17 @@ impl PairList {
     pub(crate) fn rows(&self) -> usize {
         self.row_start.len().saturating_sub(1)
     }
+
+    /// Empty the list, its arrays' capacity kept, ready for rows to be pushed (the first row
+    /// starts at entry 0).
+    pub(crate) fn clear(&mut self) {
+        self.row_start.clear();
+        self.partner.clear();
+        self.image.clear();
+        self.history.clear();
+        self.constants.clear();
+        self.row_start.push(0);
+    }
 }
 
 /// The neighbour list and what it needs to decide on rebuilds.
@@ -268,12 +279,7 @@ impl NeighborList {
         let old = &self.spare;
         let old_rows = if keep_history { old.rows() } else { 0 };
         let new = &mut self.pairs;
-        new.row_start.clear();
-        new.partner.clear();
-        new.image.clear();
-        new.history.clear();
-        new.constants.clear();
-        new.row_start.push(0);
+        new.clear();
         let row = &mut self.row;
         let stencil = &mut self.stencil;
         for i in 0..n {
@@ -369,12 +375,7 @@ mod tests {
     /// build) gets a grid of at most 2²¹ bins, each at least as large as asked.
     #[test]
     fn a_huge_box_keeps_the_grid_small() {
-        let domain = Domain::new(
-            Vector3::new(-1e3, -1e3, -1e3),
-            Vector3::new(1e3, 1e3, 1e3),
-            [false; 3],
-        )
-        .unwrap();
+        let domain = Domain::closed_cube(1e3);
         let x = [Vector3::new(0.0, 0.0, 0.0), Vector3::new(1.98e-4, 0.0, 0.0)];
         let bins = Bins::build(&domain, 2.2e-4, &x);
         assert!(

@@ -167,12 +167,7 @@ fn permute_pairs(pairs: &mut PairList, inv: &[u32]) {
         }
     }
     entries.sort_unstable_by_key(|&(i, j, _)| (i, j));
-    pairs.row_start.clear();
-    pairs.partner.clear();
-    pairs.history.clear();
-    pairs.image.clear();
-    pairs.constants.clear();
-    pairs.row_start.push(0);
+    pairs.clear();
     let mut k = 0;
     for i in 0..n as u32 {
         while k < entries.len() && entries[k].0 == i {
