@@ -269,28 +269,31 @@ impl<'a> NveShare<'a> {
 
     /// First half of `nve/sphere` on the share: v += ½dt·f/m, x += dt·v, ω += ½dt·τ/(0.4·m·R²).
     pub(crate) fn initial(&mut self, group: u32, dt: f64) {
-        let dtf = 0.5 * dt;
-        let dtfrotate = dtf / SPHERE_INERTIA;
-        for i in 0..self.position.len() {
-            if self.group[i] & group != 0 {
-                self.kick_velocity(i, dtf);
-                let v = self.velocity[i];
-                let x = &mut self.position[i];
-                x.x += dt * v.x;
-                x.y += dt * v.y;
-                x.z += dt * v.z;
-                self.kick_omega(i, dtfrotate);
-            }
-        }
+        self.half_step::<true>(group, dt);
     }
 
     /// Second half of `nve/sphere` on the share: v += ½dt·f/m, ω += ½dt·τ/(0.4·m·R²).
     pub(crate) fn finish(&mut self, group: u32, dt: f64) {
+        self.half_step::<false>(group, dt);
+    }
+
+    /// The half steps of `nve/sphere` on the share's particles in `group`: the velocity kick,
+    /// with `DRIFT` (the first half) the drift x += dt·v of the kicked velocity, then the
+    /// angular velocity kick.
+    #[inline(always)]
+    fn half_step<const DRIFT: bool>(&mut self, group: u32, dt: f64) {
         let dtf = 0.5 * dt;
         let dtfrotate = dtf / SPHERE_INERTIA;
         for i in 0..self.position.len() {
             if self.group[i] & group != 0 {
                 self.kick_velocity(i, dtf);
+                if DRIFT {
+                    let v = self.velocity[i];
+                    let x = &mut self.position[i];
+                    x.x += dt * v.x;
+                    x.y += dt * v.y;
+                    x.z += dt * v.z;
+                }
                 self.kick_omega(i, dtfrotate);
             }
         }
