@@ -35,6 +35,17 @@ impl Domain {
         Ok(Domain { lo, hi, periodic })
     }
 
+    /// The closed box from −`half` to `half` (m) in each dimension, for tests.
+    #[cfg(test)]
+    pub(crate) fn closed_cube(half: f64) -> Domain {
+        Domain::new(
+            Vector3::from([-half; 3]),
+            Vector3::from([half; 3]),
+            [false; 3],
+        )
+        .unwrap()
+    }
+
     /// Edge lengths hi − lo, m.
     pub fn length(&self) -> Vector3<f64> {
         self.hi - self.lo

@@ -498,12 +498,7 @@ mod tests {
 
     #[test]
     fn move_rotate_is_a_rigid_rotation() {
-        let domain = Domain::new(
-            Vector3::new(-5.0, -5.0, -5.0),
-            Vector3::new(5.0, 5.0, 5.0),
-            [false; 3],
-        )
-        .unwrap();
+        let domain = Domain::closed_cube(5.0);
         let mut p = Particles::default();
         p.push(&ParticleSpec::new(
             1,

@@ -138,12 +138,7 @@ mod tests {
             })
             .unwrap();
         }
-        let d = Domain::new(
-            Vector3::from([-5.0; 3]),
-            Vector3::from([5.0; 3]),
-            [false; 3],
-        )
-        .unwrap();
+        let d = Domain::closed_cube(5.0);
         (p, d)
     }
 
