@@ -457,26 +457,25 @@ mod tests {
     use super::*;
     use crate::engine::particles::{ParticleSpec, GROUP_ALL};
 
-    /// A quarter turn about the z axis through (1, 1, 0): x, v and ω of the rigid rotation;
-    /// a particle on the axis only spins.
     /// `nve/sphere` on shares (as the team's threads run it) gives the same bits as on all
     /// particles at once.
     #[test]
     fn nve_on_shares_equals_nve_on_all() {
-        let mut p = Particles::default();
-        for k in 0..10u64 {
+        let mut p = Particles::of((0..10u64).map(|k| {
             let x = k as f64;
-            p.push(&ParticleSpec::new(
+            ParticleSpec::new(
                 k + 1,
                 1,
                 0.1 + 0.01 * x,
                 1.0 + x,
                 Vector3::new(x, 0.5 * x, 1.0),
-            ))
-            .unwrap();
-            p.velocity[k as usize] = Vector3::new(0.3 * x, -0.1, 0.7);
-            p.force[k as usize] = Vector3::new(1.0 / (1.0 + x), x, -2.0);
-            p.torque[k as usize] = Vector3::new(0.1, 0.2 * x, 0.3);
+            )
+        }));
+        for k in 0..10 {
+            let x = k as f64;
+            p.velocity[k] = Vector3::new(0.3 * x, -0.1, 0.7);
+            p.force[k] = Vector3::new(1.0 / (1.0 + x), x, -2.0);
+            p.torque[k] = Vector3::new(0.1, 0.2 * x, 0.3);
         }
         let mut q = p.clone();
         for first in [true, false] {
@@ -496,26 +495,15 @@ mod tests {
         assert_ne!(p.omega[3], Vector3::zeros());
     }
 
+    /// A quarter turn about the z axis through (1, 1, 0): x, v and ω of the rigid rotation;
+    /// a particle on the axis only spins.
     #[test]
     fn move_rotate_is_a_rigid_rotation() {
         let domain = Domain::closed_cube(5.0);
-        let mut p = Particles::default();
-        p.push(&ParticleSpec::new(
-            1,
-            1,
-            0.1,
-            1.0,
-            Vector3::new(2.0, 1.0, 0.5),
-        ))
-        .unwrap();
-        p.push(&ParticleSpec::new(
-            2,
-            1,
-            0.1,
-            1.0,
-            Vector3::new(1.0, 1.0, 3.0),
-        ))
-        .unwrap();
+        let mut p = Particles::of([
+            ParticleSpec::new(1, 1, 0.1, 1.0, Vector3::new(2.0, 1.0, 0.5)),
+            ParticleSpec::new(2, 1, 0.1, 1.0, Vector3::new(1.0, 1.0, 3.0)),
+        ]);
         let omega = std::f64::consts::FRAC_PI_2; // period 4 s
         let mut m = MoveRotate {
             group: GROUP_ALL,

@@ -185,6 +185,16 @@ impl Particles {
     pub fn max_radius(&self) -> f64 {
         self.radius.iter().copied().fold(0.0, f64::max)
     }
+
+    /// The particles `specs` in this order, for tests (each must be valid for [`Particles::push`]).
+    #[cfg(test)]
+    pub(crate) fn of(specs: impl IntoIterator<Item = ParticleSpec>) -> Particles {
+        let mut p = Particles::default();
+        for s in specs {
+            p.push(&s).unwrap();
+        }
+        p
+    }
 }
 
 #[cfg(test)]
@@ -195,12 +205,12 @@ mod tests {
     /// after the re-sort and missed it once).
     #[test]
     fn permute_moves_every_per_particle_array() {
-        let mut p = Particles::default();
-        for k in 0..3u64 {
+        let mut p = Particles::of((0..3u64).map(|k| {
             let r = 1e-3 * (k + 1) as f64;
-            p.push(&ParticleSpec::new(k + 1, 1, r, 1.0, Vector3::zeros()))
-                .unwrap();
-            p.image[k as usize] = [k as i32, -(k as i32), 2 * k as i32];
+            ParticleSpec::new(k + 1, 1, r, 1.0, Vector3::zeros())
+        }));
+        for k in 0..3 {
+            p.image[k] = [k as i32, -(k as i32), 2 * k as i32];
         }
         p.permute(&[2, 0, 1]);
         assert_eq!(p.id, vec![3, 1, 2]);

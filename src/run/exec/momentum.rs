@@ -122,22 +122,23 @@ mod tests {
     use crate::engine::ParticleSpec;
 
     fn three() -> (Particles, Domain) {
-        let mut p = Particles::default();
         let xs = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 2.0, 0.5]];
         let vs = [[1.0, 2.0, 3.0], [-0.5, 0.25, 1.0], [0.1, -0.3, 0.7]];
-        for (k, (x, v)) in xs.iter().zip(vs).enumerate() {
-            p.push(&ParticleSpec {
-                id: k as u64 + 1,
-                atom_type: 1,
-                group: 1,
-                radius: 0.1,
-                mass: 1.0 + k as f64,
-                position: Vector3::from(*x),
-                velocity: Vector3::from(v),
-                omega: Vector3::zeros(),
-            })
-            .unwrap();
-        }
+        let p = Particles::of(
+            xs.iter()
+                .zip(vs)
+                .enumerate()
+                .map(|(k, (x, v))| ParticleSpec {
+                    id: k as u64 + 1,
+                    atom_type: 1,
+                    group: 1,
+                    radius: 0.1,
+                    mass: 1.0 + k as f64,
+                    position: Vector3::from(*x),
+                    velocity: Vector3::from(v),
+                    omega: Vector3::zeros(),
+                }),
+        );
         let d = Domain::closed_cube(5.0);
         (p, d)
     }
