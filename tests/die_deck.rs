@@ -102,25 +102,41 @@ fn write_data_files_cross_between_engines_unchanged() {
         }
     }
     // Each engine reads the other's file and writes it again byte for byte.
-    liggghts(
-        stock,
-        &dir,
-        &copy,
-        &[("in", "mcdem.data"), ("out", "mcdem-via-liggghts.data")],
-    );
-    assert_eq!(
-        body(&dir.join("mcdem.data")),
-        body(&dir.join("mcdem-via-liggghts.data"))
-    );
-    mcdem(
-        &dir,
-        &copy,
-        &[("in", "liggghts.data"), ("out", "liggghts-via-mcdem.data")],
-    );
-    assert_eq!(
-        body(&dir.join("liggghts.data")),
-        body(&dir.join("liggghts-via-mcdem.data"))
-    );
+    type Engine<'a> = &'a dyn Fn(&[(&str, &str)]);
+    let crossed: [(Engine, &str, &str); 2] = [
+        (
+            &|vars| {
+                liggghts(stock, &dir, &copy, vars);
+            },
+            "mcdem.data",
+            "mcdem-via-liggghts.data",
+        ),
+        (
+            &|vars| {
+                mcdem(&dir, &copy, vars);
+            },
+            "liggghts.data",
+            "liggghts-via-mcdem.data",
+        ),
+    ];
+    for (run, from, to) in crossed {
+        run(&[("in", from), ("out", to)]);
+        assert_eq!(body(&dir.join(from)), body(&dir.join(to)));
+    }
+}
+
+/// The word after `key` on the first line of `text` that starts with `start`.
+fn word_after<'a>(text: &'a str, start: &str, key: &str) -> &'a str {
+    let line = text
+        .lines()
+        .find(|l| l.starts_with(start))
+        .unwrap_or_else(|| panic!("no '{start}' line in {text}"));
+    line.split(key)
+        .nth(1)
+        .unwrap()
+        .split_whitespace()
+        .next()
+        .unwrap()
 }
 
 /// `mcdem compare`'s R² lines for `y` against `x` of two curve files: (loading, unloading).
@@ -132,20 +148,7 @@ fn r_squared(dir: &Path, reference: &str, other: &str, y: &str) -> (f64, f64) {
         .unwrap();
     let text = String::from_utf8_lossy(&out.stdout).into_owned();
     assert!(out.status.success(), "mcdem compare: {text}");
-    let r2 = |branch: &str| -> f64 {
-        let line = text
-            .lines()
-            .find(|l| l.starts_with(branch))
-            .unwrap_or_else(|| panic!("no {branch} line in {text}"));
-        line.split("R2 = ")
-            .nth(1)
-            .unwrap()
-            .split_whitespace()
-            .next()
-            .unwrap()
-            .parse()
-            .unwrap()
-    };
+    let r2 = |branch: &str| -> f64 { word_after(&text, branch, "R2 = ").parse().unwrap() };
     println!("{y}: {text}");
     (r2("loading"), r2("unloading"))
 }
@@ -168,17 +171,7 @@ fn press_curve(dir: &Path, file: &str, into: &str) {
 
 /// The travel of the `stage press:` line a deck printed.
 fn pressed_travel(screen: &str) -> String {
-    let line = screen
-        .lines()
-        .find(|l| l.starts_with("stage press:"))
-        .unwrap_or_else(|| panic!("no 'stage press:' line in {screen}"));
-    line.split("travel ")
-        .nth(1)
-        .unwrap()
-        .split_whitespace()
-        .next()
-        .unwrap()
-        .to_string()
+    word_after(screen, "stage press:", "travel ").to_string()
 }
 
 /// The die workflow at 300 particles: mcdem fills and settles the die and writes the filled
