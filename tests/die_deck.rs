@@ -125,20 +125,6 @@ fn write_data_files_cross_between_engines_unchanged() {
     }
 }
 
-/// The word after `key` on the first line of `text` that starts with `start`.
-fn word_after<'a>(text: &'a str, start: &str, key: &str) -> &'a str {
-    let line = text
-        .lines()
-        .find(|l| l.starts_with(start))
-        .unwrap_or_else(|| panic!("no '{start}' line in {text}"));
-    line.split(key)
-        .nth(1)
-        .unwrap()
-        .split_whitespace()
-        .next()
-        .unwrap()
-}
-
 /// `mcdem compare`'s R² lines for `y` against `x` of two curve files: (loading, unloading).
 fn r_squared(dir: &Path, reference: &str, other: &str, y: &str) -> (f64, f64) {
     let out = Command::new(env!("CARGO_BIN_EXE_mcdem"))
@@ -148,7 +134,7 @@ fn r_squared(dir: &Path, reference: &str, other: &str, y: &str) -> (f64, f64) {
         .unwrap();
     let text = String::from_utf8_lossy(&out.stdout).into_owned();
     assert!(out.status.success(), "mcdem compare: {text}");
-    let r2 = |branch: &str| -> f64 { word_after(&text, branch, "R2 = ").parse().unwrap() };
+    let r2 = |branch: &str| common::number_after(&text, branch, "R2 = ").1;
     println!("{y}: {text}");
     (r2("loading"), r2("unloading"))
 }
@@ -171,7 +157,9 @@ fn press_curve(dir: &Path, file: &str, into: &str) {
 
 /// The travel of the `stage press:` line a deck printed.
 fn pressed_travel(screen: &str) -> String {
-    word_after(screen, "stage press:", "travel ").to_string()
+    common::word_after(screen, "stage press:", "travel ")
+        .1
+        .to_string()
 }
 
 /// The die workflow at 300 particles: mcdem fills and settles the die and writes the filled

@@ -366,18 +366,36 @@ pub fn assert_one_line_failure(out: &std::process::Output, words: &[&str]) {
     assert_eq!(err.lines().count(), 1, "{err}");
 }
 
+/// The first line of `text` that starts with `prefix`; panics naming it when there is none.
+#[track_caller]
+pub fn line_starting<'a>(text: &'a str, prefix: &str) -> &'a str {
+    text.lines()
+        .find(|l| l.starts_with(prefix))
+        .unwrap_or_else(|| panic!("no line starting with '{prefix}' in:\n{text}"))
+}
+
+/// The word after `marker` in `line`, up to a comma or white space.
+fn word_in<'a>(line: &'a str, marker: &str) -> Option<&'a str> {
+    line.split(marker)
+        .nth(1)
+        .and_then(|s| s.split(|c: char| c == ',' || c.is_whitespace()).next())
+}
+
+/// The first line of `text` that starts with `prefix`, and the word after `marker` in it (up to
+/// a comma or white space); panics naming what is missing.
+#[track_caller]
+pub fn word_after<'a>(text: &'a str, prefix: &str, marker: &str) -> (&'a str, &'a str) {
+    let line = line_starting(text, prefix);
+    let word = word_in(line, marker).unwrap_or_else(|| panic!("no '{marker}' in: {line}"));
+    (line, word)
+}
+
 /// The first line of `text` that starts with `prefix`, and the number after `marker` in it (up
 /// to a comma or white space); panics naming what is missing.
 #[track_caller]
 pub fn number_after<'a>(text: &'a str, prefix: &str, marker: &str) -> (&'a str, f64) {
-    let line = text
-        .lines()
-        .find(|l| l.starts_with(prefix))
-        .unwrap_or_else(|| panic!("no line starting with '{prefix}' in:\n{text}"));
-    let value = line
-        .split(marker)
-        .nth(1)
-        .and_then(|s| s.split(|c: char| c == ',' || c.is_whitespace()).next())
+    let line = line_starting(text, prefix);
+    let value = word_in(line, marker)
         .and_then(|s| s.parse().ok())
         .unwrap_or_else(|| panic!("no number after '{marker}' in: {line}"));
     (line, value)
