@@ -157,13 +157,8 @@ fn every_command_of_the_tutorial_runs() {
     if lig.is_some() {
         assert!(work.join("powder-lig.print.txt").is_file());
         assert!(work.join("engines.png").is_file() && work.join("stress.png").is_file());
-        let r2: f64 = stdout
-            .lines()
-            .find(|l| l.starts_with("loading"))
-            .and_then(|l| l.split("R2 = ").nth(1))
-            .and_then(|v| v.split_whitespace().next())
-            .and_then(|v| v.parse().ok())
-            .expect("mcdem compare's loading R2");
+        // mcdem compare's loading R²
+        let (_, r2) = common::number_after(&stdout, "loading", "R2 = ");
         assert!(r2 >= 0.99, "mcdem and LIGGGHTS differ: loading R2 = {r2}");
         assert!(work.join("analysis/powder-liggghts.analysis.md").is_file());
     }
