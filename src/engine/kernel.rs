@@ -107,411 +107,150 @@ fn law_error(fr: &Frame, i: usize, partner: Partner, overlap: f64, e: LawError) 
     }
 }
 
-/// Pair contacts of the rows `rows`. `history` is the slice of the list's histories that
-/// starts at the first entry of `rows`.
+impl<'a> Frame<'a> {
+    /// The particle–particle law of atom types `a` and `b`.
+    #[inline(always)]
+    fn pair_law(&self, a: u32, b: u32) -> Result<&'a PairLaw, EngineError> {
+        self.laws.pair(a, b).ok_or_else(|| missing_pair_law(a, b))
+    }
+
+    /// The particle–wall law of particle type `a` against wall type `w`.
+    #[inline(always)]
+    fn wall_law(&self, a: u32, w: u32) -> Result<&'a PairLaw, EngineError> {
+        self.laws.wall(a, w).ok_or_else(|| missing_wall_law(a, w))
+    }
+
+    /// σ_i and σ_j of the previous step for the law, when it reads them (multi-contact with
+    /// `extras.tensor`).
+    #[inline(always)]
+    fn stresses<const MC: bool>(&self, i: usize, j: usize) -> Option<(&'a Stress, &'a Stress)> {
+        if MC && self.extras.tensor {
+            Some((&self.tensor[i], &self.tensor[j]))
+        } else {
+            None
+        }
+    }
+
+    /// The law's result for particle `i`'s contact `input` with `partner`; an error of the law
+    /// names the particle, the partner, the step and the overlap.
+    #[inline(always)]
+    fn evaluate(
+        &self,
+        law: &PairLaw,
+        c: &ContactConstants,
+        input: &ContactInput,
+        history: &mut ContactHistory,
+        i: usize,
+        partner: impl FnOnce() -> Partner,
+    ) -> Result<ContactOutput, EngineError> {
+        law.evaluate_with_constants(c, input, history)
+            .map_err(|e| law_error(self, i, partner(), input.overlap, e))
+    }
+}
+
+/// The entries one [`pair_rows`] call evaluates: the rows `rows` of a pair list
+/// ([`super::neighbor::PairList`]) with the histories of their entries (`history[0]` is the
+/// history of the first entry of `rows`).
+pub(crate) struct PairRows<'a> {
+    pub(crate) rows: Range<usize>,
+    pub(crate) row_start: &'a [u32],
+    pub(crate) partner: &'a [u32],
+    pub(crate) image: &'a [u8],
+    pub(crate) constants: &'a [ContactConstants],
+    pub(crate) history: &'a mut [ContactHistory],
+}
+
+impl PairRows<'_> {
+    /// The index in the list of the entry whose history is `history[0]`.
+    fn base(&self) -> usize {
+        self.row_start[self.rows.start] as usize
+    }
+}
+
+/// The per-particle arrays the pair loops read, each re-sliced to the particle count: the
+/// checks of `j < n` for all of them are then one comparison (the compiler merges bounds checks
+/// on equal lengths). `trace` is empty without multi-contact (`MC`).
+struct PairArrays<'a> {
+    position: &'a [Vector3<f64>],
+    velocity: &'a [Vector3<f64>],
+    omega: &'a [Vector3<f64>],
+    radius: &'a [f64],
+    mass: &'a [f64],
+    atom_type: &'a [u32],
+    trace: &'a [f64],
+}
+
+impl<'a> PairArrays<'a> {
+    #[inline(always)]
+    fn new<const MC: bool>(fr: &Frame<'a>) -> PairArrays<'a> {
+        let n = fr.position.len();
+        PairArrays {
+            position: &fr.position[..n],
+            velocity: &fr.velocity[..n],
+            omega: &fr.omega[..n],
+            radius: &fr.radius[..n],
+            mass: &fr.mass[..n],
+            atom_type: &fr.atom_type[..n],
+            trace: if MC { &fr.trace[..n] } else { &[][..] },
+        }
+    }
+
+    /// What the contacts of row `i` read of particle i: x_i, R_i, m_i, its atom type, v_i, ω_i
+    /// and T_i (0 without multi-contact).
+    #[allow(clippy::type_complexity)]
+    #[inline(always)]
+    fn particle<const MC: bool>(
+        &self,
+        i: usize,
+    ) -> (Vector3<f64>, f64, f64, u32, Vector3<f64>, Vector3<f64>, f64) {
+        let trace = if MC { self.trace[i] } else { 0.0 };
+        (
+            self.position[i],
+            self.radius[i],
+            self.mass[i],
+            self.atom_type[i],
+            self.velocity[i],
+            self.omega[i],
+            trace,
+        )
+    }
+
+    /// The entry (i, j) of particle i at `xi` with radius `ri` and the image shift `shift`:
+    /// d = x_i − x_j − shift, |d|², R_j and R_i + R_j.
+    #[inline(always)]
+    fn gap(
+        &self,
+        xi: &Vector3<f64>,
+        ri: f64,
+        j: usize,
+        shift: &Vector3<f64>,
+    ) -> (Vector3<f64>, f64, f64, f64) {
+        let d = xi - self.position[j] - shift;
+        let rj = self.radius[j];
+        (d, d.norm_squared(), rj, ri + rj)
+    }
+}
+
+/// Pair contacts of `list`'s rows: [`LANES`] at a time with the lanes on (`fr.lanes`), else one
+/// contact at a time.
 #[inline(never)]
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn pair_rows<const MC: bool, const H: bool, const T: bool>(
     fr: &Frame,
-    rows: Range<usize>,
-    row_start: &[u32],
-    partner: &[u32],
-    image: &[u8],
-    constants: &[ContactConstants],
-    history: &mut [ContactHistory],
+    list: PairRows,
     sums: &mut Sums,
 ) -> Result<(), EngineError> {
     // (the lanes serve only laws with history: `Simulation::resolve_lanes`)
     if H {
         match fr.lanes {
             Lanes::Off => {}
-            Lanes::Avx2 => {
-                return pair_rows_lanes::<MC, T, true>(
-                    fr, rows, row_start, partner, image, constants, history, sums,
-                )
-            }
-            Lanes::Portable => {
-                return pair_rows_lanes::<MC, T, false>(
-                    fr, rows, row_start, partner, image, constants, history, sums,
-                )
-            }
+            Lanes::Avx2 => return pair_rows_lanes::<MC, T, true>(fr, list, sums),
+            Lanes::Portable => return pair_rows_lanes::<MC, T, false>(fr, list, sums),
         }
     }
-    pair_rows_scalar::<MC, H, T>(
-        fr, rows, row_start, partner, image, constants, history, sums,
-    )
-}
-
-/// Where a lane's contact came from.
-#[derive(Clone, Copy, Default)]
-struct LaneSlot {
-    i: usize,
-    j: usize,
-    /// Index of the entry in the list (constants) and in `history` (offset by the rows' base).
-    entry: usize,
-    history: usize,
-}
-
-/// The running sums of the row being accumulated (flushed when the row changes), as the scalar
-/// loop keeps them: the same additions in the same order.
-struct RowSums {
-    row: usize,
-    force: Vector3<f64>,
-    torque: Vector3<f64>,
-    stress: f64,
-    gain: f64,
-}
-
-impl RowSums {
-    #[inline(always)]
-    fn flush<const MC: bool, const T: bool>(&mut self, sums: &mut Sums) {
-        if self.row != usize::MAX {
-            sums.force[self.row] += self.force;
-            if T {
-                sums.torque[self.row] += self.torque;
-            }
-            if MC {
-                sums.stress[self.row] += self.stress;
-                sums.gain[self.row] += self.gain;
-            }
-        }
-        *self = RowSums::new(self.row);
-    }
-    fn new(row: usize) -> RowSums {
-        RowSums {
-            row,
-            force: Vector3::zeros(),
-            torque: Vector3::zeros(),
-            stress: 0.0,
-            gain: 0.0,
-        }
-    }
-}
-
-/// [`flush_lanes_body`] compiled for AVX2 (`AVX`) or in portable code.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn flush_lanes<const MC: bool, const T: bool, const AVX: bool>(
-    fr: &Frame,
-    law: &PairLaw,
-    batch: &mut LaneInput,
-    geometry: &LaneGeometry,
-    slots: &[LaneSlot],
-    filled: usize,
-    constants: &[ContactConstants],
-    history: &mut [ContactHistory],
-    row: &mut RowSums,
-    sums: &mut Sums,
-) -> Result<(), EngineError> {
-    #[cfg(target_arch = "x86_64")]
-    if AVX {
-        // SAFETY: `Lanes::Avx2` (AVX = true) is chosen only when the processor has AVX2.
-        return unsafe {
-            flush_lanes_avx2::<MC, T>(
-                fr, law, batch, geometry, slots, filled, constants, history, row, sums,
-            )
-        };
-    }
-    flush_lanes_portable::<MC, T>(
-        fr, law, batch, geometry, slots, filled, constants, history, row, sums,
-    )
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[allow(clippy::too_many_arguments)]
-unsafe fn flush_lanes_avx2<const MC: bool, const T: bool>(
-    fr: &Frame,
-    law: &PairLaw,
-    batch: &mut LaneInput,
-    geometry: &LaneGeometry,
-    slots: &[LaneSlot],
-    filled: usize,
-    constants: &[ContactConstants],
-    history: &mut [ContactHistory],
-    row: &mut RowSums,
-    sums: &mut Sums,
-) -> Result<(), EngineError> {
-    flush_lanes_body::<MC, T>(
-        fr, law, batch, geometry, slots, filled, constants, history, row, sums,
-    )
-}
-
-#[inline(never)]
-#[allow(clippy::too_many_arguments)]
-fn flush_lanes_portable<const MC: bool, const T: bool>(
-    fr: &Frame,
-    law: &PairLaw,
-    batch: &mut LaneInput,
-    geometry: &LaneGeometry,
-    slots: &[LaneSlot],
-    filled: usize,
-    constants: &[ContactConstants],
-    history: &mut [ContactHistory],
-    row: &mut RowSums,
-    sums: &mut Sums,
-) -> Result<(), EngineError> {
-    flush_lanes_body::<MC, T>(
-        fr, law, batch, geometry, slots, filled, constants, history, row, sums,
-    )
-}
-
-/// The result of the scalar law for lane `l` of `batch` (a rare path: kept out of line).
-#[cold]
-#[inline(never)]
-fn scalar_lane(
-    fr: &Frame,
-    law: &PairLaw,
-    batch: &LaneInput,
-    l: usize,
-    slot: &LaneSlot,
-    c: &ContactConstants,
-    history: &mut ContactHistory,
-) -> Result<ContactOutput, EngineError> {
-    let (i, j) = (slot.i, slot.j);
-    let delta = batch.overlap.0[l];
-    let input = ContactInput {
-        normal: batch.normal.lane(l),
-        overlap: delta,
-        radius_i: fr.radius[i],
-        radius_j: fr.radius[j],
-        mass_i: fr.mass[i],
-        mass_j: fr.mass[j],
-        velocity_i: fr.velocity[i],
-        velocity_j: fr.velocity[j],
-        omega_i: fr.omega[i],
-        omega_j: fr.omega[j],
-        trace_i: batch.trace_i.0[l],
-        trace_j: batch.trace_j.0[l],
-        stress: None,
-        dt: fr.dt,
-        update_history: fr.update_history,
-    };
-    law.evaluate_with_constants(c, &input, history)
-        .map_err(|e| law_error(fr, i, Partner::Particle(fr.id[j]), delta, e))
-}
-
-/// The separations of a batch's contacts; [`flush_lanes`] turns them into normals and overlaps.
-#[derive(Clone, Copy, Default)]
-struct LaneGeometry {
-    /// d = x_i − x_j (minimum image), m.
-    d: LaneVec3,
-    /// |d|², m².
-    distance_squared: LaneF64,
-    /// R_i + R_j, m.
-    radius_sum: LaneF64,
-}
-
-/// The lanes of one batch: the first `filled` lanes of `batch` (the others are ignored),
-/// contacts of `law`, evaluated together and accumulated in list order; lanes on a rare path go
-/// through the scalar law.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn flush_lanes_body<const MC: bool, const T: bool>(
-    fr: &Frame,
-    law: &PairLaw,
-    batch: &mut LaneInput,
-    geometry: &LaneGeometry,
-    slots: &[LaneSlot],
-    filled: usize,
-    constants: &[ContactConstants],
-    history: &mut [ContactHistory],
-    row: &mut RowSums,
-    sums: &mut Sums,
-) -> Result<(), EngineError> {
-    // The geometry of the scalar loop, lane by lane: |d|, e_n = d·(1/|d|), δ = R_i + R_j − |d|.
-    let d = &geometry.d;
-    let r = geometry.distance_squared.sqrt();
-    batch.normal = d.scale(LaneF64::splat(1.0) / r);
-    batch.overlap = geometry.radius_sum - r;
-    let batch = &*batch;
-    let out = law.evaluate_lanes(batch, fr.dt, fr.update_history);
-    for (l, s) in slots[..filled].iter().enumerate() {
-        let (i, j) = (s.i, s.j);
-        let (force_i, torque_i, torque_j, stress_i, stress_j, gain_i, gain_j);
-        if out.scalar.lane(l) {
-            let c = &constants[s.entry];
-            let o = scalar_lane(fr, law, batch, l, s, c, &mut history[s.history])?;
-            (force_i, torque_i, torque_j) = (o.force_i, o.torque_i, o.torque_j);
-            (stress_i, stress_j) = (o.stress_i, o.stress_j);
-            (gain_i, gain_j) = (o.gain_i, o.gain_j);
-        } else {
-            if fr.update_history {
-                history[s.history] = out.history(l);
-            }
-            force_i = out.force_i.lane(l);
-            (torque_i, torque_j) = (out.torque_i.lane(l), out.torque_j.lane(l));
-            (stress_i, stress_j) = (out.stress_i.0[l], out.stress_j.0[l]);
-            (gain_i, gain_j) = (out.gain_i.0[l], out.gain_j.0[l]);
-        }
-        if row.row != i {
-            row.flush::<MC, T>(sums);
-            row.row = i;
-        }
-        row.force += force_i;
-        sums.force[j] -= force_i;
-        if T {
-            row.torque += torque_i;
-            sums.torque[j] += torque_j;
-        }
-        if MC {
-            row.stress += stress_i;
-            sums.stress[j] += stress_j;
-            row.gain += gain_i;
-            sums.gain[j] += gain_j;
-        }
-        if fr.virial {
-            add_virial(&mut sums.virial, &d.lane(l), &force_i);
-        }
-        sums.contacts += 1;
-    }
-    Ok(())
-}
-
-/// [`pair_rows_scalar`] with the contacts taken [`LANES`] at a time: the loop finds the touching
-/// pairs and writes each one's data into the next lane of a [`LaneInput`]; [`flush_lanes`]
-/// evaluates a full batch with [`PairLaw::evaluate_lanes`] (a batch also ends where the law
-/// changes, and at the end of the rows). The forces, torques and stresses are added in the
-/// scalar loop's order, so the results are the same bit for bit (`tests/engine_lanes.rs`).
-/// (Writing the data as the contacts are found measured faster than gathering it at the
-/// flush, and faster than writing every entry without a branch.)
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn pair_rows_lanes<const MC: bool, const T: bool, const AVX: bool>(
-    fr: &Frame,
-    rows: Range<usize>,
-    row_start: &[u32],
-    partner: &[u32],
-    image: &[u8],
-    constants: &[ContactConstants],
-    history: &mut [ContactHistory],
-    sums: &mut Sums,
-) -> Result<(), EngineError> {
-    let base = row_start[rows.start] as usize;
-    let n = fr.position.len();
-    let position = &fr.position[..n];
-    let velocity = &fr.velocity[..n];
-    let omega = &fr.omega[..n];
-    let radius = &fr.radius[..n];
-    let atom_type = &fr.atom_type[..n];
-    let trace = if MC { &fr.trace[..n] } else { &[][..] };
-    let mut batch = LaneInput::default();
-    let mut geometry = LaneGeometry::default();
-    let mut slots = [LaneSlot::default(); LANES];
-    let mut filled = 0;
-    let mut batch_law: Option<&PairLaw> = None;
-    let mut row = RowSums::new(usize::MAX);
-    for i in rows {
-        let (k0, k1) = (row_start[i] as usize, row_start[i + 1] as usize);
-        if k0 == k1 {
-            continue;
-        }
-        let xi = position[i];
-        let ri = radius[i];
-        let ti = atom_type[i];
-        let vi = velocity[i];
-        let wi = omega[i];
-        let trace_i = if MC { trace[i] } else { 0.0 };
-        let row_partner = &partner[k0..k1];
-        let row_image = &image[k0..k1][..row_partner.len()];
-        for e in 0..row_partner.len() {
-            let j = row_partner[e] as usize;
-            let d = xi - position[j] - fr.images[row_image[e] as usize];
-            let rsq = d.norm_squared();
-            let rj = radius[j];
-            let radsum = ri + rj;
-            let k = k0 + e;
-            if rsq >= radsum * radsum {
-                // separated: the contact is over (LIGGGHTS surfacesClose)
-                history[k - base] = ContactHistory::default();
-                continue;
-            }
-            let tj = atom_type[j];
-            let law = fr
-                .laws
-                .pair(ti, tj)
-                .ok_or_else(|| missing_pair_law(ti, tj))?;
-            if let Some(b) = batch_law {
-                if !std::ptr::eq(b, law) {
-                    flush_lanes::<MC, T, AVX>(
-                        fr, b, &mut batch, &geometry, &slots, filled, constants, history, &mut row,
-                        sums,
-                    )?;
-                    filled = 0;
-                }
-            }
-            batch_law = Some(law);
-            geometry.d.set_lane(filled, &d);
-            geometry.distance_squared.0[filled] = rsq;
-            geometry.radius_sum.0[filled] = radsum;
-            batch.set(
-                filled,
-                &LaneContact {
-                    // (e_n and δ follow from the geometry when the batch is evaluated)
-                    normal: Vector3::zeros(),
-                    overlap: 0.0,
-                    radius_i: ri,
-                    radius_j: rj,
-                    relative_velocity: vi - velocity[j],
-                    omega_i: wi,
-                    omega_j: omega[j],
-                    trace_i,
-                    trace_j: if MC { trace[j] } else { 0.0 },
-                    constants: &constants[k],
-                    history: &history[k - base],
-                },
-            );
-            slots[filled] = LaneSlot {
-                i,
-                j,
-                entry: k,
-                history: k - base,
-            };
-            filled += 1;
-            if filled == LANES {
-                flush_lanes::<MC, T, AVX>(
-                    fr, law, &mut batch, &geometry, &slots, filled, constants, history, &mut row,
-                    sums,
-                )?;
-                filled = 0;
-                batch_law = None;
-            }
-        }
-    }
-    if let Some(b) = batch_law {
-        flush_lanes::<MC, T, AVX>(
-            fr, b, &mut batch, &geometry, &slots, filled, constants, history, &mut row, sums,
-        )?;
-    }
-    row.flush::<MC, T>(sums);
-    Ok(())
-}
-
-/// One contact at a time (see [`pair_rows`]).
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn pair_rows_scalar<const MC: bool, const H: bool, const T: bool>(
-    fr: &Frame,
-    rows: Range<usize>,
-    row_start: &[u32],
-    partner: &[u32],
-    image: &[u8],
-    constants: &[ContactConstants],
-    history: &mut [ContactHistory],
-    sums: &mut Sums,
-) -> Result<(), EngineError> {
-    let base = row_start[rows.start] as usize;
+    let base = list.base();
     let mut scratch: ContactHistory;
-    // Every per-particle array re-sliced to the particle count: the checks of `j < n` for all of
-    // them are then one comparison (the compiler merges bounds checks on equal lengths).
-    let n = fr.position.len();
-    let position = &fr.position[..n];
-    let velocity = &fr.velocity[..n];
-    let omega = &fr.omega[..n];
-    let radius = &fr.radius[..n];
-    let mass = &fr.mass[..n];
-    let atom_type = &fr.atom_type[..n];
-    let trace = if MC { &fr.trace[..n] } else { &[][..] };
+    let a = PairArrays::new::<MC>(fr);
+    let n = a.position.len();
     let force = &mut sums.force[..n];
     let torque = if T {
         &mut sums.torque[..n]
@@ -524,37 +263,28 @@ fn pair_rows_scalar<const MC: bool, const H: bool, const T: bool>(
         (&mut [][..], &mut [][..])
     };
     let (mut contacts, mut virial) = (0u64, sums.virial);
-    for i in rows {
-        let (k0, k1) = (row_start[i] as usize, row_start[i + 1] as usize);
+    for i in list.rows {
+        let (k0, k1) = (list.row_start[i] as usize, list.row_start[i + 1] as usize);
         if k0 == k1 {
             continue;
         }
-        let xi = position[i];
-        let ri = radius[i];
-        let mi = mass[i];
-        let ti = atom_type[i];
-        let vi = velocity[i];
-        let wi = omega[i];
-        let trace_i = if MC { trace[i] } else { 0.0 };
+        let (xi, ri, mi, ti, vi, wi, trace_i) = a.particle::<MC>(i);
         let mut fi = Vector3::zeros();
         let mut taui = Vector3::zeros();
         let mut si = 0.0;
         let mut gi = 0.0;
         // The row's entries as slices of one length (no per-entry bounds checks on them).
-        let row_partner = &partner[k0..k1];
-        let row_image = &image[k0..k1][..row_partner.len()];
-        let row_constants = &constants[k0..k1][..row_partner.len()];
+        let row_partner = &list.partner[k0..k1];
+        let row_image = &list.image[k0..k1][..row_partner.len()];
+        let row_constants = &list.constants[k0..k1][..row_partner.len()];
         let row_history: &mut [ContactHistory] = if H {
-            &mut history[k0 - base..k1 - base][..row_partner.len()]
+            &mut list.history[k0 - base..k1 - base][..row_partner.len()]
         } else {
             &mut []
         };
         for e in 0..row_partner.len() {
             let j = row_partner[e] as usize;
-            let d = xi - position[j] - fr.images[row_image[e] as usize];
-            let rsq = d.norm_squared();
-            let rj = radius[j];
-            let radsum = ri + rj;
+            let (d, rsq, rj, radsum) = a.gap(&xi, ri, j, &fr.images[row_image[e] as usize]);
             let hist: &mut ContactHistory = if H {
                 &mut row_history[e]
             } else {
@@ -568,15 +298,11 @@ fn pair_rows_scalar<const MC: bool, const H: bool, const T: bool>(
                 }
                 continue;
             }
-            let tj = atom_type[j];
-            let law = fr
-                .laws
-                .pair(ti, tj)
-                .ok_or_else(|| missing_pair_law(ti, tj))?;
+            let law = fr.pair_law(ti, a.atom_type[j])?;
             let r = rsq.sqrt();
             let normal = d * (1.0 / r);
             let delta = radsum - r;
-            let mj = mass[j];
+            let mj = a.mass[j];
             let c = &row_constants[e];
             let input = ContactInput {
                 normal,
@@ -586,22 +312,16 @@ fn pair_rows_scalar<const MC: bool, const H: bool, const T: bool>(
                 mass_i: mi,
                 mass_j: mj,
                 velocity_i: vi,
-                velocity_j: velocity[j],
+                velocity_j: a.velocity[j],
                 omega_i: wi,
-                omega_j: omega[j],
+                omega_j: a.omega[j],
                 trace_i,
-                trace_j: if MC { trace[j] } else { 0.0 },
-                stress: if MC && fr.extras.tensor {
-                    Some((&fr.tensor[i], &fr.tensor[j]))
-                } else {
-                    None
-                },
+                trace_j: if MC { a.trace[j] } else { 0.0 },
+                stress: fr.stresses::<MC>(i, j),
                 dt: fr.dt,
                 update_history: fr.update_history,
             };
-            let out = law
-                .evaluate_with_constants(c, &input, hist)
-                .map_err(|e| law_error(fr, i, Partner::Particle(fr.id[j]), delta, e))?;
+            let out = fr.evaluate(law, c, &input, hist, i, || Partner::Particle(fr.id[j]))?;
             if MC && !sums.extra.is_empty() {
                 let x = &fr.extras;
                 let e = &mut *sums.extra;
@@ -655,6 +375,284 @@ fn pair_rows_scalar<const MC: bool, const H: bool, const T: bool>(
     Ok(())
 }
 
+/// Where a lane's contact came from.
+#[derive(Clone, Copy, Default)]
+struct LaneSlot {
+    i: usize,
+    j: usize,
+    /// Index of the entry in the list (constants) and in `history` (offset by the rows' base).
+    entry: usize,
+    history: usize,
+}
+
+/// The running sums of the row being accumulated (flushed when the row changes), as the scalar
+/// loop keeps them: the same additions in the same order.
+struct RowSums {
+    row: usize,
+    force: Vector3<f64>,
+    torque: Vector3<f64>,
+    stress: f64,
+    gain: f64,
+}
+
+impl RowSums {
+    #[inline(always)]
+    fn flush<const MC: bool, const T: bool>(&mut self, sums: &mut Sums) {
+        if self.row != usize::MAX {
+            sums.force[self.row] += self.force;
+            if T {
+                sums.torque[self.row] += self.torque;
+            }
+            if MC {
+                sums.stress[self.row] += self.stress;
+                sums.gain[self.row] += self.gain;
+            }
+        }
+        *self = RowSums::new(self.row);
+    }
+    fn new(row: usize) -> RowSums {
+        RowSums {
+            row,
+            force: Vector3::zeros(),
+            torque: Vector3::zeros(),
+            stress: 0.0,
+            gain: 0.0,
+        }
+    }
+}
+
+/// The state of one [`pair_rows_lanes`] call: what its batches read and write, the batch being
+/// filled (its first `filled` lanes, contacts of `law`; the other lanes are ignored) and the
+/// running sums of the row being accumulated.
+struct LanePass<'p, 's> {
+    fr: &'p Frame<'p>,
+    constants: &'p [ContactConstants],
+    history: &'p mut [ContactHistory],
+    sums: &'p mut Sums<'s>,
+    /// The law of the batch's contacts (None while the batch is empty).
+    law: Option<&'p PairLaw>,
+    input: LaneInput,
+    geometry: LaneGeometry,
+    slots: [LaneSlot; LANES],
+    filled: usize,
+    row: RowSums,
+}
+
+impl LanePass<'_, '_> {
+    /// [`LanePass::flush_body`] compiled for AVX2 (`AVX`) or in portable code.
+    #[inline(always)]
+    fn flush<const MC: bool, const T: bool, const AVX: bool>(&mut self) -> Result<(), EngineError> {
+        #[cfg(target_arch = "x86_64")]
+        if AVX {
+            // SAFETY: `Lanes::Avx2` (AVX = true) is chosen only when the processor has AVX2.
+            return unsafe { self.flush_avx2::<MC, T>() };
+        }
+        self.flush_portable::<MC, T>()
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn flush_avx2<const MC: bool, const T: bool>(&mut self) -> Result<(), EngineError> {
+        self.flush_body::<MC, T>()
+    }
+
+    #[inline(never)]
+    fn flush_portable<const MC: bool, const T: bool>(&mut self) -> Result<(), EngineError> {
+        self.flush_body::<MC, T>()
+    }
+
+    /// The batch's lanes evaluated together and accumulated in list order (lanes on a rare path
+    /// go through the scalar law); the batch is then empty.
+    #[inline(always)]
+    fn flush_body<const MC: bool, const T: bool>(&mut self) -> Result<(), EngineError> {
+        let Some(law) = self.law.take() else {
+            return Ok(());
+        };
+        let fr = self.fr;
+        let filled = std::mem::take(&mut self.filled);
+        // The geometry of the scalar loop, lane by lane: |d|, e_n = d·(1/|d|), δ = R_i + R_j − |d|.
+        let d = &self.geometry.d;
+        let r = self.geometry.distance_squared.sqrt();
+        self.input.normal = d.scale(LaneF64::splat(1.0) / r);
+        self.input.overlap = self.geometry.radius_sum - r;
+        let batch = &self.input;
+        let (history, row, sums) = (&mut *self.history, &mut self.row, &mut *self.sums);
+        let out = law.evaluate_lanes(batch, fr.dt, fr.update_history);
+        for (l, s) in self.slots[..filled].iter().enumerate() {
+            let (i, j) = (s.i, s.j);
+            let (force_i, torque_i, torque_j, stress_i, stress_j, gain_i, gain_j);
+            if out.scalar.lane(l) {
+                let c = &self.constants[s.entry];
+                let o = scalar_lane(fr, law, batch, l, s, c, &mut history[s.history])?;
+                (force_i, torque_i, torque_j) = (o.force_i, o.torque_i, o.torque_j);
+                (stress_i, stress_j) = (o.stress_i, o.stress_j);
+                (gain_i, gain_j) = (o.gain_i, o.gain_j);
+            } else {
+                if fr.update_history {
+                    history[s.history] = out.history(l);
+                }
+                force_i = out.force_i.lane(l);
+                (torque_i, torque_j) = (out.torque_i.lane(l), out.torque_j.lane(l));
+                (stress_i, stress_j) = (out.stress_i.0[l], out.stress_j.0[l]);
+                (gain_i, gain_j) = (out.gain_i.0[l], out.gain_j.0[l]);
+            }
+            if row.row != i {
+                row.flush::<MC, T>(sums);
+                row.row = i;
+            }
+            row.force += force_i;
+            sums.force[j] -= force_i;
+            if T {
+                row.torque += torque_i;
+                sums.torque[j] += torque_j;
+            }
+            if MC {
+                row.stress += stress_i;
+                sums.stress[j] += stress_j;
+                row.gain += gain_i;
+                sums.gain[j] += gain_j;
+            }
+            if fr.virial {
+                add_virial(&mut sums.virial, &d.lane(l), &force_i);
+            }
+            sums.contacts += 1;
+        }
+        Ok(())
+    }
+}
+
+/// The result of the scalar law for lane `l` of `batch` (a rare path: kept out of line).
+#[cold]
+#[inline(never)]
+fn scalar_lane(
+    fr: &Frame,
+    law: &PairLaw,
+    batch: &LaneInput,
+    l: usize,
+    slot: &LaneSlot,
+    c: &ContactConstants,
+    history: &mut ContactHistory,
+) -> Result<ContactOutput, EngineError> {
+    let (i, j) = (slot.i, slot.j);
+    let input = ContactInput {
+        normal: batch.normal.lane(l),
+        overlap: batch.overlap.0[l],
+        radius_i: fr.radius[i],
+        radius_j: fr.radius[j],
+        mass_i: fr.mass[i],
+        mass_j: fr.mass[j],
+        velocity_i: fr.velocity[i],
+        velocity_j: fr.velocity[j],
+        omega_i: fr.omega[i],
+        omega_j: fr.omega[j],
+        trace_i: batch.trace_i.0[l],
+        trace_j: batch.trace_j.0[l],
+        stress: None,
+        dt: fr.dt,
+        update_history: fr.update_history,
+    };
+    fr.evaluate(law, c, &input, history, i, || Partner::Particle(fr.id[j]))
+}
+
+/// The separations of a batch's contacts; [`LanePass::flush`] turns them into normals and
+/// overlaps.
+#[derive(Clone, Copy, Default)]
+struct LaneGeometry {
+    /// d = x_i − x_j (minimum image), m.
+    d: LaneVec3,
+    /// |d|², m².
+    distance_squared: LaneF64,
+    /// R_i + R_j, m.
+    radius_sum: LaneF64,
+}
+
+/// [`pair_rows`]'s loop with the contacts taken [`LANES`] at a time: the loop finds the touching
+/// pairs and writes each one's data into the next lane of a [`LaneInput`]; [`LanePass::flush`]
+/// evaluates a full batch with [`PairLaw::evaluate_lanes`] (a batch also ends where the law
+/// changes, and at the end of the rows). The forces, torques and stresses are added in the
+/// scalar loop's order, so the results are the same bit for bit (`tests/engine_lanes.rs`).
+/// (Writing the data as the contacts are found measured faster than gathering it at the
+/// flush, and faster than writing every entry without a branch.)
+#[inline(always)]
+fn pair_rows_lanes<const MC: bool, const T: bool, const AVX: bool>(
+    fr: &Frame,
+    list: PairRows,
+    sums: &mut Sums,
+) -> Result<(), EngineError> {
+    let base = list.base();
+    let a = PairArrays::new::<MC>(fr);
+    let mut pass = LanePass {
+        fr,
+        constants: list.constants,
+        history: list.history,
+        sums,
+        law: None,
+        input: LaneInput::default(),
+        geometry: LaneGeometry::default(),
+        slots: [LaneSlot::default(); LANES],
+        filled: 0,
+        row: RowSums::new(usize::MAX),
+    };
+    for i in list.rows {
+        let (k0, k1) = (list.row_start[i] as usize, list.row_start[i + 1] as usize);
+        if k0 == k1 {
+            continue;
+        }
+        let (xi, ri, _, ti, vi, wi, trace_i) = a.particle::<MC>(i);
+        let row_partner = &list.partner[k0..k1];
+        let row_image = &list.image[k0..k1][..row_partner.len()];
+        for e in 0..row_partner.len() {
+            let j = row_partner[e] as usize;
+            let (d, rsq, rj, radsum) = a.gap(&xi, ri, j, &fr.images[row_image[e] as usize]);
+            let k = k0 + e;
+            if rsq >= radsum * radsum {
+                // separated: the contact is over (LIGGGHTS surfacesClose)
+                pass.history[k - base] = ContactHistory::default();
+                continue;
+            }
+            let law = fr.pair_law(ti, a.atom_type[j])?;
+            if pass.law.is_some_and(|b| !std::ptr::eq(b, law)) {
+                pass.flush::<MC, T, AVX>()?;
+            }
+            pass.law = Some(law);
+            let l = pass.filled;
+            pass.geometry.d.set_lane(l, &d);
+            pass.geometry.distance_squared.0[l] = rsq;
+            pass.geometry.radius_sum.0[l] = radsum;
+            pass.input.set(
+                l,
+                &LaneContact {
+                    // (e_n and δ follow from the geometry when the batch is evaluated)
+                    normal: Vector3::zeros(),
+                    overlap: 0.0,
+                    radius_i: ri,
+                    radius_j: rj,
+                    relative_velocity: vi - a.velocity[j],
+                    omega_i: wi,
+                    omega_j: a.omega[j],
+                    trace_i,
+                    trace_j: if MC { a.trace[j] } else { 0.0 },
+                    constants: &pass.constants[k],
+                    history: &pass.history[k - base],
+                },
+            );
+            pass.slots[l] = LaneSlot {
+                i,
+                j,
+                entry: k,
+                history: k - base,
+            };
+            pass.filled = l + 1;
+            if pass.filled == LANES {
+                pass.flush::<MC, T, AVX>()?;
+            }
+        }
+    }
+    pass.flush::<MC, T, AVX>()?;
+    pass.row.flush::<MC, T>(pass.sums);
+    Ok(())
+}
+
 /// Contact of particle `i` with a wall along `normal` (from the wall to the centre) with
 /// overlap `delta` > 0; returns the force on the particle.
 #[inline(always)]
@@ -685,17 +683,11 @@ fn wall_contact<const MC: bool, const T: bool>(
         omega_j: Vector3::zeros(),
         trace_i: if MC { fr.trace[i] } else { 0.0 },
         trace_j: 0.0,
-        stress: if MC && fr.extras.tensor {
-            Some((&fr.tensor[i], &fr.tensor[i]))
-        } else {
-            None
-        },
+        stress: fr.stresses::<MC>(i, i),
         dt: fr.dt,
         update_history: fr.update_history,
     };
-    let out = law
-        .evaluate_with_constants(&c, &input, hist)
-        .map_err(|e| law_error(fr, i, partner(), delta, e))?;
+    let out = fr.evaluate(law, &c, &input, hist, i, partner)?;
     sums.force[i] += out.force_i;
     if T {
         sums.torque[i] += out.torque_i;
@@ -752,11 +744,7 @@ pub(crate) fn plane_contacts<const MC: bool, const H: bool, const T: bool>(
             }
             continue;
         }
-        let ti = fr.atom_type[i];
-        let law = fr
-            .laws
-            .wall(ti, wtype)
-            .ok_or_else(|| missing_wall_law(ti, wtype))?;
+        let law = fr.wall_law(fr.atom_type[i], wtype)?;
         let f = wall_contact::<MC, T>(fr, i, law, normal, delta, &zero, hist, sums, || {
             Partner::Plane(handle)
         })?;
@@ -849,11 +837,7 @@ pub(crate) fn mesh_part<const MC: bool, const H: bool, const T: bool>(
                 }
                 continue;
             };
-            let ti = fr.atom_type[i];
-            let law = fr
-                .laws
-                .wall(ti, wtype)
-                .ok_or_else(|| missing_wall_law(ti, wtype))?;
+            let law = fr.wall_law(fr.atom_type[i], wtype)?;
             // a rotating mesh: the wall velocity at the contact point x_i − n (R_i − δ)
             let velocity = if angular == Vector3::zeros() {
                 velocity

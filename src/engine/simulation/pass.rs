@@ -10,7 +10,7 @@ use crate::engine::consistent::Scene;
 use crate::engine::error::EngineError;
 use crate::engine::fixes::{front, NveShare};
 use crate::engine::kernel::{
-    mesh_contacts, mesh_part, pair_rows, plane_contacts, Frame, MeshPart, Sums,
+    mesh_contacts, mesh_part, pair_rows, plane_contacts, Frame, MeshPart, PairRows, Sums,
 };
 use crate::engine::neighbor::{image_table, PairList};
 use crate::engine::particles::Particles;
@@ -129,16 +129,15 @@ pub(super) fn force_pass<const MC: bool, const H: bool, const T: bool, const G: 
         }
         _ => {
             if n > 0 {
-                pair_rows::<MC, H, T>(
-                    &frame,
-                    0..n,
-                    &pairs.row_start,
-                    &pairs.partner,
-                    &pairs.image,
-                    &pairs.constants,
-                    &mut pairs.history,
-                    &mut sums,
-                )?
+                let list = PairRows {
+                    rows: 0..n,
+                    row_start: &pairs.row_start,
+                    partner: &pairs.partner,
+                    image: &pairs.image,
+                    constants: &pairs.constants,
+                    history: &mut pairs.history,
+                };
+                pair_rows::<MC, H, T>(&frame, list, &mut sums)?
             }
             false
         }
@@ -419,16 +418,15 @@ pub(super) fn parallel_force<const MC: bool, const H: bool, const T: bool>(
             }
         }
         if job.rows.start < job.rows.end {
-            job.result = pair_rows::<MC, H, T>(
-                fr,
-                job.rows.clone(),
+            let list = PairRows {
+                rows: job.rows.clone(),
                 row_start,
                 partner,
                 image,
                 constants,
-                job.history,
-                &mut job.sums,
-            );
+                history: &mut *job.history,
+            };
+            job.result = pair_rows::<MC, H, T>(fr, list, &mut job.sums);
         }
         for (h, share) in job.meshes.iter_mut().enumerate() {
             if job.result.is_err() {
