@@ -323,6 +323,23 @@ pub fn failure(out: &std::process::Output) -> String {
 
 /// Whether the section of the generated document `doc` between the markers `begin` and `end`
 /// differs from `table` (one row a line); with `MCDEM_BLESS=1` it is rewritten instead (false).
+/// The lines of a generated section of `doc`, between its `begin` and `end` markers.
+pub fn doc_section_lines(doc: &std::path::Path, begin: &str, end: &str) -> Vec<String> {
+    let text = std::fs::read_to_string(doc).unwrap();
+    let name = doc.display();
+    let (_, rest) = text
+        .split_once(begin)
+        .unwrap_or_else(|| panic!("{name}: begin marker"));
+    let (section, _) = rest
+        .split_once(end)
+        .unwrap_or_else(|| panic!("{name}: end marker"));
+    section
+        .lines()
+        .filter(|l| !l.is_empty())
+        .map(String::from)
+        .collect()
+}
+
 pub fn doc_section_is_stale(
     doc: &std::path::Path,
     begin: &str,
