@@ -197,17 +197,11 @@ impl CaseReport {
     }
 }
 
+/// ns per particle-step of the runs' loops: the `Loop time of T on P procs for N steps with M
+/// atoms` lines that both engines print, ΣT / Σ(N·M), so that the two figures time the same
+/// thing (the steps, not the set-up). An mcdem screen without those lines falls back to its
+/// closing summary's figure (wall time in runs, set-up included).
 fn parse_ns(screen: &str) -> Option<f64> {
-    // mcdem: "… 115.3 ns per particle-step …" in its closing summary (the last such line).
-    if let Some(line) = screen
-        .lines()
-        .rev()
-        .find(|l| l.starts_with("mcdem run:") && l.contains("ns per particle-step"))
-    {
-        let before = line.split(" ns per particle-step").next()?;
-        return before.rsplit([' ', '(']).next()?.parse().ok();
-    }
-    // LIGGGHTS: "Loop time of T on P procs for N steps with M atoms", summed over runs.
     let mut total = 0.0;
     let mut work = 0.0;
     for line in screen.lines().filter(|l| l.starts_with("Loop time of")) {
@@ -220,7 +214,16 @@ fn parse_ns(screen: &str) -> Option<f64> {
         total += t;
         work += n * m;
     }
-    (work > 0.0).then(|| total / work * 1e9)
+    if work > 0.0 {
+        return Some(total / work * 1e9);
+    }
+    // mcdem: "… 115.3 ns per particle-step …" in its closing summary (the last such line).
+    let line = screen
+        .lines()
+        .rev()
+        .find(|l| l.starts_with("mcdem run:") && l.contains("ns per particle-step"))?;
+    let before = line.split(" ns per particle-step").next()?;
+    before.rsplit([' ', '(']).next()?.parse().ok()
 }
 
 /// `command` with the folder `mcdem validate` runs in written as `$ROOT`, so that a report
@@ -585,6 +588,9 @@ mod tests {
         assert_eq!(parse_ns(m), Some(115.3));
         let l = "Loop time of 2 on 1 procs for 1000 steps with 100 atoms\nLoop time of 2 on 1 procs for 1000 steps with 100 atoms\n";
         assert!((parse_ns(l).unwrap() - 20_000.0).abs() < 1e-9);
+        // mcdem's own Loop time lines win over its summary (which includes the set-up)
+        let both = format!("Loop time of 0.5 on 1 procs for 1000 steps with 100 atoms (5000 ns per particle-step)\n{m}");
+        assert!((parse_ns(&both).unwrap() - 5000.0).abs() < 1e-9);
     }
 
     #[test]
