@@ -111,7 +111,8 @@ for edge in $edges; do
                 printf "sorted once / re-sorted every 1000 steps (median of the rounds): %.3f (loop), %.3f (CPU)\n", median(a, n), median(b, n) }' "$dir/times.txt"
     fi
     # pairwise ratios per round, then their median
-    grep -q ' mcdem-1 ' "$dir/times.txt" && grep -q ' liggghts-1 ' "$dir/times.txt" || continue
+    # (with LABELS without LIGGGHTS, its columns print as -)
+    grep -q ' mcdem-1 ' "$dir/times.txt" || continue
     awk -v n="$atoms" -v s="$timed" '
         { loop[$1, $2] = $3; cpu[$1, $2] = $4; if ($1 > rounds) rounds = $1 }
         function median(a, k,   i, j, t) {
@@ -144,6 +145,7 @@ echo "== summary (medians of $rounds rounds; ns per particle-step and ratios fro
 printf "%8s %10s %10s %11s %10s %10s %10s %10s\n" "spheres" "mcdem 1t" "LIG 1r" "LIG/mcdem" "(CPU)" "mcdem 2/1" "LIG 2/1" "2r/2t"
 [ -s "$summary" ] || { echo "($((SECONDS - start)) s)"; exit 0; }
 awk 'function f(x, w) { return x > 0 ? sprintf("%" w ".2f", x) : sprintf("%" w "s", "-") }
-    { printf "%8d %10.1f %10.1f %s %s %s %s %s\n", $1, $2, $3, f($4, 11), f($5, 10), f($6, 10), f($7, 10), f($8, 10) }' "$summary"
-awk 'NR == 1 { a = $4; b = $5; f = $1 } NR > 1 { printf "LIGGGHTS/mcdem at %d spheres over that at %d: %.2f (loop time), %.2f (CPU time); the goal is >= 0.90\n", $1, f, $4 / a, $5 / b }' "$summary"
+    function g(x, w) { return x > 0 ? sprintf("%" w ".1f", x) : sprintf("%" w "s", "-") }
+    { printf "%8d %s %s %s %s %s %s %s\n", $1, g($2, 10), g($3, 10), f($4, 11), f($5, 10), f($6, 10), f($7, 10), f($8, 10) }' "$summary"
+awk 'NR == 1 { a = $4; b = $5; f = $1 } NR > 1 && a > 0 && b > 0 { printf "LIGGGHTS/mcdem at %d spheres over that at %d: %.2f (loop time), %.2f (CPU time); the goal is >= 0.90\n", $1, f, $4 / a, $5 / b }' "$summary"
 echo "(bench/scale.sh took $((SECONDS - start)) s)"
