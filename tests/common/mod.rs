@@ -321,18 +321,23 @@ pub fn failure(out: &std::process::Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
-/// Whether the section of the generated document `doc` between the markers `begin` and `end`
-/// differs from `table` (one row a line); with `MCDEM_BLESS=1` it is rewritten instead (false).
-/// The lines of a generated section of `doc`, between its `begin` and `end` markers.
-pub fn doc_section_lines(doc: &std::path::Path, begin: &str, end: &str) -> Vec<String> {
+/// The generated document `doc` cut at the markers `begin` and `end`: what comes before
+/// `begin`, the section between them, and what follows `end`.
+fn doc_parts(doc: &std::path::Path, begin: &str, end: &str) -> (String, String, String) {
     let text = std::fs::read_to_string(doc).unwrap();
     let name = doc.display();
-    let (_, rest) = text
+    let (head, rest) = text
         .split_once(begin)
         .unwrap_or_else(|| panic!("{name}: begin marker"));
-    let (section, _) = rest
+    let (section, tail) = rest
         .split_once(end)
         .unwrap_or_else(|| panic!("{name}: end marker"));
+    (head.into(), section.into(), tail.into())
+}
+
+/// The lines of a generated section of `doc`, between its `begin` and `end` markers.
+pub fn doc_section_lines(doc: &std::path::Path, begin: &str, end: &str) -> Vec<String> {
+    let (_, section, _) = doc_parts(doc, begin, end);
     section
         .lines()
         .filter(|l| !l.is_empty())
@@ -340,20 +345,16 @@ pub fn doc_section_lines(doc: &std::path::Path, begin: &str, end: &str) -> Vec<S
         .collect()
 }
 
+/// Whether the section of the generated document `doc` between the markers `begin` and `end`
+/// differs from `table` (one row a line); with `MCDEM_BLESS=1` it is rewritten instead (false).
 pub fn doc_section_is_stale(
     doc: &std::path::Path,
     begin: &str,
     end: &str,
     table: &[String],
 ) -> bool {
-    let text = std::fs::read_to_string(doc).unwrap();
-    let name = doc.display();
-    let (head, rest) = text
-        .split_once(begin)
-        .unwrap_or_else(|| panic!("{name}: begin marker"));
-    let (_, tail) = rest
-        .split_once(end)
-        .unwrap_or_else(|| panic!("{name}: end marker"));
+    let (head, section, tail) = doc_parts(doc, begin, end);
+    let text = format!("{head}{begin}{section}{end}{tail}");
     let fresh = format!("{head}{begin}\n{}\n{end}{tail}", table.join("\n"));
     if std::env::var_os("MCDEM_BLESS").is_some() {
         std::fs::write(doc, &fresh).unwrap();
