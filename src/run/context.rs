@@ -268,7 +268,11 @@ impl State {
 impl EvalContext for State {
     fn thermo(&self, keyword: &str) -> Result<f64, String> {
         let p = self.parts();
-        let elapsed_wall = || self.run.map_or(0.0, |r| r.clock.elapsed().as_secs_f64());
+        let elapsed_wall = || {
+            self.run
+                .and_then(|r| r.clock)
+                .map_or(0.0, |c| c.elapsed().as_secs_f64())
+        };
         let step = self.step() as f64;
         Ok(match keyword {
             "step" => step,

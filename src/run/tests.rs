@@ -189,6 +189,36 @@ fn ave_time_print_and_thermo_formats() {
     }
 }
 
+/// `cpu` is the time since the run's steps started, as in LIGGGHTS: 0 at the set-up's thermo
+/// line of every run (the neighbour build and first forces are not counted), then growing.
+#[test]
+fn thermo_cpu_starts_with_the_steps() {
+    let dir = temp_dir("cpu");
+    let deck = falling(&dir, "thermo_style custom step cpu\nrun 40\nrun 40\n");
+    let mut screen = Vec::new();
+    run_deck_text("cpu.in", &deck, &[], &opts(), &mut screen).unwrap();
+    let screen = String::from_utf8(screen).unwrap();
+    let rows: Vec<(u64, f64)> = screen
+        .lines()
+        .filter_map(|l| {
+            let w: Vec<&str> = l.split_whitespace().collect();
+            match w[..] {
+                [step, cpu] => Some((step.parse().ok()?, cpu.parse().ok()?)),
+                _ => None,
+            }
+        })
+        .collect();
+    let steps: Vec<u64> = rows.iter().map(|r| r.0).collect();
+    assert_eq!(steps, [0, 20, 40, 40, 60, 80], "{screen}");
+    for (k, &(step, cpu)) in rows.iter().enumerate() {
+        if k == 0 || k == 3 {
+            assert_eq!(cpu, 0.0, "the set-up line of step {step}: {screen}");
+        } else {
+            assert!(cpu > 0.0 && cpu >= rows[k - 1].1, "step {step}: {screen}");
+        }
+    }
+}
+
 #[test]
 fn errors_name_the_run_line_and_keep_the_output() {
     let dir = temp_dir("error");

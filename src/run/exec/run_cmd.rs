@@ -75,7 +75,7 @@ impl Executor<'_> {
             start: step0,
             stop,
             bounds,
-            clock,
+            clock: None,
         });
         let time0 = self.st.sim.as_ref().map_or(0.0, |x| x.time());
         let builds0 = self.st.sim.as_ref().map_or(0, |x| x.neighbor_builds());
@@ -120,6 +120,9 @@ impl Executor<'_> {
         // neighbour build, the first force evaluation, the first thermo line) is reported apart
         let setup = clock.elapsed();
         let loop_clock = Instant::now();
+        if let Some(run) = self.st.run.as_mut() {
+            run.clock = Some(loop_clock);
+        }
         let result = self.steps(s, r, n);
         if let Some(p) = self.progress.take() {
             p.finish();

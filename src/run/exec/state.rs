@@ -217,7 +217,9 @@ pub(crate) struct RunInfo {
     pub(crate) stop: u64,
     /// `start`/`stop` keywords (for ramp()).
     pub(crate) bounds: (u64, u64),
-    pub(crate) clock: Instant,
+    /// When the run's steps started (None during its set-up): the clock of the thermo keywords
+    /// `cpu`, `tpcpu`, `spcpu` and `cpuremain`, 0 at the set-up's thermo line as in LIGGGHTS.
+    pub(crate) clock: Option<Instant>,
 }
 
 /// Everything the commands build; also the [`EvalContext`] of formulas.
