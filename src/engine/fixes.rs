@@ -209,14 +209,14 @@ impl<'a> NveShare<'a> {
         }
     }
 
-    /// The share's first `len` particles (at most all of them), leaving the rest in `self`.
+    /// The share's first `len` particles, leaving the rest in `self`; panics if the share has
+    /// fewer (as slicing past the end does).
     pub(crate) fn take_front(&mut self, len: usize) -> NveShare<'a> {
         fn cut_shared<'a, X>(rest: &mut &'a [X], len: usize) -> &'a [X] {
             let (head, tail) = rest.split_at(len);
             *rest = tail;
             head
         }
-        let len = len.min(self.position.len());
         NveShare {
             group: cut_shared(&mut self.group, len),
             radius: cut_shared(&mut self.radius, len),
