@@ -206,13 +206,12 @@ fn parse_ns(screen: &str) -> Option<f64> {
     let mut work = 0.0;
     for line in screen.lines().filter(|l| l.starts_with("Loop time of")) {
         let w: Vec<&str> = line.split_whitespace().collect();
-        let (t, n, m) = (
-            w.get(3)?.parse::<f64>().ok()?,
-            w.get(8)?.parse::<f64>().ok()?,
-            w.get(11)?.parse::<f64>().ok()?,
-        );
-        total += t;
-        work += n * m;
+        let number = |k: usize| w.get(k).and_then(|v| v.parse::<f64>().ok());
+        // (a line of another form is skipped, not taken as the end of the figure)
+        if let (Some(t), Some(n), Some(m)) = (number(3), number(8), number(11)) {
+            total += t;
+            work += n * m;
+        }
     }
     if work > 0.0 {
         return Some(total / work * 1e9);
@@ -591,6 +590,9 @@ mod tests {
         // mcdem's own Loop time lines win over its summary (which includes the set-up)
         let both = format!("Loop time of 0.5 on 1 procs for 1000 steps with 100 atoms (5000 ns per particle-step)\n{m}");
         assert!((parse_ns(&both).unwrap() - 5000.0).abs() < 1e-9);
+        // a Loop time line of another form does not hide the others
+        let odd = format!("Loop time of ? on 1 procs\n{l}");
+        assert!((parse_ns(&odd).unwrap() - 20_000.0).abs() < 1e-9);
     }
 
     #[test]
