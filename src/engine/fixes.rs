@@ -184,14 +184,14 @@ pub(crate) fn front<'a, X>(rest: &mut &'a mut [X], len: usize) -> &'a mut [X] {
 /// that the team's fused end of a force evaluation can add the threads' buffers to a share
 /// before it integrates it; the integration only reads them.
 pub(crate) struct NveShare<'a> {
-    pub(crate) group: &'a [u32],
+    group: &'a [u32],
     pub(crate) radius: &'a [f64],
-    pub(crate) mass: &'a [f64],
+    mass: &'a [f64],
     pub(crate) force: &'a mut [Vector3<f64>],
     pub(crate) torque: &'a mut [Vector3<f64>],
-    pub(crate) position: &'a mut [Vector3<f64>],
-    pub(crate) velocity: &'a mut [Vector3<f64>],
-    pub(crate) omega: &'a mut [Vector3<f64>],
+    position: &'a mut [Vector3<f64>],
+    velocity: &'a mut [Vector3<f64>],
+    omega: &'a mut [Vector3<f64>],
 }
 
 impl<'a> NveShare<'a> {
