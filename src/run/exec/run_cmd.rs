@@ -413,13 +413,13 @@ fn thread_profile(
         }
     };
     format!(
-        "Threads: pair loop and mesh contacts {:.1} % of the loop time (the first thread waiting for the others {:.1} %), reduction {:.1} %, plane walls {:.1} %, the rest of the force evaluations {:.1} %, outside them (integration, neighbour lists, output) {:.1} %",
+        "Threads: pair loop and mesh contacts {:.1} % of the loop time, reduction {:.1} %, plane walls {:.1} %, the rest of the force evaluations {:.1} %, outside them (integration, neighbour lists, output) {:.1} %; the first thread waited for the others {:.1} % (in all team rounds)",
         pct(pairs),
-        pct(s(b.waited, a.waited)),
         pct(reduction),
         pct(walls),
         pct(passes - pairs - reduction - walls),
-        pct(loop_time - passes)
+        pct(loop_time - passes),
+        pct(s(b.waited, a.waited))
     )
 }
 
