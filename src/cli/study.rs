@@ -29,7 +29,7 @@ pub enum StudyKind {
         /// Output folder; finished runs in DIR/runs/ are reused when their command is the same
         #[arg(long)]
         out: PathBuf,
-        /// Runs at a time (each one thread of its own with the case's `threads = 1`) [1]
+        /// Runs at a time, 1 to 64 (each one thread of its own with the case's `threads = 1`)
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=64))]
         jobs: u16,
     },
