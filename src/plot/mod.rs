@@ -66,7 +66,12 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     } else {
         0.5 * lo.abs().max(1e-30)
     };
-    (lo - pad, hi + pad)
+    // Unpadded where the padding overflows (values near f64::MAX).
+    if (lo - pad).is_finite() && (hi + pad).is_finite() {
+        (lo - pad, hi + pad)
+    } else {
+        (lo, hi)
+    }
 }
 
 /// How [`save_styled`] draws a figure; the default is what [`save`] draws.
@@ -115,8 +120,9 @@ impl Ranged for TickedAxis {
     type ValueType = f64;
 
     fn map(&self, v: &f64, limit: (i32, i32)) -> i32 {
+        // Halved so that the span of values near f64::MAX does not overflow.
         let t = if self.hi > self.lo {
-            (v - self.lo) / (self.hi - self.lo)
+            (v / 2.0 - self.lo / 2.0) / (self.hi / 2.0 - self.lo / 2.0)
         } else {
             0.5
         };

@@ -42,13 +42,21 @@ pub fn axis_exponent(largest: f64) -> i32 {
 impl LinearAxis {
     /// The axis for the value range `lo..hi` (unscaled), with about `target` ticks.
     pub fn new(lo: f64, hi: f64, target: usize) -> LinearAxis {
-        let exponent = axis_exponent(lo.abs().max(hi.abs()));
+        // Clamped so that 10^-exponent stays finite for values near the ends of f64.
+        let exponent = axis_exponent(lo.abs().max(hi.abs())).clamp(-300, 300);
         let f = 10f64.powi(-exponent);
         let (a, b) = (lo * f, hi * f);
         let step = nice_step(b - a, target);
-        let first = (a / step).ceil() as i64;
-        let last = (b / step + 1e-9).floor() as i64;
-        let ticks = (first..=last).map(|k| k as f64 * step).collect();
+        let (first, last) = ((a / step).ceil(), (b / step + 1e-9).floor());
+        // No ticks where the range is not finite or would need more than a few hundred (the
+        // span of values near f64::MAX overflows): the curve is drawn, the axis unlabelled.
+        let ticks = if first.is_finite() && last.is_finite() && last - first <= 1000.0 {
+            (first as i64..=last as i64)
+                .map(|k| k as f64 * step)
+                .collect()
+        } else {
+            Vec::new()
+        };
         let decimals = (-(step.log10() + 1e-9).floor()).max(0.0) as usize;
         LinearAxis {
             exponent,
@@ -187,5 +195,21 @@ mod tests {
         assert_eq!(number(0.53), "0.5300");
         assert_eq!(number(-2.5e-5), "-2.500e-5");
         assert_eq!(number(123456.0), "123456");
+    }
+
+    #[test]
+    fn extreme_ranges_give_few_ticks_not_a_panic() {
+        // Values at the ends of f64 (a span that overflows, subnormals whose 10^-n overflows).
+        for (lo, hi) in [
+            (-f64::MAX, f64::MAX),
+            (-1e308, 1e308),
+            (1e-320, 2e-320),
+            (0.0, 5e-324),
+            (-f64::MAX, -1e300),
+        ] {
+            let a = LinearAxis::new(lo, hi, 8);
+            assert!(a.ticks.len() <= 1001, "{lo} {hi}: {} ticks", a.ticks.len());
+            assert!(a.ticks.iter().all(|t| t.is_finite()), "{lo} {hi}");
+        }
     }
 }
