@@ -5,7 +5,9 @@
 #[macro_use]
 mod common;
 
-use common::scratch;
+use common::{assert_one_line_failure, scratch};
+
+const LOOP: &str = "strain,stress\n0,0\n0.1,1\n0.2,2\n0.1,1\n0,0\n";
 
 #[test]
 fn plot_of_values_at_the_ends_of_f64_does_not_panic() {
@@ -33,5 +35,31 @@ fn plot_of_values_at_the_ends_of_f64_does_not_panic() {
             assert!(plot.exists(), "{name}.{ext}");
         }
     }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn compare_points_out_of_range_and_non_finite_cells() {
+    let d = scratch("cli-tables", "compare");
+    let good = d.join("good.csv");
+    std::fs::write(&good, LOOP).unwrap();
+    // Before: 0 silently became 2; 1e11 aborted (memory allocation of 800 GB failed).
+    for n in ["0", "1", "100000000000"] {
+        let out = mcdem_output!("compare", &good, &good, "--points", n);
+        assert_one_line_failure(&out, &["--points", n, "allowed 2..=1000000"]);
+    }
+    // A non-finite cell names its column and data row (before: "non-finite value in row 2").
+    let bad = d.join("bad.csv");
+    std::fs::write(&bad, "strain,stress\n0,0\n0.1,nan\n0.2,2\n").unwrap();
+    let out = mcdem_output!("compare", &good, &bad);
+    assert_one_line_failure(
+        &out,
+        &["bad.csv: column stress, data row 2: NaN is not a finite number"],
+    );
+    // Too few points on a branch names both files.
+    let one = d.join("one.csv");
+    std::fs::write(&one, "strain,stress\n0.1,5\n").unwrap();
+    let out = mcdem_output!("compare", &good, &one);
+    assert_one_line_failure(&out, &["good.csv against", "one.csv", "two points"]);
     let _ = std::fs::remove_dir_all(&d);
 }

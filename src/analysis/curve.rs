@@ -115,10 +115,15 @@ impl Table {
             x: self.rows.iter().map(|r| r[i]).collect(),
             y: self.rows.iter().map(|r| r[j]).collect(),
         };
-        if let Some(k) =
-            (0..curve.x.len()).find(|&k| !(curve.x[k].is_finite() && curve.y[k].is_finite()))
-        {
-            return Err(format!("{origin}: non-finite value in row {}", k + 1));
+        for (name, c, values) in [(x, i, &curve.x), (y, j, &curve.y)] {
+            if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+                return Err(format!(
+                    "{origin}: column {}, data row {}: {} is not a finite number",
+                    self.columns.get(c).map_or(name, String::as_str),
+                    k + 1,
+                    values[k]
+                ));
+            }
         }
         Ok(curve)
     }
@@ -210,6 +215,19 @@ mod tests {
         assert!(Table::parse("a,b\n1,2\n3\n", "r.csv")
             .unwrap_err()
             .contains("r.csv:3"));
+    }
+
+    #[test]
+    fn a_non_finite_value_names_its_column_and_row() {
+        let t = Table::parse("strain,stress,other\n0,0,nan\n0.1,inf,1\n", "n.csv").unwrap();
+        // A column the curve does not use may hold anything.
+        let e = t.curve("strain", "stress", "n.csv").unwrap_err();
+        assert_eq!(
+            e,
+            "n.csv: column stress, data row 2: inf is not a finite number"
+        );
+        let e = t.curve("1", "3", "n.csv").unwrap_err();
+        assert!(e.contains("column other, data row 1: NaN"), "{e}");
     }
 
     #[test]

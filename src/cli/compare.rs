@@ -28,7 +28,7 @@ pub struct CompareArgs {
     /// y column in the second file when it is named differently (default: --y)
     #[arg(long)]
     pub y2: Option<String>,
-    /// Points of the common grid per branch
+    /// Points of the common grid per branch (2 to 1000000)
     #[arg(long, default_value_t = 200)]
     pub points: usize,
     /// Overlay both curves in this .png or .svg file
@@ -43,8 +43,17 @@ fn print_branch(name: &str, m: &Metrics) {
     );
 }
 
+/// The largest `--points`: a finer grid than this resolves nothing a table file holds.
+pub const MAX_POINTS: usize = 1_000_000;
+
 /// Run `mcdem compare`.
 pub fn run(args: &CompareArgs) -> Result<(), String> {
+    if !(2..=MAX_POINTS).contains(&args.points) {
+        return Err(format!(
+            "--points {} is out of range: allowed 2..={MAX_POINTS}",
+            args.points
+        ));
+    }
     let ra = args.reference.display().to_string();
     let rb = args.other.display().to_string();
     let a = Table::load(&args.reference)?.curve(&args.x, &args.y, &ra)?;
@@ -53,7 +62,8 @@ pub fn run(args: &CompareArgs) -> Result<(), String> {
         args.y2.as_deref().unwrap_or(&args.y),
         &rb,
     )?;
-    let (loading, unloading) = compare_curves(&a, &b, args.points)?;
+    let (loading, unloading) =
+        compare_curves(&a, &b, args.points).map_err(|e| format!("{ra} against {rb}: {e}"))?;
     println!("reference: {ra}\ncompared:  {rb}");
     print_branch("loading", &loading);
     match &unloading {
