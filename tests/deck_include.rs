@@ -76,3 +76,37 @@ fn deck_include_reports_a_bad_material_file() {
     common::assert_one_line_failure(&out, &["bad.toml", "youngsModulus"]);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn deck_include_refuses_one_name_for_two_variables() {
+    let material = common::repo().join("inputs/materials/mcc-a.toml");
+    // A second `variable a index` is ignored by LIGGGHTS: β would scale the modulus.
+    let out = mcdem_output!(
+        "deck-include",
+        &material,
+        "--beta-variable",
+        "a",
+        "--scale-variable",
+        "a"
+    );
+    common::assert_one_line_failure(&out, &["--beta-variable", "--scale-variable", "'a'"]);
+    let out = mcdem_output!(
+        "deck-include",
+        &material,
+        "--density-variable",
+        "rho",
+        "--beta-variable",
+        "rho"
+    );
+    common::assert_one_line_failure(&out, &["--density-variable", "--beta-variable", "'rho'"]);
+    // `variable youngs equal E*${youngs}` would refer to itself.
+    let out = mcdem_output!("deck-include", &material, "--scale-variable", "youngs");
+    common::assert_one_line_failure(&out, &["--scale-variable", "youngs"]);
+    // Without --scale-variable no `youngs` is written: the name is free.
+    let out = mcdem_output!("deck-include", &material, "--beta-variable", "youngs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

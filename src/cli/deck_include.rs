@@ -167,6 +167,33 @@ pub fn property_lines(set: &MaterialSet, opts: &IncludeOptions) -> String {
     s
 }
 
+/// The variables the include defines must differ, and none may be `youngs`, the variable the
+/// scaled modulus goes through: a second `variable NAME index` is ignored by LIGGGHTS (the
+/// first value stays) and `variable youngs equal E*${youngs}` refers to itself.
+fn check_distinct(args: &DeckIncludeArgs) -> Result<(), String> {
+    let given: Vec<(&str, &str)> = [
+        ("--beta-variable", &args.beta_variable),
+        ("--density-variable", &args.density_variable),
+        ("--scale-variable", &args.scale_variable),
+    ]
+    .into_iter()
+    .filter_map(|(what, n)| n.as_deref().map(|n| (what, n)))
+    .collect();
+    for (k, (what, name)) in given.iter().enumerate() {
+        if let Some((other, _)) = given[..k].iter().find(|(_, n)| n == name) {
+            return Err(format!(
+                "{other} and {what} are both '{name}': each variable needs its own name"
+            ));
+        }
+        if args.scale_variable.is_some() && *name == "youngs" {
+            return Err(format!(
+                "{what} 'youngs': with --scale-variable the include defines 'variable youngs equal E*${{...}}' itself; choose another name"
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Run `mcdem deck-include`.
 pub fn run(args: &DeckIncludeArgs) -> Result<(), String> {
     for (what, name) in [
@@ -178,6 +205,7 @@ pub fn run(args: &DeckIncludeArgs) -> Result<(), String> {
             check_name(n, what)?;
         }
     }
+    check_distinct(args)?;
     let set =
         MaterialSet::load(&args.material, Exponent::ThreeHalves).map_err(|e| e.to_string())?;
     let source = args.material.display().to_string();
