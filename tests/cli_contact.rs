@@ -168,3 +168,39 @@ fn bad_arguments_fail_clearly_and_write_nothing() {
     let out = contact(&bad, &["--radius", "1e-4", "--path", "0,1e-6"], &csv);
     assert!(common::failure(&out).contains("foo"));
 }
+
+#[test]
+fn bad_flag_values_are_named_as_flags() {
+    let dir = scratch("cli", "flags");
+    let csv = dir.join("never.csv");
+    let material = root().join("inputs/materials/mcc-a.toml");
+    let base = ["--radius", "1e-4", "--path", "0,1e-6"];
+    // A NaN trace is the flag's fault, not the law's (before: "non-finite contact force").
+    for flag in ["--trace-i", "--trace-j"] {
+        let out = contact(&material, &[&base[..], &[flag, "nan"]].concat(), &csv);
+        common::assert_one_line_failure(&out, &[flag, "NaN", "finite"]);
+    }
+    // --beta is not the material file's value (before: "mcc-a.toml: parameter
+    // multicontactPrefactor = inf").
+    let out = contact(&material, &[&base[..], &["--beta", "inf"]].concat(), &csv);
+    let err = common::failure(&out);
+    assert!(
+        err.contains("--beta = inf") && !err.contains("mcc-a.toml"),
+        "{err}"
+    );
+    // A tiny increment: the step count in a short number, not a saturated integer and the
+    // increment in 300 decimals.
+    let out = contact(
+        &material,
+        &[&base[..], &["--increment", "1e-300"]].concat(),
+        &csv,
+    );
+    let err = common::failure(&out);
+    assert!(
+        err.contains("steps of --increment 1e-300 m")
+            && err.contains("e293 steps")
+            && err.len() < 200,
+        "{err}"
+    );
+    assert!(!csv.exists());
+}

@@ -137,14 +137,27 @@ pub fn run(args: &ContactArgs) -> Result<(), String> {
             return Err(format!("{name} = {r} must be a positive radius in m"));
         }
     }
+    for (name, t) in [("--trace-i", args.trace_i), ("--trace-j", args.trace_j)] {
+        if !t.is_finite() {
+            return Err(format!("{name} = {t} must be a finite stress trace in Pa"));
+        }
+    }
+    if let Some(beta) = args.beta {
+        if !(beta.is_finite() && beta >= 0.0) {
+            return Err(format!(
+                "--beta = {beta} is out of range: allowed >= 0 (finite)"
+            ));
+        }
+    }
     let travel: f64 = args.path.windows(2).map(|w| (w[1] - w[0]).abs()).sum();
-    let steps = (travel / args.increment).ceil() as usize;
-    if steps > MAX_STEPS {
+    let steps = (travel / args.increment).ceil();
+    if steps > MAX_STEPS as f64 {
         return Err(format!(
-            "the path needs {steps} steps of {} m (more than {MAX_STEPS}): use a larger --increment",
+            "the path needs {steps:e} steps of --increment {:e} m (at most {MAX_STEPS}): use a larger --increment",
             args.increment
         ));
     }
+    let steps = steps as usize;
     let mut options = Options::default();
     for (row, value) in [
         (OVERLAP_EXPONENT, &args.exponent),
