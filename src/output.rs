@@ -13,6 +13,18 @@ pub struct AtomicFile {
     writer: Option<BufWriter<File>>,
 }
 
+/// `std::fs::create_dir_all`, with an error that says which part of `dir` is a file where a
+/// folder is needed (the system's own message is "File exists" or "Not a directory").
+pub fn create_folder(dir: &Path) -> io::Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| match dir.ancestors().find(|a| a.is_file()) {
+        Some(file) => io::Error::new(
+            e.kind(),
+            format!("{} is a file, not a folder", file.display()),
+        ),
+        None => e,
+    })
+}
+
 /// The temporary name used for `target`: `.NAME.tmp-PID.EXT` in the same folder (the extension
 /// is kept so that format-sniffing writers such as image encoders still work).
 pub fn temporary_path(target: &Path) -> PathBuf {

@@ -211,6 +211,24 @@ fn missing_file() {
     );
 }
 
+/// An output file whose folder is a file: the message says which (before: "File exists").
+#[test]
+fn output_folder_that_is_a_file() {
+    let text = deck(
+        "0.3",
+        "1e-8",
+        "fix p2 all print 10 \"x\" file notes.txt/p2.txt screen no",
+    );
+    let m = fails(
+        "folder-is-a-file",
+        &text,
+        &[("notes.txt", "a file\n")],
+        &line_of(&text, "fix p2"),
+        "notes.txt is a file, not a folder",
+    );
+    assert!(!m.contains("File exists"), "{m}");
+}
+
 #[test]
 fn too_large_time_step() {
     // 1e-4 s is several times the Rayleigh time step of these spheres (1.3e-5 s).

@@ -192,7 +192,7 @@ pub fn calibrate(case: &Case, opts: &Options) -> Result<(), String> {
         }
     };
     let jobs = opts.jobs.unwrap_or(case.search.jobs).max(1);
-    std::fs::create_dir_all(&opts.out)
+    crate::output::create_folder(&opts.out)
         .map_err(|e| format!("cannot create {}: {e}", opts.out.display()))?;
     let mut runner = Runner::new(case, exe, &opts.out, jobs)?;
     let method = case.method();

@@ -584,7 +584,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), String> {
     let text = report(&curve, &analysis, args, &origin);
     print!("{text}");
     if let Some(dir) = &args.out_dir {
-        std::fs::create_dir_all(dir)
+        crate::output::create_folder(dir)
             .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
         let name = args.name.clone().unwrap_or_else(|| {
             args.csv

@@ -118,7 +118,7 @@ pub fn run(args: &PackArgs) -> Result<(), String> {
         material.name, args.edge, args.fraction, args.psd, truncated.lower, truncated.upper, expected, args.seed
     );
     let packing = build_packing(&spec)?;
-    std::fs::create_dir_all(&args.out_dir)
+    crate::output::create_folder(&args.out_dir)
         .map_err(|e| format!("cannot create {}: {e}", args.out_dir.display()))?;
     if !(args.z_margin.is_finite() && args.z_margin >= 0.0) {
         return Err(format!(

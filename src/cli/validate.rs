@@ -43,7 +43,7 @@ pub fn run(args: &ValidateArgs) -> Result<(), String> {
             .collect(),
         require_liggghts: true,
     };
-    std::fs::create_dir_all(&args.out)
+    crate::output::create_folder(&args.out)
         .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     let mut reports = Vec::new();
     for case in &args.cases {

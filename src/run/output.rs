@@ -34,7 +34,7 @@ impl PartialFile {
     pub fn create(path: &Path, append: bool) -> io::Result<PartialFile> {
         let tmp = partial_path(path);
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir)?;
+            crate::output::create_folder(dir)?;
         }
         if append && path.exists() {
             std::fs::copy(path, &tmp)?;
@@ -103,7 +103,7 @@ impl LiveFile {
     /// Open `path` (truncated, or appended to with `append`); its folder is created if needed.
     pub fn create(path: &Path, append: bool) -> io::Result<LiveFile> {
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir)?;
+            crate::output::create_folder(dir)?;
         }
         let file = OpenOptions::new()
             .create(true)

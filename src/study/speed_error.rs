@@ -381,7 +381,8 @@ pub fn study(case: &Case, opts: &Options) -> Result<Vec<Row>, String> {
         }
     };
     let runs = opts.out.join("runs");
-    std::fs::create_dir_all(&runs).map_err(|e| format!("cannot create {}: {e}", runs.display()))?;
+    crate::output::create_folder(&runs)
+        .map_err(|e| format!("cannot create {}: {e}", runs.display()))?;
     let load_before = load_average();
     if let Some(e) = &case.ensemble {
         return super::ensemble::study(case, e, &exe, &runs, &opts.out, load_before, opts.jobs);
