@@ -86,6 +86,18 @@ pub fn run(args: &PackArgs) -> Result<(), String> {
             args.edge
         ));
     }
+    if !(args.z_margin.is_finite() && args.z_margin >= 0.0) {
+        return Err(format!(
+            "--z-margin = {} must be a length >= 0 in m",
+            args.z_margin
+        ));
+    }
+    if args.name.is_empty() || args.name.contains(['/', '\\']) {
+        return Err(format!(
+            "--name '{}': a base name of files, not empty and without folders (the folder is --out-dir)",
+            args.name
+        ));
+    }
     let distribution = match args.psd.as_str() {
         "rrsb" => Distribution::rrsb(psd.x10, psd.x90)?,
         _ => Distribution::two_piece_lognormal(psd.x10, psd.x50, psd.x90)?,
@@ -120,12 +132,6 @@ pub fn run(args: &PackArgs) -> Result<(), String> {
     let packing = build_packing(&spec)?;
     crate::output::create_folder(&args.out_dir)
         .map_err(|e| format!("cannot create {}: {e}", args.out_dir.display()))?;
-    if !(args.z_margin.is_finite() && args.z_margin >= 0.0) {
-        return Err(format!(
-            "--z-margin = {} must be a length >= 0 in m",
-            args.z_margin
-        ));
-    }
     let file = |suffix: &str| args.out_dir.join(format!("{}{suffix}", args.name));
     let margin = nalgebra::Vector3::new(0.0, 0.0, args.z_margin);
     let title = format!(

@@ -103,6 +103,10 @@ fn engine_error(e: EngineError) -> String {
     format!("packing: {e}")
 }
 
+/// The most particles a packing may have (the growth would run for days beyond; the memory
+/// of far larger counts is more than a machine has).
+pub const MAX_PARTICLES: usize = 1_000_000;
+
 /// Build a packing as specified (deterministic for a given seed).
 pub fn build_packing(spec: &PackSpec) -> Result<Packing, String> {
     if !(spec.solid_fraction > 0.0 && spec.solid_fraction < 0.74) {
@@ -124,6 +128,11 @@ pub fn build_packing(spec: &PackSpec) -> Result<Packing, String> {
         .unwrap_or_else(|| spec.psd.count(volume, spec.solid_fraction).round() as usize);
     if count == 0 {
         return Err("the size distribution gives no particle in this box".into());
+    }
+    if count > MAX_PARTICLES {
+        return Err(format!(
+            "{count} particles (from --count, or what the size distribution gives in this box) is out of range: allowed 1..={MAX_PARTICLES}"
+        ));
     }
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(spec.seed);
     let diameters = spec.psd.sample_diameters(count, &mut rng);
