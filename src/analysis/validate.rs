@@ -87,6 +87,9 @@ pub struct Case {
 fn default_engines() -> Vec<String> {
     vec!["mcdem".into(), "liggghts".into()]
 }
+/// The most LIGGGHTS MPI ranks a case may ask for.
+pub const MAX_RANKS: u32 = 256;
+
 fn default_ranks() -> Vec<u32> {
     vec![1]
 }
@@ -129,6 +132,26 @@ impl Case {
                     path.display()
                 ));
             }
+        }
+        // Checked before any run: a bad value would otherwise show only after the engines ran
+        // (or start an MPI job of that many ranks).
+        let bad = |what: String| Err(format!("{}: {what}", path.display()));
+        if case.engines.is_empty() && case.same_as.is_empty() {
+            return bad("engines = []: the case runs no engine (allowed: mcdem, liggghts)".into());
+        }
+        if case.y.is_empty() {
+            return bad("y = []: name at least one column to compare".into());
+        }
+        if let Some(r) = case.ranks.iter().find(|r| !(1..=MAX_RANKS).contains(*r)) {
+            return bad(format!(
+                "ranks: {r} is out of range: allowed 1..={MAX_RANKS}"
+            ));
+        }
+        if let Some(t) = case.tolerance.filter(|t| !(t.is_finite() && *t >= 0.0)) {
+            return bad(format!("tolerance = {t} is out of range: allowed >= 0"));
+        }
+        if let Some(r) = case.r2.filter(|r| !(*r > 0.0 && *r <= 1.0)) {
+            return bad(format!("r2 = {r} is out of range: allowed (0, 1]"));
         }
         Ok(case)
     }
@@ -529,6 +552,55 @@ pub fn csv_report(reports: &[CaseReport]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Values no run can satisfy are refused when the case is read, before any engine runs.
+    #[test]
+    fn bad_case_values_are_refused_at_load() {
+        let dir = std::env::temp_dir().join(format!("mcdem-validate-case-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("c.toml");
+        let good = "deck = \"d.in\"\noutput = \"o.txt\"\nx = \"step\"\ny = [\"f\"]\nengines = [\"mcdem\", \"liggghts\"]\nranks = [1, 2]\ncompare = \"series\"\ntolerance = 1e-9\n";
+        std::fs::write(&path, good).unwrap();
+        assert!(Case::load(&path).is_ok());
+        for (from, to, says) in [
+            (
+                "ranks = [1, 2]",
+                "ranks = [0]",
+                "ranks: 0 is out of range: allowed 1..=256",
+            ),
+            (
+                "ranks = [1, 2]",
+                "ranks = [1, 100000]",
+                "ranks: 100000 is out of range",
+            ),
+            (
+                "tolerance = 1e-9",
+                "tolerance = nan",
+                "tolerance = NaN is out of range",
+            ),
+            (
+                "tolerance = 1e-9",
+                "tolerance = -1",
+                "tolerance = -1 is out of range",
+            ),
+            ("y = [\"f\"]", "y = []", "y = []"),
+            (
+                "engines = [\"mcdem\", \"liggghts\"]",
+                "engines = []",
+                "runs no engine",
+            ),
+            (
+                "compare = \"series\"\ntolerance = 1e-9",
+                "compare = \"curve\"\nr2 = 2",
+                "r2 = 2 is out of range: allowed (0, 1]",
+            ),
+        ] {
+            std::fs::write(&path, good.replace(from, to)).unwrap();
+            let e = Case::load(&path).unwrap_err();
+            assert!(e.contains("c.toml: ") && e.contains(says), "{to}: {e}");
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn commands_name_no_folder_of_the_machine() {
