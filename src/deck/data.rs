@@ -53,7 +53,17 @@ pub fn read_data_file(path: &Path) -> Result<DataFile, String> {
         .map_err(|e| format!("cannot read data file {}: {e}", path.display()))?;
     let text = super::script::decode_text(&bytes)
         .map_err(|(line, e)| format!("{}:{line}: {e}", path.display()))?;
-    parse_data(&text).map_err(|e| format!("{}:{e}", path.display()))
+    parse_data(&text).map_err(|e| at_file(&path.display().to_string(), &e))
+}
+
+/// `FILE:LINE: message` for a [`parse_data`] error that starts with its line number,
+/// `FILE: message` for one about the whole file.
+pub fn at_file(file: &str, e: &str) -> String {
+    if e.starts_with(|c: char| c.is_ascii_digit()) {
+        format!("{file}:{e}")
+    } else {
+        format!("{file}: {e}")
+    }
 }
 
 const SECTIONS: &[&str] = &[
@@ -177,6 +187,8 @@ pub fn parse_data(text: &str) -> Result<DataFile, String> {
     let mut atoms: Vec<DataAtom> = Vec::new();
     let mut index: HashMap<u64, usize> = HashMap::new();
     let mut have_velocities = false;
+    // The last section read and the header count that gave its lines.
+    let mut previous: Option<(&str, usize)> = None;
     // Sections.
     while k < lines.len() {
         let (n, l) = lines[k];
@@ -191,11 +203,27 @@ pub fn parse_data(text: &str) -> Result<DataFile, String> {
             "Velocities" => natoms,
             "Masses" => ntypes,
             _ => {
-                return Err(format!(
-                    "{n}: section '{section}' is not supported (only Atoms, Velocities, Masses)"
-                ))
+                let numbers = l
+                    .split_whitespace()
+                    .next()
+                    .is_some_and(|w| w.parse::<f64>().is_ok());
+                return Err(match previous {
+                    // A row past the count: the header's count is smaller than the section.
+                    Some((prev, rows)) if numbers => format!(
+                        "{n}: a line of numbers after the {rows} lines of section {prev}: the header declares {} but the section has more lines ('{l}')",
+                        if prev == "Masses" {
+                            format!("{ntypes} atom types")
+                        } else {
+                            format!("{natoms} atoms")
+                        }
+                    ),
+                    _ => format!(
+                        "{n}: section '{section}' is not supported (only Atoms, Velocities, Masses)"
+                    ),
+                });
             }
         };
+        previous = Some((section, rows));
         // Rows follow after one (usually blank) line.
         k += 1;
         while k < lines.len() && lines[k].1.is_empty() {
@@ -249,7 +277,12 @@ pub fn parse_data(text: &str) -> Result<DataFile, String> {
                     if w.len() == 10 {
                         for d in 0..3 {
                             image[d] = w[7 + d].parse().map_err(|_| {
-                                format!("{m}: image flag '{}' is not an integer", w[7 + d])
+                                format!(
+                                    "{m}: image flag '{}' is not an integer in {}..={}",
+                                    w[7 + d],
+                                    i32::MIN,
+                                    i32::MAX
+                                )
                             })?;
                         }
                     }
@@ -432,6 +465,26 @@ Velocities
     }
 
     #[test]
+    fn errors_about_the_whole_file_read_as_a_sentence() {
+        let dir = std::env::temp_dir().join(format!("mcdem-data-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("a.data");
+        std::fs::write(&path, "title\n").unwrap();
+        let e = read_data_file(&path).unwrap_err();
+        assert!(
+            e.ends_with("a.data: the header has no 'N atoms' line"),
+            "{e}"
+        );
+        std::fs::write(&path, GOOD.replace("2 1 2e-4", "2 2 2e-4")).unwrap();
+        let e = read_data_file(&path).unwrap_err();
+        assert!(
+            e.ends_with("a.data:13: atom type 2 is outside 1..1 ('atom types' in the header)"),
+            "{e}"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
     fn masses_section_is_ignored() {
         let t = GOOD.replace("Atoms # granular", "Masses\n\n1 1.0\n\nAtoms");
         assert_eq!(parse_data(&t).unwrap().atoms.len(), 2);
@@ -463,6 +516,18 @@ Velocities
                 " 1 atom types",
                 " 1 atom types\n 4 wombats",
                 "unknown header line '4 wombats'",
+            ),
+            // More rows than the header's count (before: "section '1 1 2e-4 ...' is not
+            // supported").
+            (
+                "2 atoms",
+                "1 atoms",
+                "14: a line of numbers after the 1 lines of section Atoms: the header declares 1 atoms but the section has more lines",
+            ),
+            (
+                "-1e-4 0 0 0 1 -1",
+                "-1e-4 0 0 0 99999999999 -1",
+                "image flag '99999999999' is not an integer in -2147483648..=2147483647",
             ),
         ];
         for (from, to, says) in cases {
