@@ -196,6 +196,7 @@ pub fn parse_restart(bytes: &[u8]) -> Result<RestartFile, String> {
     let mut masks: Vec<(u64, u32)> = Vec::new();
     let mut offset = 0;
     let mut data = None;
+    let mut data_line = 0;
     for (k, line) in text.split_inclusive('\n').enumerate() {
         let n = k + 1;
         offset += line.len();
@@ -278,13 +279,21 @@ pub fn parse_restart(bytes: &[u8]) -> Result<RestartFile, String> {
             }
             "data" => {
                 data = Some(&text[offset..]);
+                data_line = n;
                 break;
             }
             _ => return Err(bad("unknown record")),
         }
     }
     let data = data.ok_or("no 'data' line (the file is cut short)")?;
-    r.data = parse_data(data).map_err(|e| format!("in its data part: {e}"))?;
+    r.data = parse_data(data).map_err(|e| {
+        // The data part's line numbers are counted from the line after 'data'.
+        let digits = e.bytes().take_while(u8::is_ascii_digit).count();
+        match (e[..digits].parse::<usize>(), e[digits..].strip_prefix(": ")) {
+            (Ok(m), Some(rest)) => format!("line {}: {rest} (in its data part)", data_line + m),
+            _ => format!("in its data part: {e}"),
+        }
+    })?;
     if r.dt.is_nan() || r.dt <= 0.0 {
         return Err("no positive 'dt' record".into());
     }
@@ -370,5 +379,16 @@ mod tests {
         assert!(e.starts_with("line 2: expected an integer"), "{e}");
         let e = parse_restart(format!("{MAGIC}\nfoo 1\n").as_bytes()).unwrap_err();
         assert!(e.contains("unknown record"), "{e}");
+        // An error in the data part names the file's line, not the data part's.
+        let e = parse_restart(
+            format!("{MAGIC}\nstep 3\ndt 1e-5\ndata\ntitle\n\n1 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms\n\n1 1 0.1 1000 0.5 0.5\n")
+                .as_bytes(),
+        )
+        .unwrap_err();
+        assert!(
+            e.starts_with("line 15: an Atoms line has 7 values")
+                && e.ends_with("(in its data part)"),
+            "{e}"
+        );
     }
 }
