@@ -82,7 +82,13 @@ impl<'a> Args<'a> {
     }
     pub(super) fn u64(&mut self, what: &str) -> Result<u64, String> {
         let w = self.word(what)?;
-        parse_count(w).ok_or_else(|| format!("{what}: expected a non-negative integer, got '{w}'"))
+        parse_count(w).ok_or_else(|| {
+            if !w.is_empty() && w.bytes().all(|b| b.is_ascii_digit()) {
+                format!("{what}: {w} is out of range: allowed 0..={}", u64::MAX)
+            } else {
+                format!("{what}: expected a non-negative integer, got '{w}'")
+            }
+        })
     }
     /// A number of atom types, 1..=[`MAX_ATOM_TYPES`].
     pub(super) fn atom_types(&mut self, what: &str) -> Result<usize, String> {
