@@ -82,6 +82,35 @@ fn liggghts_switches_in_any_order_with_a_log() {
     assert!(log.contains("left: 1 of 2\n"), "{log}");
 }
 
+/// `-log` (or the `log` command) naming the deck or an include being read would overwrite it
+/// with the screen: refused, and the deck is left as it was.
+#[test]
+fn a_log_file_that_is_the_deck_is_refused() {
+    let d = dir("cmdline-log-deck");
+    let text = deck();
+    std::fs::write(d.join("deck.in"), &text).unwrap();
+    let (ok, _, stderr) = mcdem(&d, "run deck.in --progress off -var m 2 -log deck.in");
+    assert!(!ok);
+    assert!(
+        stderr.contains("-log") && stderr.contains("is the input script deck.in"),
+        "{stderr}"
+    );
+    assert_eq!(std::fs::read_to_string(d.join("deck.in")).unwrap(), text);
+    std::fs::write(d.join("more.in"), "log ./more.in append\n").unwrap();
+    let included = text.replace("echo none\n", "echo none\ninclude more.in\n");
+    std::fs::write(d.join("deck.in"), &included).unwrap();
+    let (ok, _, stderr) = mcdem(&d, "run deck.in --progress off -var m 2");
+    assert!(!ok);
+    assert!(
+        stderr.contains("more.in:1:") && stderr.contains("is the input script more.in"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(d.join("more.in")).unwrap(),
+        "log ./more.in append\n"
+    );
+}
+
 #[test]
 fn log_command_switches_the_file_and_errors_reach_it() {
     let d = dir("cmdline-log-command");

@@ -49,6 +49,11 @@ impl Interpreter {
         Self::new(script, vars)
     }
 
+    /// The names of the script files being read: the deck and the includes open now.
+    pub fn scripts(&self) -> impl Iterator<Item = &str> {
+        self.frames.iter().map(|f| &*f.script.name)
+    }
+
     /// Interpret script text (`name` is used in messages).
     pub fn from_text(name: &str, text: &str, vars: &[(String, String)]) -> Result<Self, DeckError> {
         Self::new(Script::from_text(name, text), vars)

@@ -141,6 +141,20 @@ impl<'w> Executor<'w> {
             let _ = old.flush();
         }
         if let Some(path) = path {
+            // The log would overwrite (or grow) the deck or an include being read.
+            let same = |script: &str| match (
+                path.canonicalize(),
+                std::path::Path::new(script).canonicalize(),
+            ) {
+                (Ok(a), Ok(b)) => a == b,
+                _ => false,
+            };
+            if let Some(script) = self.interp.scripts().find(|s| same(s)) {
+                return Err(format!(
+                    "the log file {} is the input script {script}, which it would overwrite; choose another name",
+                    path.display()
+                ));
+            }
             let file = std::fs::OpenOptions::new()
                 .create(true)
                 .write(true)
