@@ -330,8 +330,22 @@ fn parse_binary_stl(bytes: &[u8]) -> Vec<[Vector3<f64>; 3]> {
 }
 
 fn parse_ascii_stl(bytes: &[u8]) -> Result<Vec<[Vector3<f64>; 3]>, EngineError> {
-    let text = std::str::from_utf8(bytes)
-        .map_err(|_| EngineError::Mesh("neither binary STL nor ASCII text".into()))?;
+    let text = std::str::from_utf8(bytes).map_err(|_| {
+        EngineError::Mesh(if bytes.len() >= 84 {
+            // Binary by its content, but the size does not match its triangle count.
+            let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64;
+            format!(
+                "neither ASCII text nor a whole binary STL: the binary header gives {n} triangles, which take 84 + 50·{n} = {} bytes, but the file has {} (cut short, or not an STL file?)",
+                84 + 50 * n,
+                bytes.len()
+            )
+        } else {
+            format!(
+                "neither ASCII text nor a binary STL (a binary STL has at least 84 bytes, this file {})",
+                bytes.len()
+            )
+        })
+    })?;
     let mesh_err = |line: usize, m: String| EngineError::Mesh(format!("line {line}: {m}"));
     let mut lines = text.lines().enumerate();
     // `solid NAME`: the name is the rest of the first non-blank line.
@@ -521,6 +535,20 @@ mod tests {
         for cut in 1..lines.len() {
             let e = TriMesh::from_stl_bytes(lines[..cut].join("\n").as_bytes()).unwrap_err();
             assert!(e.to_string().contains("truncated"), "{cut}: {e}");
+        }
+        // A binary STL cut short or with bytes after its triangles: the message gives the
+        // header's count, the size it implies and the file's.
+        let binary = m.to_binary_stl();
+        for bytes in [
+            &binary[..binary.len() - 30],
+            &[&binary[..], b"\xffjunk"].concat(),
+        ] {
+            let e = TriMesh::from_stl_bytes(bytes).unwrap_err().to_string();
+            let expect = format!(
+                "12 triangles, which take 84 + 50·12 = 684 bytes, but the file has {}",
+                bytes.len()
+            );
+            assert!(e.contains(&expect), "{e}");
         }
     }
 }
