@@ -109,7 +109,7 @@ impl Particles {
         }
         if !(p.radius > 0.0 && p.radius.is_finite() && p.mass > 0.0 && p.mass.is_finite()) {
             return Err(EngineError::Config(format!(
-                "particle {}: radius ({} m) and mass ({} kg) must be positive and finite",
+                "particle {}: radius ({:e} m) and mass ({:e} kg) must be positive and finite",
                 p.id, p.radius, p.mass
             )));
         }
@@ -217,5 +217,19 @@ mod tests {
         assert_eq!(p.radius, vec![3e-3, 1e-3, 2e-3]);
         assert_eq!(p.image, vec![[2, -2, 4], [0, 0, 0], [1, -1, 2]]);
         assert_eq!(p.index_of(3), Some(0));
+    }
+
+    /// A tiny radius is written as a number one can read (before: 300 decimals).
+    #[test]
+    fn a_bad_radius_is_written_short() {
+        let mut p = Particles::of(std::iter::empty());
+        let e = p
+            .push(&ParticleSpec::new(7, 1, 5e-301, 0.0, Vector3::zeros()))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("particle 7: radius (5e-301 m) and mass (0e0 kg)"),
+            "{e}"
+        );
     }
 }
