@@ -250,6 +250,16 @@ fn broken_cases_stop_with_one_line() {
         stderr.contains("bad.toml: [[target]] 1 (target1): mapping: 'strain' is not one of strain_eng, strain_true, strain_current, strain_die, density_nominal, density_corrected"),
         "{stderr}"
     );
+    // A deck that cannot be read is named before any evaluation runs (before: the first
+    // evaluations ran and failed, "every first evaluation failed").
+    let missing = case_text(point, "").replace(DECK, "no-such-deck.in");
+    std::fs::write(&case, missing.replace("\"strain\"", "\"strain_current\"")).unwrap();
+    let (ok, stdout, stderr) = calibrate(&case, &dir.join("out"));
+    assert!(!ok && !stdout.contains("eval "), "{stdout}");
+    assert!(
+        stderr.contains("bad.toml: deck = 'no-such-deck.in': No such file"),
+        "{stderr}"
+    );
     // A target beyond the runs' largest strain: the first evaluations fail, the search stops
     // with the reason instead of running on.
     let _heavy = HEAVY.lock().unwrap_or_else(|e| e.into_inner());

@@ -185,6 +185,7 @@ pub fn fit(case: &Case, runner: &mut Runner) -> Result<Fit, String> {
 
 /// `mcdem calibrate`: fit, sensitivity, outputs, optional LIGGGHTS confirmation.
 pub fn calibrate(case: &Case, opts: &Options) -> Result<(), String> {
+    crate::study::case::check_deck(&case.file, &case.deck)?;
     let exe = match &opts.exe {
         Some(e) => e.clone(),
         None => {

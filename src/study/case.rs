@@ -198,6 +198,24 @@ pub fn read_case_file(path: &Path) -> Result<String, String> {
         .map_err(|e| format!("cannot read case file {}: {e}", path.display()))
 }
 
+/// The case's `deck` must be a file that can be read, checked before any run starts (a study or
+/// a calibration would otherwise start every run, and each would fail alike).
+pub fn check_deck(case_file: &Path, deck: &Path) -> Result<(), String> {
+    let why = match std::fs::metadata(deck) {
+        Ok(m) if m.is_file() => match std::fs::File::open(deck) {
+            Ok(_) => return Ok(()),
+            Err(e) => e.to_string(),
+        },
+        Ok(_) => "a folder, not a deck file".to_string(),
+        Err(e) => e.to_string(),
+    };
+    Err(format!(
+        "{}: deck = '{}': {why}",
+        case_file.display(),
+        deck.display()
+    ))
+}
+
 impl Case {
     /// Read the case file at `path`.
     pub fn load(path: &Path) -> Result<Case, String> {
@@ -433,6 +451,18 @@ nload = [75000, 37500]
         assert!(e(&ens("var = \"escale\"\nvalues = [\"1\", \"1\"]")).contains("given twice"));
         assert!(e(&ens("var = \"dt\"\nvalues = [\"1\", \"2\"]")).contains("would not differ"));
         assert!(e(&ens("var = \"out\"\nvalues = [\"a\", \"b\"]")).contains("output prefix"));
+    }
+
+    #[test]
+    fn a_deck_that_cannot_be_read_is_named_with_the_case() {
+        let dir = std::env::temp_dir();
+        let e = check_deck(Path::new("c.toml"), &dir).unwrap_err();
+        assert!(
+            e.starts_with("c.toml: deck = '") && e.ends_with("a folder, not a deck file"),
+            "{e}"
+        );
+        let e = check_deck(Path::new("c.toml"), &dir.join("mcdem-no-such-deck.in")).unwrap_err();
+        assert!(e.contains("mcdem-no-such-deck.in': No such file"), "{e}");
     }
 
     #[test]

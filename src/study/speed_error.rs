@@ -374,6 +374,7 @@ const C_COLUMN: &str = "dt_over_2_omega";
 /// Run the study: every setting, then `report.csv`, `report.md` and `work-precision.png` in
 /// `opts.out`. Returns the rows.
 pub fn study(case: &Case, opts: &Options) -> Result<Vec<Row>, String> {
+    super::case::check_deck(&case.file, &case.deck)?;
     let exe = match &opts.exe {
         Some(e) => e.clone(),
         None => {
