@@ -154,5 +154,10 @@ fn missing_column_and_bad_option_are_one_line_errors() {
     write_table(&good, true);
     let out = mcdem_output!("analyze", &good, "--area=-1");
     common::assert_one_line_failure(&out, &["--area"]);
+    // Before: 0 and 1 became 2 silently.
+    for n in ["0", "1"] {
+        let out = mcdem_output!("analyze", &good, "--min-points", n);
+        common::assert_one_line_failure(&out, &["--min-points", "allowed >= 2"]);
+    }
     let _ = std::fs::remove_dir_all(&d);
 }

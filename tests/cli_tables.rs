@@ -63,3 +63,18 @@ fn compare_points_out_of_range_and_non_finite_cells() {
     assert_one_line_failure(&out, &["good.csv against", "one.csv", "two points"]);
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn plot_at_a_position_that_is_not_finite_is_refused() {
+    let d = scratch("cli-tables", "at");
+    let good = d.join("good.csv");
+    std::fs::write(&good, LOOP).unwrap();
+    // Before: "at strain = NaN: good 0" and a plot.
+    let plot = d.join("p.png");
+    let out = mcdem_output!(
+        "plot", "-o", &plot, "--x", "strain", "--y", "stress", "--at", "0.1,nan", &good
+    );
+    assert_one_line_failure(&out, &["--at NaN", "finite"]);
+    assert!(!plot.exists());
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -157,9 +157,15 @@ fn analyze(c: &Curve, args: &AnalyzeArgs) -> Result<Analysis, String> {
             ));
         }
     }
+    if args.min_points < 2 {
+        return Err(format!(
+            "--min-points = {} is out of range: allowed >= 2 (a line through fewer points is no fit)",
+            args.min_points
+        ));
+    }
     let opts = RangeOptions {
         r2_min: args.r2_min,
-        min_points: args.min_points.max(2),
+        min_points: args.min_points,
     };
     let load = 0..peak + 1;
     let p_mpa: Vec<f64> = c.p[load.clone()].iter().map(|p| p * 1e-6).collect();

@@ -118,6 +118,9 @@ pub fn run(args: &PlotArgs) -> Result<(), String> {
         ));
     }
     let size = parse_size(&args.size)?;
+    if let Some(x) = args.at.iter().find(|x| !x.is_finite()) {
+        return Err(format!("--at {x}: the positions must be finite numbers"));
+    }
     let x_scale = args.x_scale.unwrap_or_else(|| default_scale(&args.x[0]));
     let y_scale = args.y_scale.unwrap_or_else(|| default_scale(&args.y[0]));
     for (what, s) in [("--x-scale", x_scale), ("--y-scale", y_scale)] {
