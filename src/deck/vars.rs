@@ -15,8 +15,22 @@ use std::collections::HashMap;
 use super::expr::{EvalContext, EvalError, Expr};
 use super::format::format_g;
 
-/// Deepest chain of `v_` references before a circular definition is assumed.
+/// Deepest chain of `v_` references evaluated (a circular definition reaches it at once).
 const MAX_VARIABLE_DEPTH: usize = 64;
+
+/// The variable names a formula reads through `v_NAME`.
+fn referenced(e: &Expr, out: &mut Vec<String>) {
+    match e {
+        Expr::Variable(n) => out.push(n.clone()),
+        Expr::Neg(a) | Expr::Not(a) => referenced(a, out),
+        Expr::Binary(_, a, b) => {
+            referenced(a, out);
+            referenced(b, out);
+        }
+        Expr::Function(_, args) => args.iter().for_each(|a| referenced(a, out)),
+        _ => {}
+    }
+}
 
 /// The style of a variable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -235,10 +249,15 @@ impl Variables {
         match &v.expr {
             Some(expr) => {
                 if depth > MAX_VARIABLE_DEPTH {
+                    let message = if self.reaches_itself(name) {
+                        "circular reference: the variable refers to itself through v_ references"
+                            .into()
+                    } else {
+                        format!("v_ references nested deeper than {MAX_VARIABLE_DEPTH} levels (a chain of variables, each reading the next): shorten the chain")
+                    };
                     return Err(EvalError {
                         variable: Some(name.to_string()),
-                        message: "circular reference: the variable refers to itself through v_ references"
-                            .into(),
+                        message,
                     });
                 }
                 let x = expr
@@ -248,6 +267,28 @@ impl Variables {
             }
             None => Ok(v.values[v.current].clone()),
         }
+    }
+
+    /// Whether the formula of `name` leads back to `name` through `v_` references.
+    fn reaches_itself(&self, name: &str) -> bool {
+        let mut seen = std::collections::HashSet::new();
+        let mut stack = vec![name.to_string()];
+        while let Some(n) = stack.pop() {
+            let Some(expr) = self.map.get(&n).and_then(|v| v.expr.as_ref()) else {
+                continue;
+            };
+            let mut next = Vec::new();
+            referenced(expr, &mut next);
+            for m in next {
+                if m == name {
+                    return true;
+                }
+                if seen.insert(m.clone()) {
+                    stack.push(m);
+                }
+            }
+        }
+        false
     }
 
     /// The number `v_name` stands for in a formula.
@@ -361,6 +402,28 @@ mod tests {
         v.define("s", VariableDef::Delete).unwrap();
         v.define("s", equal("7")).unwrap();
         assert_eq!(v.evaluate("s", &NoSimulation).unwrap(), 7.0);
+    }
+
+    #[test]
+    fn a_long_chain_is_not_called_circular() {
+        let mut v = Variables::new();
+        for i in 0..100 {
+            v.define(&format!("v{i}"), equal(&format!("v_v{}+1", i + 1)))
+                .unwrap();
+        }
+        v.define("v100", equal("1")).unwrap();
+        let e = v.evaluate("v0", &NoSimulation).unwrap_err().message;
+        assert!(
+            e.contains("nested deeper than 64 levels") && !e.contains("circular"),
+            "{e}"
+        );
+        // A real cycle, behind a chain too: still a circular reference.
+        v.define("v100", equal("v_v50")).unwrap();
+        let e = v.evaluate("v0", &NoSimulation).unwrap_err().message;
+        assert!(e.contains("circular reference"), "{e}");
+        v.define("a", equal("v_a+1")).unwrap();
+        let e = v.evaluate("a", &NoSimulation).unwrap_err().message;
+        assert!(e.contains("circular reference"), "{e}");
     }
 
     #[test]
