@@ -69,6 +69,12 @@ impl TetRegion {
                                 "a point coordinate is missing or not a number",
                                 &bad,
                             )?;
+                            if !x.is_finite() {
+                                return Err(bad(&format!(
+                                    "point {}: coordinate {x} is not a finite number",
+                                    points.len()
+                                )));
+                            }
                             *c = x * scale;
                         }
                         for k in 0..3 {
@@ -83,7 +89,8 @@ impl TetRegion {
                     for _ in 0..n {
                         let k: usize =
                             next_number(&mut words, "a cell's point count is missing", &bad)?;
-                        let mut c = Vec::with_capacity(k);
+                        // Not `with_capacity(k)`: k is the file's word, any size.
+                        let mut c = Vec::new();
                         for _ in 0..k {
                             c.push(next_number(
                                 &mut words,
@@ -194,5 +201,29 @@ mod tests {
         assert!(!t.contains(&[1.5, 0.5, 0.0]), "on a face: outside");
         assert!(!t.contains(&[0.9, 0.5, 0.5]));
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Counts and coordinates from the file are checked, not trusted (before: a cell of
+    /// 10^17 points aborted the run allocating them; a NaN coordinate gave an empty region).
+    #[test]
+    fn huge_counts_and_nan_coordinates_are_errors() {
+        let good = "# vtk DataFile Version 2.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 double\n0 0 0\n1 0 0\n0 1 0\n0 0 1\nCELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n";
+        for (from, to, says) in [
+            (
+                "\n4 0 1 2 3",
+                "\n99999999999999999 0 1 2 3",
+                "a cell's point index is missing",
+            ),
+            (
+                "\n1 0 0\n",
+                "\nnan 0 0\n",
+                "point 1: coordinate NaN is not a finite number",
+            ),
+        ] {
+            let (dir, f) = crate::deck::scratch_file("tet-bad", "t.vtk", &good.replace(from, to));
+            let e = TetRegion::read(&f, 1.0, [0.0; 3]).unwrap_err();
+            assert!(e.ends_with(says), "{to}: {e}");
+            std::fs::remove_dir_all(&dir).unwrap();
+        }
     }
 }
