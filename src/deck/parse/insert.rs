@@ -82,7 +82,8 @@ pub(super) fn particle_distribution(a: &mut Args, mass_based: bool) -> Result<Fi
     if n == 0 {
         return Err("illegal number of templates (at least 1)".into());
     }
-    let mut templates: Vec<(String, f64)> = Vec::with_capacity(n);
+    // Not `with_capacity(n)`: N is the deck's word, any size; the pairs must follow it.
+    let mut templates: Vec<(String, f64)> = Vec::new();
     for k in 1..=n {
         let id = a.id(&format!("template ID {k} of {n}"))?;
         let w = a.non_negative(&format!("the weight of template {id}"))?;
@@ -423,6 +424,11 @@ mod tests {
             (
                 "fix pdd1 all particledistribution/discrete 3 2 a 0.3 a 0.7",
                 "twice",
+            ),
+            // A huge N is missing its pairs (before: an abort, allocating room for them).
+            (
+                "fix pdd1 all particledistribution/discrete 3 99999999999999999 pts1 1",
+                "template ID 2 of 99999999999999999",
             ),
         ]);
         match fix("fix ins nve_group insert/pack seed 32452843 distributiontemplate pdd1 maxattempt 100 insert_every 3000 overlapcheck yes all_in yes vel constant 0.0 0.0 -0.2 region bc particles_in_region 250 ntry_mc 10000") {
