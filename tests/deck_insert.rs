@@ -278,3 +278,30 @@ run 2000
         assert!(p[2] > 0.0);
     }
 }
+
+/// An insertion far beyond what memory holds is an error naming the limit (before:
+/// `particles_in_region 99999999999999` aborted allocating the draws, `mass_in_region 1e300`
+/// panicked with a capacity overflow).
+#[test]
+fn a_huge_insertion_is_refused() {
+    for target in ["particles_in_region 99999999999999", "mass_in_region 1e300"] {
+        let deck = format!(
+            "{HEAD}region bc cylinder z 0.001 -0.002 0.015 0.005 0.055 units box
+fix pts1 all particletemplate/sphere 15485863 atom_type 1 density constant 2500 radius constant 0.001
+fix pdd1 all particledistribution/discrete 32452843 1 pts1 1.0
+fix ins all insert/pack seed 32452867 distributiontemplate pdd1 maxattempt 200 &
+    insert_every once overlapcheck yes all_in yes vel constant 0. 0. -0.2 &
+    region bc {target}
+fix integr all nve/sphere
+run 1
+"
+        );
+        let e = run_deck_text("huge", &deck, &[], &opts(), &mut Vec::new())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("fix insert/pack ins") && e.contains("allowed at most 10000000"),
+            "{target}: {e}"
+        );
+    }
+}

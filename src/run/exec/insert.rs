@@ -21,6 +21,10 @@ use crate::pack::insert::SphereGrid;
 use super::state::*;
 use super::{err, Executor};
 
+/// The most particles one insertion draws (their list alone would otherwise exhaust the memory
+/// for counts such as `particles_in_region 1e14`).
+pub const MAX_INSERT: u64 = 10_000_000;
+
 /// The deck state of a filling fix.
 pub(crate) enum Fill {
     Template { spec: ParticleTemplate, mask: u32 },
@@ -282,7 +286,12 @@ impl DistributionState {
     /// `wanted` particles split over the templates by number fraction (floors, then the rest
     /// drawn in proportion to the remainders), largest first; `mask`: the inserting fix's
     /// group bits.
-    pub(super) fn draws(&mut self, wanted: u64, mask: u32) -> Vec<Draw> {
+    pub(super) fn draws(&mut self, wanted: u64, mask: u32) -> Result<Vec<Draw>, String> {
+        if wanted > MAX_INSERT {
+            return Err(format!(
+                "{wanted} particles to insert at once is out of range: allowed at most {MAX_INSERT} (ask for fewer: the particle count, mass or volume fraction of the insertion)"
+            ));
+        }
         // Split over the templates: floors, then the rest drawn in proportion to the remainders.
         let exact: Vec<f64> = self.number.iter().map(|w| w * wanted as f64).collect();
         let mut counts: Vec<u64> = exact.iter().map(|x| x.floor() as u64).collect();
@@ -313,7 +322,7 @@ impl DistributionState {
                 });
             }
         }
-        draws
+        Ok(draws)
     }
 }
 
@@ -435,7 +444,7 @@ impl State {
             PackTarget::Mass(m) => ((m - mass_in) / dist.mass_expect + u).floor(),
         }
         .max(0.0) as u64;
-        let draws = dist.draws(wanted, pack.mask);
+        let draws = dist.draws(wanted, pack.mask)?;
         let r_new = draws.iter().map(|d| d.radius).fold(0.0, f64::max);
         // Place them, largest first (the distribution's order).
         let b = self.box_spec.expect("checked at the fix");

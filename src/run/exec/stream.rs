@@ -240,7 +240,7 @@ impl State {
             let Fill::Distribution(dist) = &mut **dk else {
                 unreachable!()
             };
-            let draws = dist.draws(wanted, mask);
+            let draws = dist.draws(wanted, mask)?;
             let placed = self.stream_place(k, &draws, next)?;
             let FixKind::Fill(f) = &mut self.fixes[k].kind else {
                 unreachable!()
