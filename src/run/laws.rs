@@ -240,12 +240,12 @@ pub fn material(
     let (e, name) = ((YOUNGS_MODULUS.get)(&m), YOUNGS_MODULUS.name);
     if e < SOFT_LIMIT && !soft {
         return Err(format!(
-            "{name} of atom type {t} = {e} Pa is below {SOFT_LIMIT} Pa, which LIGGGHTS refuses: add 'soft_particles yes' to the deck"
+            "{name} of atom type {t} = {e:e} Pa is below {SOFT_LIMIT:e} Pa, which LIGGGHTS refuses: add 'soft_particles yes' to the deck"
         ));
     }
     if e > HARD_LIMIT && !hard {
         return Err(format!(
-            "{name} of atom type {t} = {e} Pa is above {HARD_LIMIT} Pa, which LIGGGHTS refuses: add 'hard_particles yes' to the deck"
+            "{name} of atom type {t} = {e:e} Pa is above {HARD_LIMIT:e} Pa, which LIGGGHTS refuses: add 'hard_particles yes' to the deck"
         ));
     }
     m.validate().map_err(|e| format!("atom type {t}: {e}"))?;
@@ -474,6 +474,11 @@ mod tests {
         let p = props(true);
         let e = law_table(&p, 2, &model(NormalModel::Hertz, &[]), &[], false, false).unwrap_err();
         assert!(e.contains("add 'hard_particles yes'"), "{e}");
+        // Numbers in exponent form (before: 1e308 written with 308 digits).
+        assert!(
+            e.contains("of atom type 2 = 7.62e10 Pa is above 1e9 Pa"),
+            "{e}"
+        );
         let mut q = props(false);
         q.remove("coefficientFriction");
         let e = law_table(&q, 1, &model(NormalModel::Hertz, &[]), &[], false, false).unwrap_err();
