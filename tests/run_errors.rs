@@ -229,6 +229,18 @@ fn output_folder_that_is_a_file() {
     assert!(!m.contains("File exists"), "{m}");
 }
 
+/// `thermo_modify format N` past the last column, refused as LIGGGHTS refuses it (before: the
+/// format was ignored).
+#[test]
+fn thermo_format_of_a_missing_column() {
+    fails_at_line(
+        "thermo-format-column",
+        "thermo_modify format 4 %g",
+        "thermo_modify",
+        "format 4: the thermo output has 3 columns (allowed 1..=3)",
+    );
+}
+
 #[test]
 fn too_large_time_step() {
     // 1e-4 s is several times the Rayleigh time step of these spheres (1.3e-5 s).

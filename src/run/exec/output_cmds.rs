@@ -391,6 +391,15 @@ impl Executor<'_> {
             );
         }
         for (target, f) in &t.formats {
+            let n = self.st.thermo.columns.len();
+            if let ThermoFormatTarget::Column(k) = target {
+                if *k > n {
+                    return Err(err(
+                        s,
+                        format!("format {k}: the thermo output has {n} columns (allowed 1..={n})"),
+                    ));
+                }
+            }
             let probe = match target {
                 ThermoFormatTarget::Int => CValue::Int(1),
                 _ => CValue::Float(1.0),
