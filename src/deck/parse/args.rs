@@ -84,7 +84,7 @@ impl<'a> Args<'a> {
         let w = self.word(what)?;
         parse_count(w).ok_or_else(|| {
             if !w.is_empty() && w.bytes().all(|b| b.is_ascii_digit()) {
-                format!("{what}: {w} is out of range: allowed 0..={}", u64::MAX)
+                format!("{what}: {w} is out of range: at most {}", u64::MAX)
             } else {
                 format!("{what}: expected a non-negative integer, got '{w}'")
             }

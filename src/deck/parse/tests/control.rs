@@ -43,7 +43,7 @@ fn run() {
         // An integer, too large: the range, not "expected a non-negative integer".
         (
             "run 100000000000000000000",
-            "100000000000000000000 is out of range: allowed 0..=18446744073709551615",
+            "100000000000000000000 is out of range: at most 18446744073709551615",
         ),
         ("run 10 forever", "unknown run keyword 'forever'"),
     ]);
