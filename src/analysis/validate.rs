@@ -282,7 +282,7 @@ fn run_engine(
             let launcher = engines
                 .liggghts
                 .as_ref()
-                .ok_or("LIGGGHTS with the plugin is not built (make -C liggghts-plugin)")?;
+                .ok_or("LIGGGHTS with the plugin is not built (make -C liggghts-plugin), or --liggghts names no launcher file")?;
             let mut c = if ranks > 1 {
                 let mut c = Command::new(&engines.mpirun[0]);
                 c.args(&engines.mpirun[1..])
@@ -305,9 +305,12 @@ fn run_engine(
     cmd.current_dir(dir);
     let command = portable_command(&format!("{cmd:?}").replace('"', ""));
     let start = Instant::now();
-    let out = cmd
-        .output()
-        .map_err(|e| format!("{label}: cannot start: {e}"))?;
+    let out = cmd.output().map_err(|e| {
+        format!(
+            "{label}: cannot start {}: {e}",
+            cmd.get_program().to_string_lossy()
+        )
+    })?;
     let wall_seconds = start.elapsed().as_secs_f64();
     let screen = Screen::of(&out, &dir.join("screen.txt"));
     if screen.failed {

@@ -30,7 +30,8 @@ pub fn run(args: &ValidateArgs) -> Result<(), String> {
     let engines = Engines {
         mcdem: std::env::current_exe()
             .map_err(|e| format!("cannot find the mcdem executable: {e}"))?,
-        liggghts: args.liggghts.exists().then(|| {
+        // A folder is no launcher (it would fail later with "Permission denied").
+        liggghts: args.liggghts.is_file().then(|| {
             args.liggghts
                 .canonicalize()
                 .unwrap_or(args.liggghts.clone())
