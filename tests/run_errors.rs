@@ -229,6 +229,25 @@ fn output_folder_that_is_a_file() {
     assert!(!m.contains("File exists"), "{m}");
 }
 
+/// A mesh facet of zero area names the mesh, its file and the facet (before: "mesh: triangle 0
+/// is degenerate (zero area)", neither mesh nor file).
+#[test]
+fn degenerate_mesh_facet() {
+    let text = deck(
+        "0.3",
+        "1e-8",
+        "fix plate all mesh/surface file flat.stl type 1\nfix w all wall/gran model hertz tangential history mesh n_meshes 1 meshes plate",
+    );
+    let stl = "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 -4e-4\nvertex 1e-4 0 -4e-4\nvertex 2e-4 0 -4e-4\nendloop\nendfacet\nendsolid x\n";
+    fails(
+        "degenerate-facet",
+        &text,
+        &[("flat.stl", stl)],
+        &line_of(&text, "fix w "),
+        "mesh 'plate' (flat.stl): mesh: facet 1 of 1 is degenerate (zero area)",
+    );
+}
+
 /// `thermo_modify format N` past the last column, refused as LIGGGHTS refuses it (before: the
 /// format was ignored).
 #[test]

@@ -253,7 +253,12 @@ impl TriMesh {
             let longest = (b - a).norm().max((c - b).norm()).max((a - c).norm());
             if !(n.norm() > 1e-12 * longest * longest) {
                 return Err(EngineError::Mesh(format!(
-                    "triangle {t} is degenerate (zero area)"
+                    "facet {} of {} is degenerate (zero area): corners ({a_}), ({b_}), ({c_}) m",
+                    t + 1,
+                    corners.len(),
+                    a_ = xyz(a),
+                    b_ = xyz(b),
+                    c_ = xyz(c)
                 )));
             }
             normals.push(n.normalize());
@@ -303,6 +308,11 @@ impl TriMesh {
         }
         Ok((region, count))
     }
+}
+
+/// `x, y, z` of a point, for messages.
+fn xyz(p: &Vector3<f64>) -> String {
+    format!("{:e}, {:e}, {:e}", p.x, p.y, p.z)
 }
 
 fn bounds<'a>(points: impl Iterator<Item = &'a Vector3<f64>>) -> (Vector3<f64>, Vector3<f64>) {
@@ -536,6 +546,11 @@ mod tests {
             let e = TriMesh::from_stl_bytes(lines[..cut].join("\n").as_bytes()).unwrap_err();
             assert!(e.to_string().contains("truncated"), "{cut}: {e}");
         }
+        // A facet of zero area is numbered from 1 as in the reader's messages, with its
+        // corners (before: "triangle 0 is degenerate").
+        let flat = TriMesh::from_stl_bytes(b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 2 0 0\nendloop\nendfacet\nendsolid x\n").unwrap();
+        let e = flat.flat_regions().unwrap_err().to_string();
+        assert!(e.contains("facet 1 of 1 is degenerate (zero area): corners (0e0, 0e0, 0e0), (1e0, 0e0, 0e0), (2e0, 0e0, 0e0) m"), "{e}");
         // A binary STL cut short or with bytes after its triangles: the message gives the
         // header's count, the size it implies and the file's.
         let binary = m.to_binary_stl();

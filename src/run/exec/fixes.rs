@@ -516,7 +516,7 @@ impl State {
                 let sim = self.sim.as_mut().expect("engine exists");
                 let h = sim
                     .add_mesh(&entry.mesh, entry.surface.atom_type as u32, mask)
-                    .map_err(|e| e.to_string())?;
+                    .map_err(|e| format!("mesh '{id}' ({}): {e}", entry.surface.file.display()))?;
                 sim.set_mesh_one_sided(h, one_sided)
                     .map_err(|e| format!("mesh '{id}': {e}"))?;
                 if let Some(v) = entry.surface.surface_velocity {
