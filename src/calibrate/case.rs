@@ -794,10 +794,21 @@ fn parse_target(
                 Branch::Unloading => full.split_at_peak().1,
                 Branch::All => full,
             };
+            for (key, v) in [("x_min", t.x_min), ("x_max", t.x_max)] {
+                if let Some(v) = v.filter(|v| v.is_nan()) {
+                    return Err(err(key, format!("{v} is not a number")));
+                }
+            }
             let (lo, hi) = (
                 t.x_min.unwrap_or(f64::NEG_INFINITY),
                 t.x_max.unwrap_or(f64::INFINITY),
             );
+            if lo >= hi {
+                return Err(err(
+                    "x_min/x_max",
+                    format!("x_min {lo} must be below x_max {hi}"),
+                ));
+            }
             let keep: Vec<usize> = (0..curve.x.len())
                 .filter(|&i| curve.x[i] >= lo && curve.x[i] <= hi)
                 .collect();
@@ -809,7 +820,7 @@ fn parse_target(
                 return Err(err(
                     "file",
                     format!(
-                        "{origin}: {} points in the fitted range; at least 3 are needed",
+                        "{origin}: {} points in the fitted range [{lo}, {hi}] of x; at least 3 are needed",
                         curve.x.len()
                     ),
                 ));

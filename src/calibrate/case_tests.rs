@@ -255,6 +255,11 @@ fn curve_targets_read_their_file_branch_factor_range_and_noise() {
     );
     let e = parse(&text.replace("y_factor", "x_min = 0.25\ny_factor")).unwrap_err();
     assert!(e.contains("1 points in the fitted range"), "{e}");
+    // A NaN or an empty window is named as such (before: "0 points in the fitted range").
+    let e = parse(&text.replace("y_factor", "x_max = nan\ny_factor")).unwrap_err();
+    assert!(e.contains("x_max: NaN is not a number"), "{e}");
+    let e = parse(&text.replace("y_factor", "x_min = 0.3\nx_max = 0.1\ny_factor")).unwrap_err();
+    assert!(e.contains("x_min 0.3 must be below x_max 0.1"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
 
