@@ -324,7 +324,11 @@ impl<'w> Executor<'w> {
     /// of one field are set here). `in_run`: a command of `run N every M`.
     fn execute(&mut self, s: &Statement, in_run: bool) -> Result<(), DeckError> {
         match &s.command {
-            Command::Units | Command::AtomStyle(_) | Command::Communicate => {}
+            Command::Units | Command::AtomStyle(_) | Command::Communicate(true) => {}
+            Command::Communicate(false) => self.note(
+                "communicate",
+                "communicate ... vel no: LIGGGHTS stops at the run of a granular pair style (\"Pair granular requires ghost atoms store velocity\"); mcdem has no ghost atoms and runs on: write vel yes for a deck that runs in both",
+            ),
             Command::AtomModify { sort } => {
                 if let Some(sort) = sort {
                     self.st.sort = *sort;
@@ -333,7 +337,11 @@ impl<'w> Executor<'w> {
                     }
                 }
             }
-            Command::Newton(_) => {}
+            Command::Newton(false) => {}
+            Command::Newton(true) => self.note(
+                "newton",
+                "newton on: LIGGGHTS stops at the run of a pair style with contact history (\"Pair granular with shear history requires newton pair off\"); mcdem computes each pair once either way and runs on: write newton off for a deck that runs in both",
+            ),
             Command::Processors => self.note(
                 "processors",
                 "processors: mcdem runs in one process (threads: --threads)",

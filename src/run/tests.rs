@@ -375,6 +375,39 @@ fn unsupported_uses_are_refused_with_the_line() {
     }
 }
 
+/// Settings LIGGGHTS refuses at the run of a granular pair style (`newton on` with contact
+/// history, ghosts without velocities) run in mcdem, with a note saying LIGGGHTS would stop.
+#[test]
+fn liggghts_only_refusals_are_noted() {
+    let dir = temp_dir("newton");
+    let base = falling(&dir, "run 10\n");
+    let quiet = base.replace("newton off\n", "newton off\ncommunicate single vel yes\n");
+    let loud = base.replace(
+        "newton off\n",
+        "newton on\ncommunicate single vel no cutoff 1e-3\n",
+    );
+    assert_ne!(quiet, base);
+    assert_ne!(loud, base);
+    let mut screen = Vec::new();
+    run_deck_text("q.in", &quiet, &[], &opts(), &mut screen).unwrap();
+    let text = String::from_utf8(screen).unwrap();
+    assert!(!text.contains("note: newton on"), "{text}");
+    assert!(!text.contains("note: communicate"), "{text}");
+    let mut screen = Vec::new();
+    run_deck_text("l.in", &loud, &[], &opts(), &mut screen).unwrap();
+    let text = String::from_utf8(screen).unwrap();
+    assert!(
+        text.contains("note: newton on: LIGGGHTS stops at the run"),
+        "{text}"
+    );
+    assert!(text.contains("requires newton pair off"), "{text}");
+    assert!(
+        text.contains("note: communicate ... vel no: LIGGGHTS stops"),
+        "{text}"
+    );
+    assert!(text.contains("ghost atoms store velocity"), "{text}");
+}
+
 #[test]
 fn run_every_executes_commands_between_segments() {
     let dir = run_falling(

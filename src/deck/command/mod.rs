@@ -61,8 +61,9 @@ pub enum Command {
     Boundary([[BoundaryKind; 2]; 3]),
     /// `newton on|off [on|off]` (pair setting; mcdem computes each pair once regardless).
     Newton(bool),
-    /// `communicate single|multi [vel yes|no] [cutoff d]`: accepted, single-process engine.
-    Communicate,
+    /// `communicate single|multi [vel yes|no] [cutoff d]`: accepted, single-process engine;
+    /// `false` when it says `vel no` (LIGGGHTS' granular pair styles then refuse to run).
+    Communicate(bool),
     /// `processors Px Py Pz`: accepted, single-process engine.
     Processors,
     /// `soft_particles yes|no`: lift LIGGGHTS' lower Young's modulus limit (5e6 Pa).

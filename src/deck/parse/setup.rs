@@ -82,10 +82,11 @@ pub(super) fn newton(a: &mut Args) -> Result<Command, String> {
 
 pub(super) fn communicate(a: &mut Args) -> Result<Command, String> {
     a.keyword("communication style", &["single", "multi"])?;
+    let mut velocity = true;
     while !a.done() {
         match a.keyword("communicate keyword", &["vel", "cutoff", "group"])? {
             "vel" => {
-                a.yes_no("vel")?;
+                velocity = a.yes_no("vel")?;
             }
             "cutoff" => {
                 a.non_negative("the ghost cutoff")?;
@@ -95,7 +96,7 @@ pub(super) fn communicate(a: &mut Args) -> Result<Command, String> {
             }
         }
     }
-    Ok(Command::Communicate)
+    Ok(Command::Communicate(velocity))
 }
 
 pub(super) fn processors(a: &mut Args) -> Result<Command, String> {

@@ -38,7 +38,11 @@ fn simple_setup_commands() {
     ]);
     assert_eq!(p("newton off"), Command::Newton(false));
     assert_eq!(p("newton on off"), Command::Newton(true));
-    assert_eq!(p("communicate single vel yes"), Command::Communicate);
+    assert_eq!(p("communicate single vel yes"), Command::Communicate(true));
+    assert_eq!(
+        p("communicate multi vel no cutoff 1e-3"),
+        Command::Communicate(false)
+    );
     assert_eq!(p("processors * * 1"), Command::Processors);
     assert!(e("processors 2 2 1 grid twolevel").contains("one process"));
     assert_eq!(p("hard_particles yes"), Command::HardParticles(true));
