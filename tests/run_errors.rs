@@ -402,3 +402,32 @@ fn one_sided_only_on_mcdem_mesh_walls() {
         fails(name, &text, &[], &line_of(&text, at), needle);
     }
 }
+
+/// A message that begins with its command's name (the variables' `next: ...`, the executor's
+/// `fix adapt: ...`) names the command once, not twice.
+#[test]
+fn the_command_is_named_once() {
+    let cases = [
+        (
+            "next",
+            "variable x equal 1\nnext x\n",
+            "next x",
+            "next",
+            "variable x is equal style",
+        ),
+        (
+            "adapt",
+            "variable r equal 1\nfix ad all adapt 1 atom diameter v_r\n",
+            "fix ad",
+            "fix adapt",
+            "v_r is not an atom-style variable",
+        ),
+    ];
+    for (name, extra, at, command, what) in cases {
+        let message = fails_at_line(name, extra, at, &format!(": {command}: {what}"));
+        assert!(
+            !message.contains(&format!("{command}: {command}:")),
+            "{name}: named twice: {message}"
+        );
+    }
+}

@@ -77,7 +77,13 @@ impl fmt::Display for DeckError {
         if self.line > 0 {
             write!(f, ":{}", self.line)?;
         }
-        if !self.command.is_empty() {
+        // (a message that already starts with the command, as the variables' and some
+        // executors' messages do, is not prefixed twice: `next: next: ...`)
+        let named = self
+            .message
+            .strip_prefix(self.command.as_str())
+            .is_some_and(|rest| rest.starts_with(": "));
+        if !self.command.is_empty() && !named {
             write!(f, ": {}", self.command)?;
         }
         write!(f, ": {}", self.message)
