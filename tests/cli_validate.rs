@@ -23,3 +23,24 @@ fn a_launcher_that_is_a_folder_is_named() {
     assert_one_line_failure(&out, &["--liggghts names no launcher file"]);
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A case given by its bare file name (its folder is "") is read; a deck it names that does
+/// not exist is named with the case file, before any run.
+#[test]
+fn a_missing_deck_is_named_with_its_case() {
+    let d = scratch("cli-validate", "deck");
+    std::fs::write(
+        d.join("c.toml"),
+        "deck = \"none.in\"\noutput = \"o.txt\"\nx = \"step\"\ny = [\"f\"]\nengines = [\"mcdem\"]\ncompare = \"series\"\ntolerance = 1e-9\n",
+    )
+    .unwrap();
+    // Before: "c.toml: No such file or directory (os error 2)", the case file blamed.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_mcdem"))
+        .args(["validate", "c.toml", "--out", "out"])
+        .current_dir(&d)
+        .output()
+        .unwrap();
+    assert_one_line_failure(&out, &["c.toml: deck = ", "none.in: no such file"]);
+    assert!(!d.join("out").exists(), "a run folder was made");
+    let _ = std::fs::remove_dir_all(&d);
+}

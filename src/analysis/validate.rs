@@ -101,7 +101,11 @@ impl Case {
             .map_err(|e| format!("cannot read case {}: {e}", path.display()))?;
         let mut case: Case =
             toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-        let base = path.parent().unwrap_or(Path::new("."));
+        // (the folder of a bare file name is "", which does not canonicalize)
+        let base = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
         // `${casedir}` in a variable's value is the case file's folder (absolute), so that a
         // deck can find files independently of the run folder.
         let casedir = base
@@ -111,6 +115,13 @@ impl Case {
             *v = v.replace("${casedir}", &casedir.display().to_string());
         }
         case.deck = base.join(&case.deck);
+        if !case.deck.is_file() {
+            return Err(format!(
+                "{}: deck = {}: no such file (relative to the case file's folder)",
+                path.display(),
+                case.deck.display()
+            ));
+        }
         case.reference = case.reference.map(|r| base.join(r));
         case.same_as = case.same_as.iter().map(|d| base.join(d)).collect();
         match case.compare {
@@ -564,6 +575,7 @@ mod tests {
         let path = dir.join("c.toml");
         let good = "deck = \"d.in\"\noutput = \"o.txt\"\nx = \"step\"\ny = [\"f\"]\nengines = [\"mcdem\", \"liggghts\"]\nranks = [1, 2]\ncompare = \"series\"\ntolerance = 1e-9\n";
         std::fs::write(&path, good).unwrap();
+        std::fs::write(dir.join("d.in"), "units si\n").unwrap();
         assert!(Case::load(&path).is_ok());
         for (from, to, says) in [
             (
@@ -597,6 +609,7 @@ mod tests {
                 "compare = \"curve\"\nr2 = 2",
                 "r2 = 2 is out of range: allowed (0, 1]",
             ),
+            ("deck = \"d.in\"", "deck = \"e.in\"", "e.in: no such file"),
         ] {
             std::fs::write(&path, good.replace(from, to)).unwrap();
             let e = Case::load(&path).unwrap_err();

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use crate::analysis::validate::{csv_report, markdown_report, run_case, Engines};
+use crate::analysis::validate::{csv_report, markdown_report, run_case, Case, Engines};
 use crate::output::AtomicFile;
 
 /// Arguments of `mcdem validate`.
@@ -44,6 +44,11 @@ pub fn run(args: &ValidateArgs) -> Result<(), String> {
             .collect(),
         require_liggghts: true,
     };
+    // Every case is read (and its deck found) before the first run or folder: a bad third
+    // case does not wait for the first two to run.
+    for case in &args.cases {
+        Case::load(case)?;
+    }
     crate::output::create_folder(&args.out)
         .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     let mut reports = Vec::new();
