@@ -92,6 +92,8 @@ impl<'w> Executor<'w> {
                 hard: false,
                 regions: HashMap::new(),
                 lattice: None,
+                newton_pair: true,
+                ghost_velocity: false,
                 box_spec: None,
                 groups,
                 particles: Particles::default(),
@@ -314,6 +316,30 @@ impl<'w> Executor<'w> {
         }
     }
 
+    /// At a `run`: the settings with which LIGGGHTS 3.8 would stop here (its defaults are
+    /// `newton on` and ghosts without velocities), noted once each. mcdem has no ghost atoms
+    /// and computes each pair once whatever `newton` says, so it runs on.
+    fn liggghts_refusals(&mut self) {
+        let Some(model) = &self.st.pair else {
+            return;
+        };
+        let history = model.tangential == TangentialModel::History
+            || model.rolling == RollingModel::Epsd2
+            || model.normal == NormalModel::Mcdem;
+        if !self.st.ghost_velocity {
+            self.note(
+                "communicate",
+                "no 'communicate single vel yes': LIGGGHTS stops at this run (\"Pair granular requires ghost atoms store velocity\"; ghosts carry no velocity by default); mcdem has no ghost atoms and runs on",
+            );
+        }
+        if self.st.newton_pair && history {
+            self.note(
+                "newton",
+                "newton pair on (the default without 'newton off'): LIGGGHTS stops at this run, the pair style keeping contact history (\"Pair granular with shear history requires newton pair off\"); mcdem computes each pair once either way and runs on",
+            );
+        }
+    }
+
     fn note(&mut self, key: &str, text: &str) {
         if self.st.notes.insert(key.to_string()) {
             self.say(&format!("note: {text}"));
@@ -324,11 +350,8 @@ impl<'w> Executor<'w> {
     /// of one field are set here). `in_run`: a command of `run N every M`.
     fn execute(&mut self, s: &Statement, in_run: bool) -> Result<(), DeckError> {
         match &s.command {
-            Command::Units | Command::AtomStyle(_) | Command::Communicate(true) => {}
-            Command::Communicate(false) => self.note(
-                "communicate",
-                "communicate ... vel no: LIGGGHTS stops at the run of a granular pair style (\"Pair granular requires ghost atoms store velocity\"); mcdem has no ghost atoms and runs on: write vel yes for a deck that runs in both",
-            ),
+            Command::Units | Command::AtomStyle(_) | Command::Communicate(None) => {}
+            Command::Communicate(Some(v)) => self.st.ghost_velocity = *v,
             Command::AtomModify { sort } => {
                 if let Some(sort) = sort {
                     self.st.sort = *sort;
@@ -337,11 +360,7 @@ impl<'w> Executor<'w> {
                     }
                 }
             }
-            Command::Newton(false) => {}
-            Command::Newton(true) => self.note(
-                "newton",
-                "newton on: LIGGGHTS stops at the run of a pair style with contact history (\"Pair granular with shear history requires newton pair off\"); mcdem computes each pair once either way and runs on: write newton off for a deck that runs in both",
-            ),
+            Command::Newton(v) => self.st.newton_pair = *v,
             Command::Processors => self.note(
                 "processors",
                 "processors: mcdem runs in one process (threads: --threads)",

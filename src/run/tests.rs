@@ -376,36 +376,41 @@ fn unsupported_uses_are_refused_with_the_line() {
 }
 
 /// Settings LIGGGHTS refuses at the run of a granular pair style (`newton on` with contact
-/// history, ghosts without velocities) run in mcdem, with a note saying LIGGGHTS would stop.
+/// history, ghosts without velocities; its defaults) run in mcdem, with a note each.
 #[test]
 fn liggghts_only_refusals_are_noted() {
     let dir = temp_dir("newton");
     let base = falling(&dir, "run 10\n");
-    let quiet = base.replace("newton off\n", "newton off\ncommunicate single vel yes\n");
+    let screen = |name: &str, deck: &str| {
+        let mut screen = Vec::new();
+        run_deck_text(name, deck, &[], &opts(), &mut screen).unwrap();
+        String::from_utf8(screen).unwrap()
+    };
+    let newton = "note: newton pair on (the default without 'newton off'): LIGGGHTS stops";
+    let ghosts = "note: no 'communicate single vel yes': LIGGGHTS stops";
+    // both set as LIGGGHTS needs them: no note
+    let both = base.replace("newton off\n", "newton off\ncommunicate single vel yes\n");
+    assert_ne!(both, base);
+    let text = screen("both.in", &both);
+    assert!(!text.contains(newton) && !text.contains(ghosts), "{text}");
+    // the base deck says newton off only: LIGGGHTS' default ghosts have no velocities
+    let text = screen("base.in", &base);
+    assert!(!text.contains(newton) && text.contains(ghosts), "{text}");
+    assert!(text.contains("ghost atoms store velocity"), "{text}");
+    // newton on with tangential history, and vel no
     let loud = base.replace(
         "newton off\n",
         "newton on\ncommunicate single vel no cutoff 1e-3\n",
     );
-    assert_ne!(quiet, base);
-    assert_ne!(loud, base);
-    let mut screen = Vec::new();
-    run_deck_text("q.in", &quiet, &[], &opts(), &mut screen).unwrap();
-    let text = String::from_utf8(screen).unwrap();
-    assert!(!text.contains("note: newton on"), "{text}");
-    assert!(!text.contains("note: communicate"), "{text}");
-    let mut screen = Vec::new();
-    run_deck_text("l.in", &loud, &[], &opts(), &mut screen).unwrap();
-    let text = String::from_utf8(screen).unwrap();
-    assert!(
-        text.contains("note: newton on: LIGGGHTS stops at the run"),
-        "{text}"
-    );
+    let text = screen("loud.in", &loud);
+    assert!(text.contains(newton) && text.contains(ghosts), "{text}");
     assert!(text.contains("requires newton pair off"), "{text}");
-    assert!(
-        text.contains("note: communicate ... vel no: LIGGGHTS stops"),
-        "{text}"
-    );
-    assert!(text.contains("ghost atoms store velocity"), "{text}");
+    // no contact history (hertz, tangential no_history): newton on is fine in LIGGGHTS too
+    let plain = both
+        .replace("newton off\n", "")
+        .replace("tangential history", "tangential no_history");
+    let text = screen("plain.in", &plain);
+    assert!(!text.contains(newton) && !text.contains(ghosts), "{text}");
 }
 
 #[test]

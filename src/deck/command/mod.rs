@@ -62,8 +62,9 @@ pub enum Command {
     /// `newton on|off [on|off]` (pair setting; mcdem computes each pair once regardless).
     Newton(bool),
     /// `communicate single|multi [vel yes|no] [cutoff d]`: accepted, single-process engine;
-    /// `false` when it says `vel no` (LIGGGHTS' granular pair styles then refuse to run).
-    Communicate(bool),
+    /// the `vel` setting when given (LIGGGHTS' granular pair styles refuse to run without
+    /// ghost velocities, which are off by default).
+    Communicate(Option<bool>),
     /// `processors Px Py Pz`: accepted, single-process engine.
     Processors,
     /// `soft_particles yes|no`: lift LIGGGHTS' lower Young's modulus limit (5e6 Pa).

@@ -82,11 +82,11 @@ pub(super) fn newton(a: &mut Args) -> Result<Command, String> {
 
 pub(super) fn communicate(a: &mut Args) -> Result<Command, String> {
     a.keyword("communication style", &["single", "multi"])?;
-    let mut velocity = true;
+    let mut velocity = None;
     while !a.done() {
         match a.keyword("communicate keyword", &["vel", "cutoff", "group"])? {
             "vel" => {
-                velocity = a.yes_no("vel")?;
+                velocity = Some(a.yes_no("vel")?);
             }
             "cutoff" => {
                 a.non_negative("the ghost cutoff")?;

@@ -17,6 +17,7 @@ use super::{err, Executor};
 impl Executor<'_> {
     pub(super) fn run_command(&mut self, s: &Statement, r: &Run) -> Result<(), DeckError> {
         let clock = Instant::now();
+        self.liggghts_refusals();
         if self.st.sim.is_none() {
             self.st.build().map_err(|m| self.st.property_error(s, m))?;
             self.choose_threads().map_err(|m| err(s, m))?;

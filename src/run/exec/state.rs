@@ -248,6 +248,12 @@ pub(crate) struct State {
     pub(super) props: Properties,
     pub(super) pair: Option<GranularModel>,
     pub(super) pair_coeff: bool,
+    /// `newton` (pair setting) and `communicate ... vel` as the deck left them, LIGGGHTS'
+    /// defaults on and off: mcdem needs neither, but LIGGGHTS refuses to run a granular pair
+    /// style without ghost velocities, or one with contact history under `newton on`
+    /// (`Executor::liggghts_refusals`).
+    pub(super) newton_pair: bool,
+    pub(super) ghost_velocity: bool,
     pub(crate) fixes: Vec<FixEntry>,
     pub(crate) computes: Vec<Compute>,
     pub(super) thermo: ThermoSettings,

@@ -38,11 +38,15 @@ fn simple_setup_commands() {
     ]);
     assert_eq!(p("newton off"), Command::Newton(false));
     assert_eq!(p("newton on off"), Command::Newton(true));
-    assert_eq!(p("communicate single vel yes"), Command::Communicate(true));
+    assert_eq!(
+        p("communicate single vel yes"),
+        Command::Communicate(Some(true))
+    );
     assert_eq!(
         p("communicate multi vel no cutoff 1e-3"),
-        Command::Communicate(false)
+        Command::Communicate(Some(false))
     );
+    assert_eq!(p("communicate single"), Command::Communicate(None));
     assert_eq!(p("processors * * 1"), Command::Processors);
     assert!(e("processors 2 2 1 grid twolevel").contains("one process"));
     assert_eq!(p("hard_particles yes"), Command::HardParticles(true));
