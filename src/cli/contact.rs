@@ -143,11 +143,10 @@ pub fn run(args: &ContactArgs) -> Result<(), String> {
         }
     }
     if let Some(beta) = args.beta {
-        if !(beta.is_finite() && beta >= 0.0) {
-            return Err(format!(
-                "--beta = {beta} is out of range: allowed >= 0 (finite)"
-            ));
-        }
+        // the law's table row of β, named as the flag
+        crate::law::table::MULTICONTACT_PREFACTOR
+            .check(beta)
+            .map_err(|e| format!("--beta = {beta} is out of range: allowed {}", e.allowed))?;
     }
     let travel: f64 = args.path.windows(2).map(|w| (w[1] - w[0]).abs()).sum();
     let steps = (travel / args.increment).ceil();
