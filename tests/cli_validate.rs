@@ -34,13 +34,14 @@ fn a_missing_deck_is_named_with_its_case() {
         "deck = \"none.in\"\noutput = \"o.txt\"\nx = \"step\"\ny = [\"f\"]\nengines = [\"mcdem\"]\ncompare = \"series\"\ntolerance = 1e-9\n",
     )
     .unwrap();
-    // Before: "c.toml: No such file or directory (os error 2)", the case file blamed.
+    // Before: "c.toml: No such file or directory (os error 2)", the case file blamed (its
+    // folder "" did not canonicalize).
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_mcdem"))
         .args(["validate", "c.toml", "--out", "out"])
         .current_dir(&d)
         .output()
         .unwrap();
-    assert_one_line_failure(&out, &["c.toml: deck = ", "none.in: no such file"]);
+    assert_one_line_failure(&out, &["c.toml: deck = '", "none.in': No such file"]);
     assert!(!d.join("out").exists(), "a run folder was made");
     let _ = std::fs::remove_dir_all(&d);
 }

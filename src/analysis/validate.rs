@@ -115,13 +115,7 @@ impl Case {
             *v = v.replace("${casedir}", &casedir.display().to_string());
         }
         case.deck = base.join(&case.deck);
-        if !case.deck.is_file() {
-            return Err(format!(
-                "{}: deck = {}: no such file (relative to the case file's folder)",
-                path.display(),
-                case.deck.display()
-            ));
-        }
+        crate::study::case::check_deck(path, &case.deck)?;
         case.reference = case.reference.map(|r| base.join(r));
         case.same_as = case.same_as.iter().map(|d| base.join(d)).collect();
         match case.compare {
@@ -609,7 +603,7 @@ mod tests {
                 "compare = \"curve\"\nr2 = 2",
                 "r2 = 2 is out of range: allowed (0, 1]",
             ),
-            ("deck = \"d.in\"", "deck = \"e.in\"", "e.in: no such file"),
+            ("deck = \"d.in\"", "deck = \"e.in\"", "e.in': No such file"),
         ] {
             std::fs::write(&path, good.replace(from, to)).unwrap();
             let e = Case::load(&path).unwrap_err();
