@@ -92,7 +92,8 @@ fn a_log_file_that_is_the_deck_is_refused() {
     let (ok, _, stderr) = mcdem(&d, "run deck.in --progress off -var m 2 -log deck.in");
     assert!(!ok);
     assert!(
-        stderr.contains("-log") && stderr.contains("is the input script deck.in"),
+        stderr.contains("-log")
+            && stderr.contains("is the input script deck.in, which it would overwrite"),
         "{stderr}"
     );
     assert_eq!(std::fs::read_to_string(d.join("deck.in")).unwrap(), text);
@@ -102,7 +103,8 @@ fn a_log_file_that_is_the_deck_is_refused() {
     let (ok, _, stderr) = mcdem(&d, "run deck.in --progress off -var m 2");
     assert!(!ok);
     assert!(
-        stderr.contains("more.in:1:") && stderr.contains("is the input script more.in"),
+        stderr.contains("more.in:1:")
+            && stderr.contains("is the input script more.in, which it would append to"),
         "{stderr}"
     );
     assert_eq!(

@@ -152,8 +152,9 @@ impl<'w> Executor<'w> {
                 _ => false,
             };
             if let Some(script) = self.interp.scripts().find(|s| same(s)) {
+                let harm = if append { "append to" } else { "overwrite" };
                 return Err(format!(
-                    "the log file {} is the input script {script}, which it would overwrite; choose another name",
+                    "the log file {} is the input script {script}, which it would {harm}; choose another name",
                     path.display()
                 ));
             }
