@@ -38,7 +38,10 @@ static void pin(int cpu) {
     cpu_set_t set;
     CPU_ZERO(&set);
     CPU_SET(cpu, &set);
-    sched_setaffinity(0, sizeof set, &set);
+    if (sched_setaffinity(0, sizeof set, &set) != 0) {
+        fprintf(stderr, "host-probe: cannot run on CPU %d (this machine needs two CPUs)\n", cpu);
+        exit(1);
+    }
 }
 
 /* iterations of 1000 x 12 FMAs per second, in thousands */

@@ -8,6 +8,8 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 bin=${TMPDIR:-/tmp}/mcdem-host-probe
+grep -qw avx2 /proc/cpuinfo && grep -qw fma /proc/cpuinfo ||
+    { echo "bench/host.sh: the FMA kernel needs AVX2 and FMA, which this CPU lacks" >&2; exit 1; }
 cc -O2 -mavx2 -mfma -pthread -o "$bin" "$here/host-probe.c"
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 "$bin" "${1:-5}" "${2:-1}"
