@@ -339,23 +339,43 @@ fn parse_binary_stl(bytes: &[u8]) -> Vec<[Vector3<f64>; 3]> {
         .collect()
 }
 
+/// What a file that is neither a whole binary STL nor UTF-8 text is: the binary header's count
+/// against the size (cut short, or not an STL), or too short to be binary.
+fn not_stl(bytes: &[u8]) -> String {
+    if bytes.len() >= 84 {
+        let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64;
+        format!(
+            "neither ASCII text nor a whole binary STL: the binary header gives {n} triangles, which take 84 + 50·{n} = {} bytes, but the file has {} (cut short, or not an STL file?)",
+            84 + 50 * n,
+            bytes.len()
+        )
+    } else {
+        format!(
+            "neither ASCII text nor a binary STL (a binary STL has at least 84 bytes, this file {})",
+            bytes.len()
+        )
+    }
+}
+
 fn parse_ascii_stl(bytes: &[u8]) -> Result<Vec<[Vector3<f64>; 3]>, EngineError> {
-    let text = std::str::from_utf8(bytes).map_err(|_| {
-        EngineError::Mesh(if bytes.len() >= 84 {
-            // Binary by its content, but the size does not match its triangle count.
-            let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64;
-            format!(
-                "neither ASCII text nor a whole binary STL: the binary header gives {n} triangles, which take 84 + 50·{n} = {} bytes, but the file has {} (cut short, or not an STL file?)",
-                84 + 50 * n,
-                bytes.len()
-            )
-        } else {
-            format!(
-                "neither ASCII text nor a binary STL (a binary STL has at least 84 bytes, this file {})",
-                bytes.len()
-            )
-        })
-    })?;
+    match std::str::from_utf8(bytes) {
+        Ok(text) => parse_ascii_text(text),
+        // Text in another encoding (a Latin-1 byte in the solid's name or a comment, which
+        // LIGGGHTS reads): the bytes that are not UTF-8 become U+FFFD. If that does not parse
+        // either, both readings are told.
+        Err(_) if bytes.trim_ascii_start().starts_with(b"solid") => {
+            parse_ascii_text(&String::from_utf8_lossy(bytes)).map_err(|e| {
+                EngineError::Mesh(format!(
+                    "as ASCII STL (with bytes that are not UTF-8): {e}; as binary STL: {}",
+                    not_stl(bytes)
+                ))
+            })
+        }
+        Err(_) => Err(EngineError::Mesh(not_stl(bytes))),
+    }
+}
+
+fn parse_ascii_text(text: &str) -> Result<Vec<[Vector3<f64>; 3]>, EngineError> {
     let mesh_err = |line: usize, m: String| EngineError::Mesh(format!("line {line}: {m}"));
     let mut lines = text.lines().enumerate();
     // `solid NAME`: the name is the rest of the first non-blank line.
@@ -565,5 +585,22 @@ mod tests {
             );
             assert!(e.contains(&expect), "{e}");
         }
+        // An ASCII STL with a Latin-1 byte in its name (not UTF-8) reads as the same mesh.
+        let ascii = m.to_ascii_stl("plate");
+        let mut latin1 = ascii.replacen("plate", "pl?te", 1).into_bytes();
+        let at = latin1.iter().position(|&b| b == b'?').unwrap();
+        latin1[at] = 0xe4; // 'ä' in Latin-1
+        assert!(std::str::from_utf8(&latin1).is_err());
+        assert_eq!(
+            TriMesh::from_stl_bytes(&latin1).unwrap(),
+            TriMesh::from_stl_bytes(ascii.as_bytes()).unwrap()
+        );
+        // ... and one that is broken as well says what each reading found.
+        let broken = [&latin1[..latin1.len() / 2], b"\n"].concat();
+        let e = TriMesh::from_stl_bytes(&broken).unwrap_err().to_string();
+        assert!(
+            e.contains("as ASCII STL") && e.contains("as binary STL"),
+            "{e}"
+        );
     }
 }
