@@ -90,9 +90,17 @@ impl<'a> Args<'a> {
             }
         })
     }
-    /// A number of atom types, 1..=[`MAX_ATOM_TYPES`].
+    /// A number of atom types, 1..=[`MAX_ATOM_TYPES`] (a count of more digits than a u64
+    /// holds is told that limit, not the u64's).
     pub(super) fn atom_types(&mut self, what: &str) -> Result<usize, String> {
-        let n = self.count(what)?;
+        let w = self.peek().unwrap_or_default().to_string();
+        let n = self.count(what).map_err(|e| {
+            if parse_count(&w).is_none() && !w.is_empty() && w.bytes().all(|b| b.is_ascii_digit()) {
+                format!("{what} is {w}; at most {MAX_ATOM_TYPES} atom types are supported")
+            } else {
+                e
+            }
+        })?;
         check_atom_types(n, what)
     }
     pub(super) fn count(&mut self, what: &str) -> Result<usize, String> {

@@ -20,10 +20,16 @@ pub(super) fn variable(a: &mut Args) -> Result<Command, String> {
             VariableDef::Index(v)
         }
         "loop" => {
-            let n1 = a.u64("N")? as i64;
+            // (the loop counts are i64 values of the variable)
+            fn bound(a: &mut Args, what: &str) -> Result<i64, String> {
+                let n = a.u64(what)?;
+                i64::try_from(n)
+                    .map_err(|_| format!("{what}: {n} is out of range: at most {}", i64::MAX))
+            }
+            let n1 = bound(a, "N")?;
             let (first, last) = match a.peek() {
                 Some(w) if w != "pad" => {
-                    let n2 = a.u64("N2")? as i64;
+                    let n2 = bound(a, "N2")?;
                     (n1, n2)
                 }
                 _ => (1, n1),

@@ -80,6 +80,12 @@ fn control_commands() {
             }
         }
     );
+    // a count past i64 (the variable's values) is refused, not wrapped to a negative bound
+    let m = e("variable a loop 10000000000000000000");
+    assert!(
+        m.contains("N: 10000000000000000000 is out of range: at most 9223372036854775807"),
+        "{m}"
+    );
     assert_eq!(
         p("variable a loop 3"),
         Command::Variable {

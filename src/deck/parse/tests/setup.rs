@@ -207,6 +207,14 @@ fn region_and_box() {
         }
     );
     assert!(e("create_box 0 box").contains("at least 1"));
+    // more digits than a u64 holds: the atom-type limit, not the u64's
+    for n in ["100000", "100000000000000000000"] {
+        let m = e(&format!("create_box {n} box"));
+        assert!(
+            m.contains(&format!("is {n}; at most 1000 atom types")),
+            "{m}"
+        );
+    }
 }
 
 #[test]
