@@ -9,6 +9,14 @@ use common::{assert_one_line_failure, scratch};
 
 const LOOP: &str = "strain,stress\n0,0\n0.1,1\n0.2,2\n0.1,1\n0,0\n";
 
+/// A fresh scratch folder `name` holding `good.csv` ([`LOOP`]); the folder and the file.
+fn with_good_loop(name: &str) -> (std::path::PathBuf, std::path::PathBuf) {
+    let d = scratch("cli-tables", name);
+    let good = d.join("good.csv");
+    std::fs::write(&good, LOOP).unwrap();
+    (d, good)
+}
+
 #[test]
 fn plot_of_values_at_the_ends_of_f64_does_not_panic() {
     let d = scratch("cli-tables", "extreme");
@@ -40,9 +48,7 @@ fn plot_of_values_at_the_ends_of_f64_does_not_panic() {
 
 #[test]
 fn compare_points_out_of_range_and_non_finite_cells() {
-    let d = scratch("cli-tables", "compare");
-    let good = d.join("good.csv");
-    std::fs::write(&good, LOOP).unwrap();
+    let (d, good) = with_good_loop("compare");
     // Before: 0 silently became 2; 1e11 aborted (memory allocation of 800 GB failed).
     for n in ["0", "1", "100000000000"] {
         let out = mcdem_output!("compare", &good, &good, "--points", n);
@@ -66,9 +72,7 @@ fn compare_points_out_of_range_and_non_finite_cells() {
 
 #[test]
 fn plot_at_a_position_that_is_not_finite_is_refused() {
-    let d = scratch("cli-tables", "at");
-    let good = d.join("good.csv");
-    std::fs::write(&good, LOOP).unwrap();
+    let (d, good) = with_good_loop("at");
     // Before: "at strain = NaN: good 0" and a plot.
     let plot = d.join("p.png");
     let out = mcdem_output!(

@@ -131,29 +131,23 @@ fn bad_pack_arguments_fail_at_once() {
     let dir = common::scratch("pack-study", "bad");
     let material = root().join("inputs/materials/mcc-a.toml");
     let out_dir = dir.join("out");
-    let pack = |args: &[&str]| {
+    let pack_at = |edge: &str, args: &[&str]| {
         Command::new(env!("CARGO_BIN_EXE_mcdem"))
             .arg("pack")
             .arg("--material")
             .arg(&material)
-            .args(["--edge", "0.8e-3", "--upper", "0.36e-3", "--out-dir"])
+            .args(["--edge", edge, "--upper", "0.36e-3", "--out-dir"])
             .arg(&out_dir)
             .args(args)
             .output()
             .unwrap()
     };
+    let pack = |args: &[&str]| pack_at("0.8e-3", args);
     // Before: an abort (memory allocation failed), exit by a signal.
     let out = pack(&["--name", "p", "--count", "100000000000"]);
     common::assert_one_line_failure(&out, &["100000000000 particles", "allowed 1..=1000000"]);
     // A box whose PSD count is far too large: the same refusal.
-    let out = Command::new(env!("CARGO_BIN_EXE_mcdem"))
-        .arg("pack")
-        .arg("--material")
-        .arg(&material)
-        .args(["--edge", "0.1", "--name", "p", "--out-dir"])
-        .arg(&out_dir)
-        .output()
-        .unwrap();
+    let out = pack_at("0.1", &["--name", "p"]);
     common::assert_one_line_failure(&out, &["particles", "allowed 1..=1000000"]);
     // Before: checked only after the packing was grown (here it fails to grow: one particle
     // does not fit the periodic box, and that was the message).

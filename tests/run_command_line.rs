@@ -89,23 +89,31 @@ fn a_log_file_that_is_the_deck_is_refused() {
     let d = dir("cmdline-log-deck");
     let text = deck();
     std::fs::write(d.join("deck.in"), &text).unwrap();
-    let (ok, _, stderr) = mcdem(&d, "run deck.in --progress off -var m 2 -log deck.in");
-    assert!(!ok);
-    assert!(
-        stderr.contains("-log")
-            && stderr.contains("is the input script deck.in, which it would overwrite"),
-        "{stderr}"
+    // the run fails and its message holds every one of `says`
+    let refused = |command: &str, says: &[&str]| {
+        let (ok, _, stderr) = mcdem(&d, command);
+        assert!(!ok, "{command}: ran");
+        for s in says {
+            assert!(stderr.contains(s), "{command}: '{s}' is not in {stderr}");
+        }
+    };
+    refused(
+        "run deck.in --progress off -var m 2 -log deck.in",
+        &[
+            "-log",
+            "is the input script deck.in, which it would overwrite",
+        ],
     );
     assert_eq!(std::fs::read_to_string(d.join("deck.in")).unwrap(), text);
     std::fs::write(d.join("more.in"), "log ./more.in append\n").unwrap();
     let included = text.replace("echo none\n", "echo none\ninclude more.in\n");
     std::fs::write(d.join("deck.in"), &included).unwrap();
-    let (ok, _, stderr) = mcdem(&d, "run deck.in --progress off -var m 2");
-    assert!(!ok);
-    assert!(
-        stderr.contains("more.in:1:")
-            && stderr.contains("is the input script more.in, which it would append to"),
-        "{stderr}"
+    refused(
+        "run deck.in --progress off -var m 2",
+        &[
+            "more.in:1:",
+            "is the input script more.in, which it would append to",
+        ],
     );
     assert_eq!(
         std::fs::read_to_string(d.join("more.in")).unwrap(),
