@@ -44,6 +44,14 @@ fn parse(text: &str) -> Result<Case, String> {
     Case::parse(text, Path::new("case.toml"))
 }
 
+/// `text` with `from` replaced by `to` is refused, with a message holding every one of `says`.
+fn refused(text: &str, from: &str, to: &str, says: &[&str]) {
+    let e = parse(&text.replace(from, to)).unwrap_err();
+    for s in says {
+        assert!(e.contains(s), "{to}: '{s}' is not in {e}");
+    }
+}
+
 #[test]
 fn a_full_case_file() {
     let c = parse(GOOD).unwrap();
@@ -204,8 +212,12 @@ fn errors_name_the_file_the_key_and_the_allowed_values() {
     assert!(e.starts_with("case.toml:1:"), "{e}");
     let e = parse("deck = \"d.in\"\n[[target]]\nkind=\"point\"\n").unwrap_err();
     assert!(e.contains("case.toml:2: missing field `mapping`"), "{e}");
-    let e = parse(&GOOD.replace("[[parameter]]", "[[unused]]")).unwrap_err();
-    assert!(e.contains("unknown field `unused`"), "{e}");
+    refused(
+        GOOD,
+        "[[parameter]]",
+        "[[unused]]",
+        &["unknown field `unused`"],
+    );
     let no_parameters = "deck = \"d.in\"\n[[target]]\nkind = \"point\"\nx = 0.5\nvalue = 1e6\nmapping = \"strain_eng\"\ny = \"sigma_top\"\n";
     let e = parse(no_parameters).unwrap_err();
     assert!(e.contains("at least one parameter"), "{e}");
@@ -248,18 +260,22 @@ fn curve_targets_read_their_file_branch_factor_range_and_noise() {
     let f: Vec<f64> = noise_factors(4, 0.02, 7);
     assert_eq!(n.y[3], 6e6 * f[3]);
     assert!(f.iter().all(|v| (v - 1.0).abs() < 0.1) && f.iter().any(|v| *v != 1.0));
-    let e = parse(&text.replace("\"eps\"", "\"strain\"")).unwrap_err();
-    assert!(
-        e.contains("no column 'strain'") && e.contains("columns: eps, s_MPa"),
-        "{e}"
+    refused(
+        &text,
+        "\"eps\"",
+        "\"strain\"",
+        &["no column 'strain'", "columns: eps, s_MPa"],
     );
-    let e = parse(&text.replace("y_factor", "x_min = 0.25\ny_factor")).unwrap_err();
-    assert!(e.contains("1 points in the fitted range"), "{e}");
+    let window = |keys: &str, says: &str| {
+        refused(&text, "y_factor", &format!("{keys}\ny_factor"), &[says]);
+    };
+    window("x_min = 0.25", "1 points in the fitted range");
     // A NaN or an empty window is named as such (before: "0 points in the fitted range").
-    let e = parse(&text.replace("y_factor", "x_max = nan\ny_factor")).unwrap_err();
-    assert!(e.contains("x_max: NaN is not a number"), "{e}");
-    let e = parse(&text.replace("y_factor", "x_min = 0.3\nx_max = 0.1\ny_factor")).unwrap_err();
-    assert!(e.contains("x_min 0.3 must be below x_max 0.1"), "{e}");
+    window("x_max = nan", "x_max: NaN is not a number");
+    window(
+        "x_min = 0.3\nx_max = 0.1",
+        "x_min 0.3 must be below x_max 0.1",
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -286,19 +302,28 @@ fn unloading_branches_and_ensembles() {
     assert_eq!(curve.x, [0.3, 0.28, 0.27], "from the largest x on");
     assert_eq!(c.targets[0].branch, Branch::Unloading);
     assert!(c.ensemble.is_none());
-    let e = parse(&text.replace("\"unloading\"", "\"down\"")).unwrap_err();
-    assert!(e.contains("loading, unloading, all"), "{e}");
+    refused(
+        &text,
+        "\"unloading\"",
+        "\"down\"",
+        &["loading, unloading, all"],
+    );
 
     let ens = format!("{text}[ensemble]\nvar = \"mscale\"\nvalues = [1, 1.000000000001]\n");
     let e = parse(&ens).unwrap().ensemble.unwrap();
     assert_eq!((e.var.as_str(), e.values.len()), ("mscale", 2));
     assert_eq!(e.values[1], "1.000000000001");
-    let e = parse(&ens.replace("\"mscale\"", "\"beta\"")).unwrap_err();
-    assert!(
-        e.contains("[ensemble]") && e.contains("also set in [vars] or a [[parameter]]"),
-        "{e}"
+    refused(
+        &ens,
+        "\"mscale\"",
+        "\"beta\"",
+        &["[ensemble]", "also set in [vars] or a [[parameter]]"],
     );
-    let e = parse(&ens.replace("[1, 1.000000000001]", "[1]")).unwrap_err();
-    assert!(e.contains("1 member(s): allowed 2 to 50"), "{e}");
+    refused(
+        &ens,
+        "[1, 1.000000000001]",
+        "[1]",
+        &["1 member(s): allowed 2 to 50"],
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
