@@ -83,7 +83,7 @@ impl<'a> Args<'a> {
     pub(super) fn u64(&mut self, what: &str) -> Result<u64, String> {
         let w = self.word(what)?;
         parse_count(w).ok_or_else(|| {
-            if !w.is_empty() && w.bytes().all(|b| b.is_ascii_digit()) {
+            if digits_past_u64(w) {
                 format!("{what}: {w} is out of range: at most {}", u64::MAX)
             } else {
                 format!("{what}: expected a non-negative integer, got '{w}'")
@@ -93,14 +93,10 @@ impl<'a> Args<'a> {
     /// A number of atom types, 1..=[`MAX_ATOM_TYPES`] (a count of more digits than a u64
     /// holds is told that limit, not the u64's).
     pub(super) fn atom_types(&mut self, what: &str) -> Result<usize, String> {
-        let w = self.peek().unwrap_or_default().to_string();
-        let n = self.count(what).map_err(|e| {
-            if parse_count(&w).is_none() && !w.is_empty() && w.bytes().all(|b| b.is_ascii_digit()) {
-                format!("{what} is {w}; at most {MAX_ATOM_TYPES} atom types are supported")
-            } else {
-                e
-            }
-        })?;
+        if let Some(w) = self.peek().filter(|w| digits_past_u64(w)) {
+            return Err(too_many_atom_types(what, w));
+        }
+        let n = self.count(what)?;
         check_atom_types(n, what)
     }
     pub(super) fn count(&mut self, what: &str) -> Result<usize, String> {
@@ -137,6 +133,11 @@ impl<'a> Args<'a> {
 }
 
 /// An integer count; LIGGGHTS also accepts `1e6` style for run lengths.
+/// `w` is all digits, but more than a u64 holds.
+fn digits_past_u64(w: &str) -> bool {
+    !w.is_empty() && w.bytes().all(|b| b.is_ascii_digit()) && parse_count(w).is_none()
+}
+
 pub(super) fn parse_count(w: &str) -> Option<u64> {
     if let Ok(v) = w.parse::<u64>() {
         return Some(v);

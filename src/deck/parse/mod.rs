@@ -55,11 +55,14 @@ pub const MAX_ATOM_TYPES: usize = 1000;
 /// `n` if it is an allowed number of atom types (`what` names it in the error).
 pub(crate) fn check_atom_types(n: usize, what: &str) -> Result<usize, String> {
     if n > MAX_ATOM_TYPES {
-        return Err(format!(
-            "{what} is {n}; at most {MAX_ATOM_TYPES} atom types are supported"
-        ));
+        return Err(too_many_atom_types(what, n));
     }
     Ok(n)
+}
+
+/// The error for `what` = `shown` atom types, more than [`MAX_ATOM_TYPES`].
+fn too_many_atom_types(what: &str, shown: impl std::fmt::Display) -> String {
+    format!("{what} is {shown}; at most {MAX_ATOM_TYPES} atom types are supported")
 }
 
 /// Commands of the supported subset (for "unknown command" messages).
